@@ -1,0 +1,53 @@
+// Reading and writing scenes: glTF 2.0 (.gltf, .glb, embedded, Draco, quantized) and
+// OBJ + MTL. Every reader validates what it reads before it allocates or indexes and throws
+// curvify::Error with a one-line message naming the file and the element.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "curvify/scene.h"
+
+namespace curvify {
+
+struct ReadOptions {
+  // External URIs are resolved inside the asset's own folder only; `..` escapes, absolute
+  // paths and schemes other than data: are refused unless this is set.
+  bool allow_external_uris = false;
+  // Refuse files (and decoded data) larger than this, instead of exhausting the machine.
+  std::uint64_t max_bytes = std::uint64_t(4) << 30;
+  WarningSink warn;  // may be empty
+};
+
+// Reads .gltf, .glb or .obj, chosen by the extension (case-insensitive).
+Scene read_scene(const std::filesystem::path& file, const ReadOptions& options = {});
+Scene read_gltf(const std::filesystem::path& file, const ReadOptions& options = {});
+Scene read_obj(const std::filesystem::path& file, const ReadOptions& options = {});
+
+struct DracoOptions {
+  bool enabled = false;
+  int position_bits = 14;   // quantization bits, 0 = lossless float where Draco allows
+  int normal_bits = 10;
+  int texcoord_bits = 12;
+  int color_bits = 8;
+  int generic_bits = 16;    // custom attributes (_POSITION4D, ...): at least 16
+  int speed = 5;            // Draco encoder speed 0 (slow, small) .. 10 (fast)
+};
+
+struct WriteOptions {
+  DracoOptions draco;
+  bool pretty_json = true;  // .gltf only; .glb JSON is compact
+  WarningSink warn;
+};
+
+// Writes .glb or .gltf (+ one .bin and the images as files), chosen by the extension.
+// Output is deterministic (byte-identical for the same scene) and atomic: a temporary file
+// in the target folder is renamed over the target, so a reader never sees a partial file.
+void write_scene(const Scene& scene, const std::filesystem::path& file,
+                 const WriteOptions& options = {});
+
+// Writes `bytes` to `file` atomically (temporary file in the same folder, fsync, rename).
+void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes);
+
+}  // namespace curvify

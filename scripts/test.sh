@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs what is needed, builds curvify and runs the whole test suite.
+#   scripts/test.sh              RelWithDebInfo build in build/
+#   scripts/test.sh --sanitize   ASan+UBSan build in build-sanitize/
+# Exit code: the tests' result.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_dir=build
+cmake_args=()
+for arg in "$@"; do
+  case "$arg" in
+    --sanitize) build_dir=build-sanitize; cmake_args+=(-DCURVIFY_SANITIZE=ON -DCURVIFY_BUILD_BENCH=OFF) ;;
+    *) echo "test.sh: unknown option '$arg' (use --sanitize)" >&2; exit 1 ;;
+  esac
+done
+
+bash scripts/setup.sh
+
+# Two jobs at most: CGAL translation units take ~1.4 GB of memory each.
+jobs=${CURVIFY_JOBS:-2}
+# ccache makes repeated runs on the same machine cheap; a first run costs nothing extra.
+if command -v ccache >/dev/null 2>&1; then
+  cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B "$build_dir" -G Ninja "${cmake_args[@]}"
+cmake --build "$build_dir" -j "$jobs"
+
+if [ "$build_dir" = build-sanitize ]; then
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+fi
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"

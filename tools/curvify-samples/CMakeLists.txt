@@ -1,0 +1,7 @@
+# The sample generator: a small library (reused by tests) and a thin tool.
+add_library(curvify_samples STATIC scene_builder.cpp samples.cpp png.cpp)
+target_include_directories(curvify_samples PUBLIC .)
+target_link_libraries(curvify_samples PUBLIC curvify_scene PRIVATE curvify_warnings)
+
+add_executable(curvify-samples main.cpp)
+target_link_libraries(curvify-samples PRIVATE curvify_samples curvify_io curvify_warnings)

@@ -1,0 +1,13 @@
+// A minimal PNG encoder (8-bit RGB, stored deflate blocks): enough for the procedural
+// textures of the samples without linking an image library into the generator.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace curvify::samples {
+
+// Encodes width x height RGB pixels (row-major, 3 bytes each) as a PNG file's bytes.
+std::vector<std::uint8_t> encode_png_rgb(int width, int height, const std::vector<std::uint8_t>& rgb);
+
+}  // namespace curvify::samples

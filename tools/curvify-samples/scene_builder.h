@@ -1,0 +1,56 @@
+// Builds small Euclidean glTF scenes in memory: meshes, materials, procedural textures,
+// nodes, cameras and point lights. Used by the sample generator and by tests.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "curvify/scene.h"
+
+namespace curvify::samples {
+
+using Vec3d = std::array<double, 3>;
+using Rgba = std::array<double, 4>;
+
+class SceneBuilder {
+ public:
+  explicit SceneBuilder(const std::string& scene_name);
+
+  // A checkerboard texture of `cells` x `cells` squares in colours a and b (sRGB 0..255).
+  int checker_texture(const std::string& name, int cells, std::array<int, 3> a, std::array<int, 3> b);
+  // A metallic-roughness material; texture -1 for none.
+  int material(const std::string& name, Rgba base_color, double metallic, double roughness,
+               int base_texture = -1, Vec3d emissive = {0, 0, 0});
+
+  // An axis-aligned box centred at the origin with half extents `half` (24 vertices: flat
+  // faces; the converter refines them where curvature needs it). UVs repeat per uv_scale units.
+  int box_mesh(const std::string& name, Vec3d half, int material, double uv_scale = 1.0);
+  // A UV sphere.
+  int sphere_mesh(const std::string& name, double radius, int rings, int segments, int material);
+
+  // A node; parent -1 puts it at the scene root. Rotation is a unit quaternion (x,y,z,w).
+  int node(const std::string& name, int mesh, Vec3d translation,
+           std::array<double, 4> rotation = {0, 0, 0, 1}, Vec3d scale = {1, 1, 1}, int parent = -1);
+  // A perspective camera node at `eye` looking at `target` (y up).
+  int camera(const std::string& name, Vec3d eye, Vec3d target, double yfov_degrees);
+  // A KHR_lights_punctual point light node.
+  int point_light(const std::string& name, Vec3d position, Vec3d color, double intensity);
+  // A linear translation animation of `node_index` through `points` over `seconds`.
+  void translation_path(const std::string& name, int node_index, const std::vector<Vec3d>& points,
+                        double seconds);
+
+  Scene& scene() { return scene_; }
+
+ private:
+  int add_mesh(const std::string& name, const std::vector<float>& positions,
+               const std::vector<float>& normals, const std::vector<float>& uvs,
+               const std::vector<std::uint32_t>& indices, int material);
+  Scene scene_;
+};
+
+// The project's sample worlds (after the paper's demos), by name: "lattice", "lego",
+// "museum", "space". Throws Error for an unknown name.
+Scene make_sample(const std::string& name);
+extern const std::array<const char*, 4> sample_names;
+
+}  // namespace curvify::samples
