@@ -1,0 +1,2 @@
+add_executable(bench_kernel bench_port.cpp)
+target_link_libraries(bench_kernel PRIVATE curvify_kernel benchmark::benchmark_main curvify_warnings)
