@@ -1,0 +1,111 @@
+// tinygltf::Value <-> JSON, and the rule that keeps extras and extensions verbatim.
+//
+// tinygltf::Value cannot hold everything JSON can: it drops nulls and empty objects or
+// arrays and narrows integers to int. tinygltf keeps the original text of every extras and
+// extensions object when asked (SetStoreOriginalJSONForExtrasAndExtensions), so the writer
+// emits that text whenever the value still equals what was read from it, and the value
+// itself only where code changed it.
+#include "io_internal.h"
+
+namespace curvify::io {
+
+using nlohmann::json;
+
+json value_to_json(const tinygltf::Value& v) {
+  switch (v.Type()) {
+    case tinygltf::REAL_TYPE: return json(v.Get<double>());
+    case tinygltf::INT_TYPE: return json(v.Get<int>());
+    case tinygltf::BOOL_TYPE: return json(v.Get<bool>());
+    case tinygltf::STRING_TYPE: return json(v.Get<std::string>());
+    case tinygltf::ARRAY_TYPE: {
+      json out = json::array();
+      for (std::size_t i = 0; i < v.ArrayLen(); ++i) {
+        const auto& e = v.Get(int(i));
+        if (e.Type() != tinygltf::NULL_TYPE) out.push_back(value_to_json(e));
+      }
+      return out;
+    }
+    case tinygltf::OBJECT_TYPE: {
+      json out = json::object();
+      for (const auto& [key, e] : v.Get<tinygltf::Value::Object>())
+        if (e.Type() != tinygltf::NULL_TYPE) out[key] = value_to_json(e);
+      return out;
+    }
+    default: return json();
+  }
+}
+
+tinygltf::Value json_to_value(const json& j) {
+  switch (j.type()) {
+    case json::value_t::object: {
+      tinygltf::Value::Object o;
+      for (auto it = j.begin(); it != j.end(); ++it) {
+        auto e = json_to_value(it.value());
+        if (e.Type() != tinygltf::NULL_TYPE) o.emplace(it.key(), std::move(e));
+      }
+      return o.empty() ? tinygltf::Value() : tinygltf::Value(std::move(o));
+    }
+    case json::value_t::array: {
+      tinygltf::Value::Array a;
+      for (const auto& x : j) {
+        auto e = json_to_value(x);
+        if (e.Type() != tinygltf::NULL_TYPE) a.push_back(std::move(e));
+      }
+      return a.empty() ? tinygltf::Value() : tinygltf::Value(std::move(a));
+    }
+    case json::value_t::string: return tinygltf::Value(j.get<std::string>());
+    case json::value_t::boolean: return tinygltf::Value(j.get<bool>());
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned: return tinygltf::Value(static_cast<int>(j.get<std::int64_t>()));
+    case json::value_t::number_float: return tinygltf::Value(j.get<double>());
+    default: return tinygltf::Value();
+  }
+}
+
+namespace {
+
+json parse_or_discard(const std::string& text) {
+  if (text.empty()) return json(json::value_t::discarded);
+  return json::parse(text, nullptr, /*allow_exceptions=*/false);
+}
+
+// What tinygltf makes of one extension object (an empty object stays an empty object).
+tinygltf::Value extension_value(const json& j) {
+  auto v = json_to_value(j);
+  if (v.Type() == tinygltf::NULL_TYPE) return tinygltf::Value(tinygltf::Value::Object{});
+  return v;
+}
+
+}  // namespace
+
+void put_extras_and_extensions(json& out, const tinygltf::Value& extras,
+                               const std::string& extras_json,
+                               const tinygltf::ExtensionMap& extensions,
+                               const std::string& extensions_json) {
+  if (!out.is_object()) out = json::object();
+  out.erase("extras");
+  const json original_extras = parse_or_discard(extras_json);
+  if (!original_extras.is_discarded() && !original_extras.is_null() &&
+      json_to_value(original_extras) == extras) {
+    out["extras"] = original_extras;
+  } else if (extras.Type() != tinygltf::NULL_TYPE) {
+    out["extras"] = value_to_json(extras);
+  }
+
+  out.erase("extensions");
+  if (extensions.empty()) return;
+  const json original = parse_or_discard(extensions_json);
+  json ext = json::object();
+  for (const auto& [key, value] : extensions) {
+    if (original.is_object() && original.contains(key) && original[key].is_object() &&
+        extension_value(original[key]) == value) {
+      ext[key] = original[key];
+    } else {
+      json v = value_to_json(value);
+      ext[key] = v.is_null() ? json::object() : std::move(v);
+    }
+  }
+  out["extensions"] = std::move(ext);
+}
+
+}  // namespace curvify::io

@@ -1,0 +1,52 @@
+// Writes every sample asset as .glb, as .gltf (+ .bin + images) and as Draco-compressed .glb
+// into OUT, for scripts/validate.sh to check. Usage: curvify_write_samples ASSETS OUT.
+// Exit codes: 0 written, 1 a read or write failed, 2 usage, 77 no assets (test skipped).
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "curvify/io.h"
+
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: curvify_write_samples ASSETS OUT\n";
+    return 2;
+  }
+  const fs::path assets = argv[1], out = argv[2];
+  std::error_code ec;
+  if (!fs::is_directory(assets, ec)) {
+    std::cout << "no sample assets at " << assets << "; skipped\n";
+    return 77;
+  }
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(assets))
+    if (e.is_regular_file() && (e.path().extension() == ".gltf" || e.path().extension() == ".glb"))
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  fs::remove_all(out, ec);
+  int failures = 0;
+  for (const auto& file : files) {
+    const fs::path folder = out / fs::relative(file.parent_path(), assets);
+    const std::string stem = file.stem().string() + (file.extension() == ".glb" ? "-glb" : "-gltf");
+    try {
+      curvify::ReadOptions options;
+      options.warn = [](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
+      const curvify::Scene scene = curvify::read_scene(file, options);
+      fs::create_directories(folder / stem);
+      curvify::write_scene(scene, folder / (stem + ".glb"));
+      curvify::write_scene(scene, folder / stem / (stem + ".gltf"));
+      curvify::WriteOptions draco;
+      draco.draco.enabled = true;
+      curvify::write_scene(scene, folder / (stem + "-draco.glb"), draco);
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << "\n";
+      ++failures;
+    }
+  }
+  std::cout << "wrote " << files.size() - std::size_t(failures) << " of " << files.size() << " samples to " << out << "\n";
+  return failures ? 1 : 0;
+}

@@ -1,0 +1,1 @@
+curvify_add_test(NAME curvify_scene_tests SOURCES scene_test.cpp LIBS curvify::scene)
