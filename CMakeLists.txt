@@ -15,10 +15,22 @@ option(CURVIFY_BUILD_TESTS "Build the test suite" ON)
 option(CURVIFY_BUILD_BENCH "Build the benchmarks" ON)
 option(CURVIFY_BUILD_VIEWER "Build curvify-view (OpenGL, OpenImageIO)" ON)
 option(CURVIFY_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CURVIFY_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; implies CURVIFY_SANITIZE)" OFF)
 
 # Warnings for our own targets only; third-party headers are included as SYSTEM.
 add_library(curvify_warnings INTERFACE)
 target_compile_options(curvify_warnings INTERFACE -Wall -Wextra)
+
+# The fuzzers need every library compiled with libFuzzer's coverage instrumentation; the same
+# build then also runs the test suite under the sanitizers (scripts/test.sh --sanitize).
+if(CURVIFY_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CURVIFY_BUILD_FUZZERS needs clang (libFuzzer): configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(CURVIFY_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 if(CURVIFY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -35,3 +47,8 @@ endif()
 if(CURVIFY_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(CURVIFY_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
+include(cmake/install.cmake)

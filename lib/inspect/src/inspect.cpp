@@ -1,0 +1,490 @@
+// Checks of docs/format.md on every vertex, node and triangle of a curved-space scene, and
+// the distortion report. The deviation measure is the converter's own (convert.h), so the
+// inspector and the refiner agree on what "within tolerance" means.
+#include "curvify/inspect.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <optional>
+#include <set>
+
+#include "curvify/convert.h"
+
+namespace curvify {
+namespace {
+
+const tinygltf::Value* find_extension(const tinygltf::ExtensionMap& extensions) {
+  auto it = extensions.find(std::string(kCurvedSpaceExtension));
+  return it == extensions.end() ? nullptr : &it->second;
+}
+
+std::optional<Mat4> read_matrix(const tinygltf::Value& object, const char* key) {
+  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
+  const tinygltf::Value& array = object.Get(key);
+  if (!array.IsArray() || array.ArrayLen() != 16) return std::nullopt;
+  Mat4 m;
+  for (int i = 0; i < 16; ++i) {
+    const tinygltf::Value& v = array.Get(i);
+    if (!v.IsNumber()) return std::nullopt;
+    m.m[std::size_t(i)] = v.GetNumberAsDouble();
+  }
+  return m;
+}
+
+// The Euclidean local matrix of a node (glTF: matrix, else T * R * S).
+Mat4 euclidean_local(const tinygltf::Node& node) {
+  Mat4 m = Mat4::identity();
+  if (node.matrix.size() == 16) {
+    std::copy(node.matrix.begin(), node.matrix.end(), m.m.begin());
+    return m;
+  }
+  Quat r;
+  if (node.rotation.size() == 4) r = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
+  const Mat4 rot = rotation(r).m;
+  Vec3 s{1, 1, 1};
+  if (node.scale.size() == 3) s = {node.scale[0], node.scale[1], node.scale[2]};
+  for (int c = 0; c < 3; ++c)
+    for (int row = 0; row < 3; ++row) m(row, c) = rot(row, c) * (c == 0 ? s.x : c == 1 ? s.y : s.z);
+  if (node.translation.size() == 3) {
+    m(0, 3) = node.translation[0];
+    m(1, 3) = node.translation[1];
+    m(2, 3) = node.translation[2];
+  }
+  return m;
+}
+
+Vec3 transform_point(const Mat4& m, const Vec3& p) {
+  const Vec4 r = m * Vec4{p.x, p.y, p.z, 1.0};
+  return {r.x, r.y, r.z};
+}
+
+double max_abs(const Vec4& v) {
+  return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)});
+}
+
+double max_abs_entry(const Mat4& m) {
+  double e = 0;
+  for (double x : m.m) e = std::max(e, std::abs(x));
+  return e;
+}
+
+Vec4 sub(const Vec4& a, const Vec4& b) { return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}; }
+
+// Accumulates one check over many elements.
+class Check {
+ public:
+  Check(std::string name, std::string description, double limit, std::string unit) {
+    result_.name = std::move(name);
+    result_.description = std::move(description);
+    result_.limit = limit;
+    result_.unit = std::move(unit);
+  }
+  // Records one element's error against its own allowance (the base limit scaled to the
+  // element's magnitude); the report keeps the largest error with its place and allowance.
+  void record(double error, double allowance, const std::function<std::string()>& where) {
+    ++result_.checked;
+    if (!(error <= allowance)) ++result_.failures;  // NaN fails
+    const double e = std::isnan(error) ? std::numeric_limits<double>::infinity() : error;
+    if (e > result_.max_error) {
+      result_.max_error = e;
+      result_.limit = allowance;
+      result_.worst = where();
+    }
+  }
+  void fail(const std::string& where) {
+    ++result_.checked;
+    ++result_.failures;
+    if (result_.worst.empty()) result_.worst = where;
+  }
+  InspectCheck finish() {
+    result_.passed = result_.failures == 0;
+    return result_;
+  }
+
+ private:
+  InspectCheck result_;
+};
+
+std::vector<Vec3> read_vec3(const AccessorData& data) {
+  std::vector<Vec3> out(data.count);
+  for (std::size_t i = 0; i < data.count; ++i) out[i] = {data.get(i, 0), data.get(i, 1), data.get(i, 2)};
+  return out;
+}
+
+std::vector<Vec4> read_vec4(const AccessorData& data) {
+  std::vector<Vec4> out(data.count);
+  for (std::size_t i = 0; i < data.count; ++i)
+    out[i] = {data.get(i, 0), data.get(i, 1), data.get(i, 2), data.get(i, 3)};
+  return out;
+}
+
+int attribute(const tinygltf::Primitive& prim, const char* name) {
+  auto it = prim.attributes.find(name);
+  return it == prim.attributes.end() ? -1 : it->second;
+}
+
+std::string mesh_label(const tinygltf::Model& doc, int mesh) {
+  const std::string& name = doc.meshes[std::size_t(mesh)].name;
+  return "mesh " + std::to_string(mesh) + (name.empty() ? "" : " (" + name + ")");
+}
+
+std::string node_label(const tinygltf::Model& doc, int node) {
+  const std::string& name = doc.nodes[std::size_t(node)].name;
+  return "node " + std::to_string(node) + (name.empty() ? "" : " (" + name + ")");
+}
+
+// Triangles (or segments) of a primitive as vertex index lists.
+std::vector<std::uint32_t> primitive_indices(const Scene& scene, const tinygltf::Primitive& prim,
+                                             std::size_t vertex_count) {
+  if (prim.indices >= 0) return scene.accessor(prim.indices).to_indices();
+  std::vector<std::uint32_t> out(vertex_count);
+  for (std::size_t i = 0; i < vertex_count; ++i) out[i] = std::uint32_t(i);
+  return out;
+}
+
+class Inspector {
+ public:
+  Inspector(const Scene& scene, const InspectOptions& options, InspectReport& report)
+      : scene_(scene), doc_(scene.document), options_(options), report_(report), g_(report.geometry),
+        R_(report.radius), L_(curvature_sign(report.geometry)) {}
+
+  void run() {
+    const bool object = report_.placement == "object";
+    walk_nodes();
+    for (int n = 0; n < int(doc_.nodes.size()); ++n) check_node(n, object);
+    std::set<int> meshes_done;
+    for (const auto& [node, worlds] : instances_) {
+      const int mesh = doc_.nodes[std::size_t(node)].mesh;
+      const bool first = meshes_done.insert(mesh).second;
+      for (std::size_t p = 0; p < doc_.meshes[std::size_t(mesh)].primitives.size(); ++p)
+        check_primitive(node, mesh, p, worlds.first, worlds.second, object, first);
+    }
+    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_,
+                     &tangents_, &placement_, &normal_transport_, &tangent_transport_, &tolerance_})
+      report_.checks.push_back(c->finish());
+    auto& d = report_.distortion;
+    if (d.triangles) {
+      d.mean_deviation = deviation_sum_ / double(d.triangles);
+      d.mean_angle_change = angle_sum_ / double(3 * d.triangles);
+    }
+    if (d.edges) d.mean_length_ratio = ratio_sum_ / double(d.edges);
+  }
+
+ private:
+  // Curved (C) and Euclidean (W) world matrices of every node reached from a scene or root.
+  void walk_nodes() {
+    std::vector<bool> has_parent(doc_.nodes.size(), false);
+    for (const auto& n : doc_.nodes)
+      for (int c : n.children)
+        if (c >= 0 && std::size_t(c) < doc_.nodes.size()) has_parent[std::size_t(c)] = true;
+    std::vector<bool> visited(doc_.nodes.size(), false);
+    std::function<void(int, const Mat4&, const Mat4&)> visit = [&](int n, const Mat4& C, const Mat4& W) {
+      if (visited[std::size_t(n)]) return;  // a node reached twice (invalid glTF) counts once
+      visited[std::size_t(n)] = true;
+      const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
+      Mat4 local_c = Mat4::identity();
+      if (const auto* ext = find_extension(node.extensions))
+        if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
+      const Mat4 c = C * local_c, w = W * euclidean_local(node);
+      if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
+      for (int child : node.children)
+        if (child >= 0 && std::size_t(child) < doc_.nodes.size()) visit(child, c, w);
+    };
+    for (int n = 0; n < int(doc_.nodes.size()); ++n)
+      if (!has_parent[std::size_t(n)]) visit(n, Mat4::identity(), Mat4::identity());
+  }
+
+  void check_node(int n, bool object) {
+    const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
+    const auto* ext = find_extension(node.extensions);
+    const auto m = ext ? read_matrix(*ext, "matrix") : std::nullopt;
+    if (!m) {
+      isometries_.fail(node_label(doc_, n) + ": no CURVIFY_curved_space.matrix of 16 numbers");
+      return;
+    }
+    const double scale = std::max(1.0, max_abs_entry(*m));
+    isometries_.record(check_isometry(g_, Isometry{*m}) / (scale * scale), 1e-9,
+                       [&] { return node_label(doc_, n); });
+    if (!object) return;
+    // Object placement: M = T(exp(t/R)) Rot(r) from the rigid fallback TRS.
+    const Mat4 w = euclidean_local(node);
+    double rigid_error = 0;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        double d = 0;
+        for (int k = 0; k < 3; ++k) d += w(k, a) * w(k, b);
+        rigid_error = std::max(rigid_error, std::abs(d - (a == b ? 1.0 : 0.0)));
+      }
+    if (rigid_error > 1e-5) {
+      node_rule_.record(rigid_error, 1e-5, [&] { return node_label(doc_, n) + ": fallback transform has scale"; });
+      return;
+    }
+    Isometry rot;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) rot.m(a, b) = w(a, b);
+    const Vec3 t{w(0, 3), w(1, 3), w(2, 3)};
+    const Isometry expected = translation(g_, exp_map(g_, t / R_)) * rot;
+    double diff = 0;
+    for (int i = 0; i < 16; ++i) diff = std::max(diff, std::abs(expected.m.m[std::size_t(i)] - m->m[std::size_t(i)]));
+    node_rule_.record(diff / scale, 1e-9, [&] { return node_label(doc_, n); });
+  }
+
+  void check_primitive(int node, int mesh, std::size_t p, const Mat4& C, const Mat4& W, bool object,
+                       bool first_instance) {
+    const tinygltf::Primitive& prim = doc_.meshes[std::size_t(mesh)].primitives[p];
+    auto where = [&](std::size_t v) {
+      return mesh_label(doc_, mesh) + ", primitive " + std::to_string(p) + ", vertex " + std::to_string(v) +
+             " (via " + node_label(doc_, node) + ")";
+    };
+    const std::string prim_label = mesh_label(doc_, mesh) + ", primitive " + std::to_string(p);
+    const int pos_i = attribute(prim, "POSITION"), p4_i = attribute(prim, "_POSITION4D");
+    if (pos_i < 0) return;  // nothing to draw
+    if (p4_i < 0) {
+      if (first_instance) attributes_.fail(prim_label + ": no _POSITION4D");
+      return;
+    }
+    const std::vector<Vec3> P = read_vec3(scene_.accessor(pos_i));
+    const std::vector<Vec4> p4 = read_vec4(scene_.accessor(p4_i));
+    const int n_i = attribute(prim, "NORMAL"), n4_i = attribute(prim, "_NORMAL4D");
+    const int t_i = attribute(prim, "TANGENT"), t4_i = attribute(prim, "_TANGENT4D");
+    if (first_instance) {
+      bool ok = p4.size() == P.size();
+      ok = ok && (n_i < 0) == (n4_i < 0) && (t_i < 0) == (t4_i < 0);
+      if (n4_i >= 0) ok = ok && scene_.accessor(n4_i).count == P.size();
+      if (t4_i >= 0) ok = ok && scene_.accessor(t4_i).count == P.size();
+      if (ok)
+        attributes_.record(0, 0, [] { return std::string(); });
+      else
+        attributes_.fail(prim_label + ": 4D attributes missing or of another count than POSITION");
+    }
+    if (p4.size() != P.size()) return;
+
+    Mat4 F = Mat4::identity();
+    if (const auto* ext = find_extension(prim.extensions))
+      if (auto f = read_matrix(*ext, "frame")) {
+        F = *f;
+        if (first_instance) {
+          const double s = std::max(1.0, max_abs_entry(F));
+          frames_.record(check_isometry(g_, Isometry{F}) / (s * s), 1e-9, [&] { return prim_label; });
+        }
+      }
+    const double tol = options_.float_tolerance;
+    std::vector<Vec4> n4, t4;
+    if (n4_i >= 0) n4 = read_vec4(scene_.accessor(n4_i));
+    if (t4_i >= 0) t4 = read_vec4(scene_.accessor(t4_i));
+    if (first_instance) {
+      const bool flat = g_ == Geometry::euclidean;
+      for (std::size_t v = 0; v < p4.size(); ++v) {
+        const double m = std::max(1.0, max_abs(p4[v]));
+        // Euclidean points are (x, y, z, 1) and vectors (x, y, z, 0), unit in xyz.
+        const double on_manifold = flat ? std::abs(p4[v].w - 1) : std::abs(metric_dot(g_, p4[v], p4[v]) - L_);
+        manifold_.record(on_manifold, tol * m * m, [&] { return where(v); });
+        auto tangent_error = [&](const Vec4& x) {
+          const double unit = std::abs(metric_dot(g_, x, x) - 1) / m;
+          return std::max(flat ? std::abs(x.w) : std::abs(metric_dot(g_, p4[v], x)) / m, unit);
+        };
+        if (v < n4.size()) normals_.record(tangent_error(n4[v]), tol * m * 4, [&] { return where(v); });
+        if (v < t4.size()) tangents_.record(tangent_error(t4[v]), tol * m * 4, [&] { return where(v); });
+      }
+    }
+    // The placement rule: C F p4 = exp(X), X = P/R (object: independent of the node, so once
+    // a mesh) or W P/R (world: once per instance).
+    if (object && !first_instance) return;
+    const Mat4 CF = object ? F : C * F;
+    // Normals and tangents by parallel transport from the origin (Eq. 30). World placement:
+    // normals by the inverse transpose of W, tangents by W.
+    std::vector<Vec3> N, T;
+    if (n_i >= 0 && !n4.empty()) N = read_vec3(scene_.accessor(n_i));
+    if (t_i >= 0 && !t4.empty()) T = read_vec3(scene_.accessor(t_i));
+    std::vector<Vec3> X(P.size());
+    for (std::size_t v = 0; v < P.size(); ++v) X[v] = object ? P[v] : transform_point(W, P[v]);
+    auto check_transport = [&](Check& check, const Vec3& euclidean, const Vec4& stored, const Point4& at,
+                               double m, std::size_t v, const char* what) {
+      const double len = length(euclidean);
+      if (!(len > 0)) return;  // zero-length input vectors have no direction to transport
+      const Tangent4 want = transport_from_origin(g_, at, euclidean / len);
+      check.record(max_abs(sub(CF * stored, want.v)) / m, options_.float_tolerance * 16,
+                   [&] { return where(v) + " " + what; });
+    };
+    for (std::size_t v = 0; v < P.size(); ++v) {
+      const Point4 expected = exp_map(g_, X[v] / R_);
+      const Vec4 stored = CF * p4[v];
+      const double m = std::max(1.0, max_abs(expected.v));
+      placement_.record(R_ * distance(g_, Point4{stored}, expected), R_ * tol * m, [&] { return where(v); });
+      if (v < N.size())
+        check_transport(normal_transport_, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], expected, m, v,
+                        "normal");
+      if (v < T.size())
+        check_transport(tangent_transport_, object ? T[v] : linear_apply(W, T[v]), t4[v], expected, m, v, "tangent");
+    }
+    measure_surface(prim, P.size(), X, prim_label);
+  }
+
+  static Vec3 linear_apply(const Mat4& W, const Vec3& v) {
+    return {W(0, 0) * v.x + W(0, 1) * v.y + W(0, 2) * v.z, W(1, 0) * v.x + W(1, 1) * v.y + W(1, 2) * v.z,
+            W(2, 0) * v.x + W(2, 1) * v.y + W(2, 2) * v.z};
+  }
+
+  static Vec3 inverse_transpose_apply(const Mat4& W, const Vec3& n) {
+    // cofactor matrix of the 3x3 block: proportional to the inverse transpose, sign kept by det.
+    const double a = W(0, 0), b = W(0, 1), c = W(0, 2), d = W(1, 0), e = W(1, 1), f = W(1, 2), g = W(2, 0),
+                 h = W(2, 1), i = W(2, 2);
+    const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    const double s = det < 0 ? -1.0 : 1.0;
+    return Vec3{(e * i - f * h) * n.x + (f * g - d * i) * n.y + (d * h - e * g) * n.z,
+                (c * h - b * i) * n.x + (a * i - c * g) * n.y + (b * g - a * h) * n.z,
+                (b * f - c * e) * n.x + (c * d - a * f) * n.y + (a * e - b * d) * n.z} *
+           s;
+  }
+
+  // Tolerance on every triangle and segment, and the distortion of lengths and angles.
+  void measure_surface(const tinygltf::Primitive& prim, std::size_t vertex_count, const std::vector<Vec3>& X,
+                       const std::string& label) {
+    const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, vertex_count);
+    const double limit = report_.tolerance >= 0 ? report_.tolerance * 1.001 + R_ * 1e-6 : 0;
+    auto& d = report_.distortion;
+    if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
+      for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+        const std::uint32_t i0 = idx[t], i1 = idx[t + 1], i2 = idx[t + 2];
+        if (i0 >= X.size() || i1 >= X.size() || i2 >= X.size()) continue;
+        const Vec3 a = X[i0], b = X[i1], c = X[i2];
+        const double dev = R_ * triangle_deviation(g_, R_, a, b, c);
+        if (report_.tolerance >= 0)
+          tolerance_.record(dev, limit, [&] { return label + ", triangle " + std::to_string(t / 3); });
+        ++d.triangles;
+        deviation_sum_ += dev;
+        d.max_deviation = std::max(d.max_deviation, dev);
+        const Vec3 corners[3] = {a, b, c};
+        for (int k = 0; k < 3; ++k) {
+          measure_edge(corners[k], corners[(k + 1) % 3]);
+          const double change = angle_change(corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
+          angle_sum_ += change;
+          d.max_angle_change = std::max(d.max_angle_change, change);
+        }
+      }
+    } else if (prim.mode == TINYGLTF_MODE_LINE || prim.mode == TINYGLTF_MODE_LINE_STRIP ||
+               prim.mode == TINYGLTF_MODE_LINE_LOOP) {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
+      if (prim.mode == TINYGLTF_MODE_LINE) {
+        for (std::size_t s = 0; s + 1 < idx.size(); s += 2) segments.push_back({idx[s], idx[s + 1]});
+      } else {
+        for (std::size_t s = 0; s + 1 < idx.size(); ++s) segments.push_back({idx[s], idx[s + 1]});
+        if (prim.mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2) segments.push_back({idx.back(), idx.front()});
+      }
+      for (std::size_t s = 0; s < segments.size(); ++s) {
+        const auto [i0, i1] = segments[s];
+        if (i0 >= X.size() || i1 >= X.size()) continue;
+        const double dev = R_ * segment_deviation(g_, R_, X[i0], X[i1]);
+        if (report_.tolerance >= 0)
+          tolerance_.record(dev, limit, [&] { return label + ", segment " + std::to_string(s); });
+        measure_edge(X[i0], X[i1]);
+      }
+    }
+  }
+
+  void measure_edge(const Vec3& a, const Vec3& b) {
+    const double flat = length(b - a);
+    if (!(flat > 0)) return;
+    const double curved = R_ * distance(g_, exp_map(g_, a / R_), exp_map(g_, b / R_));
+    const double ratio = curved / flat;
+    auto& d = report_.distortion;
+    ++d.edges;
+    ratio_sum_ += ratio;
+    d.min_length_ratio = d.edges == 1 ? ratio : std::min(d.min_length_ratio, ratio);
+    d.max_length_ratio = d.edges == 1 ? ratio : std::max(d.max_length_ratio, ratio);
+  }
+
+  // |curved angle - Euclidean angle| at corner a of triangle abc, degrees.
+  double angle_change(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    const Vec3 u = b - a, v = c - a;
+    const double lu = length(u), lv = length(v);
+    if (!(lu > 0) || !(lv > 0)) return 0;
+    const double flat = std::acos(std::clamp(dot(u, v) / (lu * lv), -1.0, 1.0));
+    const Point4 pa = exp_map(g_, a / R_);
+    const Tangent4 du = direction(g_, pa, exp_map(g_, b / R_)), dv = direction(g_, pa, exp_map(g_, c / R_));
+    const double nu = metric_norm(g_, du), nv = metric_norm(g_, dv);
+    if (!(nu > 0) || !(nv > 0)) return 0;
+    const double curved = std::acos(std::clamp(metric_dot(g_, du.v, dv.v) / (nu * nv), -1.0, 1.0));
+    return std::abs(curved - flat) * 180.0 / std::numbers::pi;
+  }
+
+  const Scene& scene_;
+  const tinygltf::Model& doc_;
+  const InspectOptions& options_;
+  InspectReport& report_;
+  Geometry g_;
+  double R_, L_;
+  std::map<int, std::pair<Mat4, Mat4>> instances_;  // mesh node -> (C, W)
+  double deviation_sum_ = 0, ratio_sum_ = 0, angle_sum_ = 0;
+
+  Check attributes_{"attributes", "every primitive has _POSITION4D (and _NORMAL4D/_TANGENT4D with NORMAL/TANGENT), counts equal", 0, ""};
+  Check isometries_{"node_isometries", "every node has an extension matrix M with M^T J M = J", 1e-9, "relative"};
+  Check node_rule_{"node_placement", "object placement: M = T(exp(t/R)) Rot(r) of the rigid fallback TRS", 1e-9, "relative"};
+  Check frames_{"frame_isometries", "every primitive frame F is an isometry", 1e-9, "relative"};
+  Check manifold_{"points_on_manifold", "<p4,p4> = L for every stored point", options_.float_tolerance, "relative"};
+  Check normals_{"normals_tangent_unit", "<p4,n4> = 0 and <n4,n4> = 1 for every stored normal", options_.float_tolerance * 4, "relative"};
+  Check tangents_{"tangents_tangent_unit", "<p4,t4> = 0 and <t4,t4> = 1 for every stored tangent", options_.float_tolerance * 4, "relative"};
+  Check placement_{"placement_rule", "C F p4 = exp(X / R) for every vertex (docs/format.md section 5)", options_.float_tolerance, "source units"};
+  Check normal_transport_{"normal_transport", "C F n4 = T(exp(X/R)) (N, 0) for every normal", options_.float_tolerance * 16, "relative"};
+  Check tangent_transport_{"tangent_transport", "C F t4 = T(exp(X/R)) (T, 0) for every tangent", options_.float_tolerance * 16, "relative"};
+  Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
+};
+
+}  // namespace
+
+bool InspectReport::passed() const {
+  return std::all_of(checks.begin(), checks.end(), [](const InspectCheck& c) { return c.passed; });
+}
+
+InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
+  const tinygltf::Model& doc = scene.document;
+  const std::string file = scene.source.empty() ? std::string("scene") : scene.source.filename().string();
+  InspectReport report;
+  report.file = scene.source.string();
+  report.extensions_used = doc.extensionsUsed;
+  const tinygltf::Value* root = find_extension(doc.extensions);
+  if (!root || !root->IsObject())
+    throw Error(file + ": not a curved-space file (no CURVIFY_curved_space extension on the glTF root)");
+  auto string_field = [&](const char* key) -> std::string {
+    if (!root->Has(key) || !root->Get(key).IsString())
+      throw Error(file + ": extensions.CURVIFY_curved_space." + key + ": missing or not a string");
+    return root->Get(key).Get<std::string>();
+  };
+  const std::string geometry = string_field("geometry");
+  const auto g = parse_geometry(geometry);
+  if (!g) throw Error(file + ": extensions.CURVIFY_curved_space.geometry: unknown geometry '" + geometry + "'");
+  report.geometry = *g;
+  if (!root->Has("radius") || !root->Get("radius").IsNumber() || !(root->Get("radius").GetNumberAsDouble() > 0))
+    throw Error(file + ": extensions.CURVIFY_curved_space.radius: missing or not a positive number");
+  report.radius = root->Get("radius").GetNumberAsDouble();
+  report.placement = string_field("placement");
+  if (report.placement != "object" && report.placement != "world")
+    throw Error(file + ": extensions.CURVIFY_curved_space.placement: unknown placement '" + report.placement + "'");
+  report.mapping = string_field("mapping");
+  if (report.mapping != "exponential")
+    throw Error(file + ": extensions.CURVIFY_curved_space.mapping: unknown mapping '" + report.mapping + "'");
+  if (root->Has("tolerance") && root->Get("tolerance").IsNumber())
+    report.tolerance = root->Get("tolerance").GetNumberAsDouble();
+
+  std::size_t primitives = 0, triangles = 0, vertices = 0;
+  for (const auto& mesh : doc.meshes)
+    for (const auto& prim : mesh.primitives) {
+      ++primitives;
+      const int pos = attribute(prim, "POSITION");
+      const std::size_t n = pos >= 0 ? scene.accessor(pos).count : 0;
+      vertices += n;
+      if (prim.mode == TINYGLTF_MODE_TRIANGLES) triangles += (prim.indices >= 0 ? scene.accessor(prim.indices).count : n) / 3;
+    }
+  report.counts = {{"nodes", doc.nodes.size()},         {"meshes", doc.meshes.size()},
+                   {"primitives", primitives},          {"triangles", triangles},
+                   {"vertices", vertices},              {"materials", doc.materials.size()},
+                   {"textures", doc.textures.size()},   {"images", doc.images.size()},
+                   {"animations", doc.animations.size()}, {"cameras", doc.cameras.size()},
+                   {"lights", doc.lights.size()},       {"skins", doc.skins.size()}};
+  Inspector(scene, options, report).run();
+  return report;
+}
+
+}  // namespace curvify

@@ -1,0 +1,216 @@
+// curvify inspect: the checks hold on converted scenes and fail on corrupted ones; the
+// distortion report matches what the exponential map must do on a hand-made triangle.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "curvify/convert.h"
+#include "curvify/inspect.h"
+#include "curvify/io.h"
+#include "scene_builder.h"
+
+namespace curvify {
+namespace {
+
+namespace fs = std::filesystem;
+
+Scene converted_lattice(Geometry g, Placement placement) {
+  Scene scene = samples::make_sample("lattice");
+  ConvertOptions options;
+  options.geometry = g;
+  options.placement = placement;
+  options.radius = 3.0;
+  convert_scene(scene, options);
+  return scene;
+}
+
+const InspectCheck& check_named(const InspectReport& report, const std::string& name) {
+  for (const auto& c : report.checks)
+    if (c.name == name) return c;
+  throw std::runtime_error("no check " + name);
+}
+
+int first_attribute(const Scene& scene, const char* name) {
+  return scene.document.meshes.at(0).primitives.at(0).attributes.at(name);
+}
+
+class InspectGeometry : public ::testing::TestWithParam<std::tuple<Geometry, Placement>> {};
+
+TEST_P(InspectGeometry, ConvertedScenePasses) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  const InspectReport report = inspect_scene(scene);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.worst << " " << c.max_error;
+  EXPECT_EQ(report.geometry, g);
+  EXPECT_DOUBLE_EQ(report.radius, 3.0);
+  EXPECT_GT(check_named(report, "points_on_manifold").checked, 0u);
+  EXPECT_GT(check_named(report, "placement_rule").checked, 0u);
+  EXPECT_GT(check_named(report, "tolerance").checked, 0u);
+  EXPECT_EQ(report.counts.at("nodes"), scene.document.nodes.size());
+}
+
+TEST_P(InspectGeometry, PointOffTheManifoldFails) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  AccessorData& p4 = scene.accessor(first_attribute(scene, "_POSITION4D"));
+  // Displaced (not only rescaled: in the embedding, p and 1.01 p draw the same point).
+  p4.set(5, 0, p4.get(5, 0) + 0.05);
+  p4.set(5, 3, p4.get(5, 3) * 1.01);
+  const InspectReport report = inspect_scene(scene);
+  EXPECT_FALSE(report.passed());
+  const InspectCheck& manifold = check_named(report, "points_on_manifold");
+  EXPECT_FALSE(manifold.passed);
+  EXPECT_EQ(manifold.failures, 1u);
+  EXPECT_NE(manifold.worst.find("vertex 5"), std::string::npos) << manifold.worst;
+  EXPECT_FALSE(check_named(report, "placement_rule").passed);
+}
+
+TEST_P(InspectGeometry, NodeMatrixThatIsNoIsometryFails) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  tinygltf::Node& node = scene.document.nodes.at(7);
+  tinygltf::Value::Object ext = node.extensions.at("CURVIFY_curved_space").Get<tinygltf::Value::Object>();
+  tinygltf::Value::Array m = ext.at("matrix").Get<tinygltf::Value::Array>();
+  m[0] = tinygltf::Value(m[0].GetNumberAsDouble() * 1.1);
+  ext["matrix"] = tinygltf::Value(m);
+  node.extensions["CURVIFY_curved_space"] = tinygltf::Value(ext);
+  const InspectReport report = inspect_scene(scene);
+  const InspectCheck& isometries = check_named(report, "node_isometries");
+  EXPECT_FALSE(isometries.passed);
+  EXPECT_EQ(isometries.failures, 1u);
+  EXPECT_NE(isometries.worst.find("node 7"), std::string::npos) << isometries.worst;
+  EXPECT_FALSE(report.passed());
+}
+
+TEST_P(InspectGeometry, MovedFallbackBreaksThePlacementRule) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  AccessorData& P = scene.accessor(first_attribute(scene, "POSITION"));
+  P.set(2, 0, P.get(2, 0) + 0.01);
+  const InspectReport report = inspect_scene(scene);
+  EXPECT_FALSE(check_named(report, "placement_rule").passed);
+  EXPECT_TRUE(check_named(report, "points_on_manifold").passed);
+}
+
+TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
+  const auto [g, placement] = GetParam();
+  if (g == Geometry::euclidean) GTEST_SKIP() << "flat triangles have no deviation";
+  Scene scene = converted_lattice(g, placement);
+  auto& root = scene.document.extensions.at("CURVIFY_curved_space");
+  tinygltf::Value::Object o = root.Get<tinygltf::Value::Object>();
+  o["tolerance"] = tinygltf::Value(1e-9);
+  root = tinygltf::Value(o);
+  EXPECT_FALSE(check_named(inspect_scene(scene), "tolerance").passed);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,
+                         ::testing::Combine(::testing::Values(Geometry::euclidean, Geometry::elliptic,
+                                                              Geometry::spherical, Geometry::hyperbolic),
+                                            ::testing::Values(Placement::object, Placement::world)));
+
+TEST(Inspect, EuclideanFileIsNotCurved) {
+  const Scene scene = samples::make_sample("lattice");
+  EXPECT_THROW(inspect_scene(scene), Error);
+}
+
+// One triangle with a corner at the origin: the exponential map keeps radial lengths and the
+// angle at the origin; the tangential edge stretches in hyperbolic and shrinks in elliptic space.
+TEST(Inspect, DistortionOfATriangleAtTheOrigin) {
+  for (Geometry g : {Geometry::hyperbolic, Geometry::elliptic}) {
+    samples::SceneBuilder b("triangle");
+    Scene& scene = b.scene();
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    prim.attributes["POSITION"] = scene.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
+    tinygltf::Mesh mesh;
+    mesh.primitives.push_back(prim);
+    scene.document.meshes.push_back(mesh);
+    b.node("triangle", 0, {0, 0, 0});
+    ConvertOptions options;
+    options.geometry = g;
+    options.radius = 1.0;
+    options.refine = Refine::none;
+    convert_scene(scene, options);
+    const InspectReport report = inspect_scene(scene);
+    EXPECT_TRUE(report.passed());
+    const Distortion& d = report.distortion;
+    EXPECT_EQ(d.triangles, 1u);
+    EXPECT_EQ(d.edges, 3u);
+    // Tangential edge between exp(e_x) and exp(e_y): cosh d = cosh^2 1 (H), cos d = cos^2 1 (E).
+    const double curved = g == Geometry::hyperbolic ? std::acosh(std::cosh(1.0) * std::cosh(1.0))
+                                                    : std::acos(std::cos(1.0) * std::cos(1.0));
+    const double ratio = curved / std::sqrt(2.0);
+    if (g == Geometry::hyperbolic) {
+      EXPECT_NEAR(d.min_length_ratio, 1.0, 1e-6);
+      EXPECT_NEAR(d.max_length_ratio, ratio, 1e-6);
+      EXPECT_GT(d.max_length_ratio, 1.0);
+    } else {
+      EXPECT_NEAR(d.max_length_ratio, 1.0, 1e-6);
+      EXPECT_NEAR(d.min_length_ratio, ratio, 1e-6);
+      EXPECT_LT(d.min_length_ratio, 1.0);
+    }
+    EXPECT_NEAR(d.mean_length_ratio, (2.0 + ratio) / 3.0, 1e-6);
+    // The right angle at the origin stays right; the other two change.
+    EXPECT_GT(d.max_angle_change, 1.0);
+  }
+}
+
+TEST(Inspect, JsonReport) {
+  const InspectReport report = inspect_scene(converted_lattice(Geometry::hyperbolic, Placement::object));
+  const auto j = nlohmann::json::parse(report_to_json(report));
+  EXPECT_EQ(j.at("geometry"), "hyperbolic");
+  EXPECT_EQ(j.at("passed"), true);
+  EXPECT_EQ(j.at("checks").size(), report.checks.size());
+  EXPECT_EQ(j.at("counts").at("nodes"), report.counts.at("nodes"));
+  EXPECT_TRUE(j.at("distortion").contains("max_deviation"));
+}
+
+// The tool: exit 0 on a good file, 2 on a corrupted one, 3 on a file that is not curved.
+class InspectTool : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("curvify-inspect-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int run(const std::string& args) {
+    const std::string command = std::string(CURVIFY_INSPECT_BIN) + " " + args + " > " + (dir_ / "out.txt").string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  fs::path dir_;
+};
+
+TEST_F(InspectTool, ExitCodes) {
+  Scene good = converted_lattice(Geometry::hyperbolic, Placement::object);
+  write_scene(good, dir_ / "good.glb");
+  Scene bad = good;
+  AccessorData& p4 = bad.accessor(first_attribute(bad, "_POSITION4D"));
+  p4.set(0, 3, p4.get(0, 3) + 0.5);
+  write_scene(bad, dir_ / "bad.glb");
+  write_scene(samples::make_sample("lattice"), dir_ / "flat.glb");
+  EXPECT_EQ(run((dir_ / "good.glb").string()), 0);
+  EXPECT_EQ(run((dir_ / "bad.glb").string()), 2);
+  EXPECT_EQ(run((dir_ / "flat.glb").string()), 3);
+  EXPECT_EQ(run((dir_ / "missing.glb").string()), 3);
+  EXPECT_EQ(run("--json " + (dir_ / "good.glb").string() + " " + (dir_ / "bad.glb").string()), 2);
+  std::ifstream in(dir_ / "out.txt");
+  std::string line;
+  int records = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_TRUE(j.contains("passed"));
+    ++records;
+  }
+  EXPECT_EQ(records, 2);
+}
+
+}  // namespace
+}  // namespace curvify

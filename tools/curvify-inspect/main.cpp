@@ -1,0 +1,51 @@
+// curvify-inspect FILE... [--json]: checks converted files against docs/format.md and
+// reports their distortion. Exit codes: 0 every check holds, 1 usage, 2 a check failed,
+// 3 a file could not be read or is not a curved-space file.
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "curvify/inspect.h"
+#include "curvify/io.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Checks curved-space glTF files (CURVIFY_curved_space) and reports distortion.\n"
+               "Exit codes: 0 all checks pass, 1 usage, 2 a check failed, 3 unreadable or not curved.",
+               "curvify-inspect"};
+  std::vector<std::string> files;
+  bool json = false, allow_external = false;
+  curvify::InspectOptions options;
+  app.add_option("FILE", files, "converted .glb/.gltf files")->required();
+  app.add_flag("--json", json, "one JSON object a line per file, for pipelines");
+  app.add_option("--float-tolerance", options.float_tolerance,
+                 "allowance of the manifold and placement checks, relative to coordinate size")
+      ->capture_default_str();
+  app.add_flag("--allow-external-uris", allow_external, "resolve URIs outside the file's folder");
+  app.set_version_flag("--version", "curvify-inspect 0.1.0");
+  CLI11_PARSE(app, argc, argv);
+
+  int status = 0;
+  for (const auto& file : files) {
+    try {
+      curvify::ReadOptions read;
+      read.allow_external_uris = allow_external;
+      const curvify::Scene scene = curvify::read_scene(file, read);
+      const curvify::InspectReport report = curvify::inspect_scene(scene, options);
+      const std::string text = json ? curvify::report_to_json(report) + "\n" : curvify::report_to_text(report);
+      std::fputs(text.c_str(), stdout);
+      if (!report.passed()) status = std::max(status, 2);
+    } catch (const std::exception& e) {
+      if (json) {
+        const nlohmann::ordered_json record = {{"file", file}, {"passed", false}, {"error", e.what()}};
+        std::printf("%s\n", record.dump().c_str());
+      }
+      std::fprintf(stderr, "curvify-inspect: %s\n", e.what());
+      status = 3;
+    }
+  }
+  return status;
+}
