@@ -1,0 +1,31 @@
+# Converts an asset library with a Kubernetes Indexed Job: 32 pods, each one shard.
+# JOB_COMPLETION_INDEX runs 0..31; --shard counts from 1.
+apiVersion: batch/v1
+kind: Job
+metadata:
+  name: curvify-convert
+spec:
+  completions: 32
+  parallelism: 8
+  completionMode: Indexed
+  backoffLimit: 4
+  template:
+    spec:
+      restartPolicy: Never
+      containers:
+        - name: curvify
+          image: registry.example.com/curvify:0.1.0
+          command: ["/bin/sh", "-c"]
+          args:
+            - >-
+              curvify --inputs-from /data/inputs.txt
+              --shard $((JOB_COMPLETION_INDEX + 1))/32
+              -o /data/converted --geometry hyperbolic --jobs 4
+              --report /data/reports/report-$JOB_COMPLETION_INDEX.json
+          resources:
+            requests: {cpu: "4", memory: 8Gi}
+          volumeMounts:
+            - {name: data, mountPath: /data}
+      volumes:
+        - name: data
+          persistentVolumeClaim: {claimName: asset-library}
