@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is needed, builds curvify and runs the whole test suite.
 #   scripts/test.sh              RelWithDebInfo build in build/
-#   scripts/test.sh --sanitize   ASan+UBSan build in build-sanitize/
+#   scripts/test.sh --sanitize   ASan+UBSan build in build-sanitize/ (clang; the same build
+#                                also holds the fuzzers, see scripts/fuzz.sh)
 # Exit code: the tests' result.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +11,7 @@ build_dir=build
 cmake_args=()
 for arg in "$@"; do
   case "$arg" in
-    --sanitize) build_dir=build-sanitize; cmake_args+=(-DCURVIFY_SANITIZE=ON -DCURVIFY_BUILD_BENCH=OFF) ;;
+    --sanitize) build_dir=build-sanitize; cmake_args+=($(bash scripts/sanitize-args.sh)) ;;
     *) echo "test.sh: unknown option '$arg' (use --sanitize)" >&2; exit 1 ;;
   esac
 done

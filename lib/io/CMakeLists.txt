@@ -16,4 +16,10 @@ add_library(curvify_io
   src/polygon_triangulation.cpp)
 add_library(curvify::io ALIAS curvify_io)
 target_include_directories(curvify_io PUBLIC include PRIVATE src)
-target_link_libraries(curvify_io PUBLIC curvify_scene PRIVATE CGAL::CGAL draco::draco nlohmann_json::nlohmann_json curvify_warnings)
+# Draco statically: libdraco.so bundles a tinygltf of its own, and an executable whose link
+# line met it before libcurvify_tinygltf.a would call that copy (and crash). From the static
+# archive the linker takes only the codec objects we use. draco::draco_static reaches the link
+# line through curvify_tinygltf (lib/third_party/CMakeLists.txt), which puts it after ours;
+# its headers are in /usr/include.
+target_link_libraries(curvify_io PUBLIC curvify_scene PRIVATE CGAL::CGAL
+                      nlohmann_json::nlohmann_json curvify_warnings)

@@ -54,7 +54,8 @@ void read_exact(int fd, std::uint64_t offset, std::uint8_t* out, std::size_t len
 
 std::vector<std::uint8_t> read_file(const fs::path& file, std::uint64_t max_bytes,
                                     const std::string& what) {
-  Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
+  Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
     if (errno == ENOENT) throw Error(what + ": file not found");
     throw Error(what + ": cannot open: " + errno_text());
@@ -73,7 +74,8 @@ std::vector<std::uint8_t> read_file(const fs::path& file, std::uint64_t max_byte
 }
 
 MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what) {
-  Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC));
+  // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
+  Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
     if (errno == ENOENT) throw Error(what + ": file not found");
     throw Error(what + ": cannot open: " + errno_text());

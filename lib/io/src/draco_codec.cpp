@@ -5,6 +5,7 @@
 #include <draco/mesh/mesh.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -243,6 +244,19 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
     if (!draco_data_type(d.component_type, dt)) return skip("attribute " + input.name + " has an unsupported component type");
     if (d.components() > 4) return skip("attribute " + input.name + " is a matrix");
     if (d.count != points) return skip("attribute " + input.name + " has a different count");
+    if (d.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      // Draco's quantization takes max - min as a float: NaN, infinities or a span beyond
+      // float's range crash its entropy coder (libdraco 1.5), so such data stays plain.
+      float lo = std::numeric_limits<float>::max(), hi = -lo;
+      for (std::size_t k = 0; k < d.bytes.size() / 4; ++k) {
+        float v;
+        std::memcpy(&v, d.bytes.data() + 4 * k, 4);
+        if (!std::isfinite(v)) return skip("attribute " + input.name + " has values that are not finite");
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      if (!std::isfinite(hi - lo)) return skip("attribute " + input.name + " spans more than float's range");
+    }
     draco::GeometryAttribute ga;
     ga.Init(draco_type(input.name), nullptr, std::uint8_t(d.components()), dt, d.normalized,
             std::int64_t(d.element_size()), 0);

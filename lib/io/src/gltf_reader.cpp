@@ -39,6 +39,7 @@ constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;
 constexpr std::uint32_t kChunkBin = 0x004E4942;
 constexpr std::uint64_t kMaxJsonInteger = std::uint64_t(1) << 53;
+constexpr int kMaxJsonDepth = 512;  // glTF itself needs 8; extras may nest more
 
 std::uint32_t read_u32(const std::uint8_t* p) {
   return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
@@ -207,13 +208,31 @@ void GltfReader::read_container(json& root) {
     warn("JSON starts with a byte order mark; ignored");
     json_text.remove_prefix(3);
   }
+  // nlohmann's parser does not recurse, but copying and dumping a JSON value and tinygltf's
+  // reading of it do: nesting is bounded so that a small file cannot overflow the stack.
+  int depth = 0;
+  for (std::size_t i = 0, in_string = 0; i < json_text.size(); ++i) {
+    const char c = json_text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = 0;
+    } else if (c == '"') {
+      in_string = 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        fail("", "invalid JSON: nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
   try {
     root = json::parse(json_text.begin(), json_text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error: "[json.exception.parse_error.101] parse error at line 1, column 2: ...";
+    // out_of_range.406 for a number beyond double's range ("number overflow parsing '3E4962'").
     std::string why = e.what();
-    // "[json.exception.parse_error.101] parse error at line 1, column 2: syntax error ..."
     if (auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
-    fail("", "invalid JSON: " + why);
+    fail("", "invalid JSON: " + io::printable(why, 400));
   }
   if (!root.is_object()) fail("", "JSON root is not an object");
 }
@@ -396,7 +415,7 @@ void GltfReader::prepare_buffers(json& root) {
       } else {
         const fs::path path = io::resolve_uri(uri, folder_, options_.allow_external_uris, what_ + ": " + where);
         const std::uint64_t budget = options_.max_bytes - std::min(options_.max_bytes, external_bytes_);
-        mappings_.emplace_back(path, budget, what_ + ": " + where + ": uri '" + uri + "'");
+        mappings_.emplace_back(path, budget, what_ + ": " + where + ": uri '" + io::printable(uri) + "'");
         bytes = mappings_.back().bytes();
       }
       if (bytes.size() < length)
@@ -470,10 +489,10 @@ void GltfReader::prepare_images(json& root) {
       std::error_code ec;
       if (!fs::exists(path, ec)) {
         src.missing = true;
-        warn(where + ": uri '" + src.original_uri + "': file not found; kept as a reference");
+        warn(where + ": uri '" + io::printable(src.original_uri) + "': file not found; kept as a reference");
       } else {
         const std::uint64_t budget = options_.max_bytes - std::min(options_.max_bytes, external_bytes_);
-        src.bytes = io::read_file(path, budget, what_ + ": " + where + ": uri '" + src.original_uri + "'");
+        src.bytes = io::read_file(path, budget, what_ + ": " + where + ": uri '" + io::printable(src.original_uri) + "'");
         charge_external(src.bytes.size(), where);
       }
     }

@@ -443,9 +443,32 @@ json GltfWriter::serialize() {
         return false;  // images are written by us; tinygltf keeps the uri we set
       },
       nullptr);
+  // tinygltf 2.7 writes min/max of integer accessors through static_cast<int>, undefined
+  // for UNSIGNED_INT values from 2^31 up: it gets none, and the exact values are put in below.
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> integer_min_max(out_.accessors.size());
+  for (std::size_t i = 0; i < out_.accessors.size(); ++i) {
+    auto& a = out_.accessors[i];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) continue;
+    integer_min_max[i] = {std::move(a.minValues), std::move(a.maxValues)};
+    a.minValues.clear();
+    a.maxValues.clear();
+  }
   std::ostringstream text;
   serializer.WriteGltfSceneToStream(&out_, text, false, false);
   json j = json::parse(text.str());
+  for (std::size_t i = 0; i < integer_min_max.size(); ++i) {
+    auto& [mn, mx] = integer_min_max[i];
+    if (mn.empty() || !j.contains("accessors") || i >= j["accessors"].size()) continue;
+    auto as_integers = [](const std::vector<double>& v) {
+      json out = json::array();
+      for (const double x : v) out.push_back(std::int64_t(x));  // exact: 8- to 32-bit values
+      return out;
+    };
+    j["accessors"][i]["min"] = as_integers(mn);
+    j["accessors"][i]["max"] = as_integers(mx);
+    out_.accessors[i].minValues = std::move(mn);
+    out_.accessors[i].maxValues = std::move(mx);
+  }
 
   if (bin_size_ > 0) {
     json buffer = {{"byteLength", bin_size_}};
@@ -556,7 +579,15 @@ void GltfWriter::write() {
     out_.extensionsRequired.push_back("KHR_draco_mesh_compression");
   }
 
-  const json j = serialize();
+  json j;
+  try {
+    j = serialize();
+  } catch (const json::exception& e) {
+    // tinygltf's serializer refuses strings that are not UTF-8 (the readers never make any).
+    std::string why = e.what();
+    if (auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
+    throw Error(what_ + ": cannot write the document: " + io::printable(why, 400));
+  }
   std::string text = binary_ ? j.dump(-1, ' ', false, json::error_handler_t::replace)
                              : j.dump(options_.pretty_json ? 2 : -1, ' ', false, json::error_handler_t::replace);
 

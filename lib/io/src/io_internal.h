@@ -78,7 +78,8 @@ std::vector<std::uint8_t> decode_data_uri(std::string_view uri, std::string& mim
 // symbolic link), unless allow_external (then absolute paths, `..` and file: URIs pass).
 std::filesystem::path resolve_uri(std::string_view uri, const std::filesystem::path& folder,
                                   bool allow_external, const std::string& where);
-// Percent-encodes a file name for a uri (keeps unreserved ASCII and UTF-8 bytes).
+// Percent-encodes a file name for a uri (keeps unreserved ASCII, and UTF-8 when the whole name
+// is UTF-8).
 std::string encode_uri_file_name(std::string_view name);
 // Guesses an image's MIME type from its first bytes ("" when unknown).
 std::string sniff_image_mime_type(std::span<const std::uint8_t> bytes);
@@ -99,6 +100,14 @@ void put_extras_and_extensions(nlohmann::json& out, const tinygltf::Value& extra
                                const std::string& extras_json,
                                const tinygltf::ExtensionMap& extensions,
                                const std::string& extensions_json);
+
+// glTF's JSON is UTF-8, OBJ and MTL files and file names need not be: returns `text` when it
+// is valid UTF-8, else `text` read as Latin-1 (every byte one character, so nothing is lost)
+// and encoded as UTF-8.
+std::string to_utf8(std::string_view text);
+// `text` for a one-line message: control characters (newlines in a JSON string, ...) become
+// \xNN escapes and it is cut after `max_length` bytes.
+std::string printable(std::string_view text, std::size_t max_length = 200);
 
 // ---- Draco (draco_codec.cpp) ----------------------------------------------------------------
 

@@ -64,6 +64,70 @@ tinygltf::Value json_to_value(const json& j) {
 
 namespace {
 
+// The length of the UTF-8 sequence at s[i] (RFC 3629: no overlong forms, no surrogates,
+// nothing above U+10FFFF), or 0 when it is not one.
+std::size_t utf8_sequence(std::string_view s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return std::uint8_t(s[k]); };
+  const auto cont = [&](std::size_t k) { return k < s.size() && (b(k) & 0xC0) == 0x80; };
+  const std::uint8_t c = b(i);
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) return cont(i + 1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    if (!cont(i + 1) || !cont(i + 2)) return 0;
+    if (c == 0xE0 && b(i + 1) < 0xA0) return 0;   // overlong
+    if (c == 0xED && b(i + 1) >= 0xA0) return 0;  // surrogate
+    return 3;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    if (!cont(i + 1) || !cont(i + 2) || !cont(i + 3)) return 0;
+    if (c == 0xF0 && b(i + 1) < 0x90) return 0;   // overlong
+    if (c == 0xF4 && b(i + 1) >= 0x90) return 0;  // above U+10FFFF
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string to_utf8(std::string_view text) {
+  bool valid = true;
+  for (std::size_t i = 0; i < text.size() && valid;) {
+    const std::size_t n = utf8_sequence(text, i);
+    valid = n > 0;
+    i += n;
+  }
+  if (valid) return std::string(text);
+  std::string out;
+  out.reserve(text.size() * 2);
+  for (const char ch : text) {
+    const auto c = std::uint8_t(ch);
+    if (c < 0x80) {
+      out.push_back(ch);
+    } else {
+      out.push_back(char(0xC0 | (c >> 6)));
+      out.push_back(char(0x80 | (c & 0x3F)));
+    }
+  }
+  return out;
+}
+
+std::string printable(std::string_view text, std::size_t max_length) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < text.size() && i < max_length; ++i) {
+    const auto c = std::uint8_t(text[i]);
+    if (c < 0x20 || c == 0x7F) {
+      out += {'\\', 'x', hex[c >> 4], hex[c & 15]};
+    } else {
+      out.push_back(char(c));
+    }
+  }
+  if (text.size() > max_length) out += "...";
+  return out;
+}
+
+namespace {
+
 json parse_or_discard(const std::string& text) {
   if (text.empty()) return json(json::value_t::discarded);
   return json::parse(text, nullptr, /*allow_exceptions=*/false);

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
@@ -72,23 +73,30 @@ std::optional<std::vector<std::uint8_t>> read_optional_file(const fs::path& file
 class MappedFile {
  public:
   MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what) {
-    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
+    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd_ < 0) {
       if (errno == ENOENT) throw Error(what + ": file not found");
       throw Error(what + ": cannot open: " + std::strerror(errno));
     }
+    // The destructor does not run when the constructor throws: close the file first.
+    auto fail = [&](const std::string& why) {
+      ::close(fd_);
+      fd_ = -1;
+      throw Error(what + ": " + why);
+    };
     struct stat st {};
-    if (::fstat(fd_, &st) != 0) throw Error(what + ": cannot stat: " + std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) throw Error(what + ": is a directory, not a file");
-    if (!S_ISREG(st.st_mode)) throw Error(what + ": is not a regular file");
+    if (::fstat(fd_, &st) != 0) fail(std::string("cannot stat: ") + std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) fail("is a directory, not a file");
+    if (!S_ISREG(st.st_mode)) fail("is not a regular file");
     size_ = std::size_t(st.st_size);
     if (std::uint64_t(st.st_size) > max_bytes) {
-      throw Error(what + ": file is " + std::to_string(size_) + " bytes, more than the limit of " +
-                  std::to_string(max_bytes));
+      fail("file is " + std::to_string(size_) + " bytes, more than the limit of " +
+           std::to_string(max_bytes));
     }
     if (size_ == 0) return;
     void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-    if (data == MAP_FAILED) throw Error(what + ": cannot map: " + std::strerror(errno));
+    if (data == MAP_FAILED) fail(std::string("cannot map: ") + std::strerror(errno));
     data_ = static_cast<const char*>(data);
     ::madvise(data, size_, MADV_SEQUENTIAL);
   }
@@ -287,6 +295,7 @@ class ObjReader {
   void check_decoded_size();
 
   void load_materials();
+  void make_strings_utf8();
   void parse_mtl(std::string_view text, const fs::path& mtl_file, const std::string& mtl_name,
                  std::vector<MtlMaterial>& materials);
   TextureRef parse_texture(std::string_view keyword, std::string_view rest, const fs::path& folder,
@@ -373,7 +382,52 @@ Scene ObjReader::read() {
   }
   load_materials();
   build_scene();
+  make_strings_utf8();
   return std::move(scene_);
+}
+
+// Names and file names come from the OBJ and MTL bytes as written, often Latin-1 from
+// older exporters; glTF's JSON must be UTF-8, so such strings are read as Latin-1.
+void ObjReader::make_strings_utf8() {
+  std::string example;
+  auto fix = [&](std::string& s) {
+    std::string utf8 = io::to_utf8(s);
+    if (utf8 == s) return;
+    if (example.empty()) example = utf8;
+    s = std::move(utf8);
+  };
+  // Extras hold MTL statements kept as strings (and keys as written).
+  std::function<void(tinygltf::Value&)> fix_value = [&](tinygltf::Value& v) {
+    if (v.IsString()) {
+      fix(v.Get<std::string>());
+    } else if (v.IsArray()) {
+      for (auto& e : v.Get<tinygltf::Value::Array>()) fix_value(e);
+    } else if (v.IsObject()) {
+      tinygltf::Value::Object fixed;
+      for (auto& [key, e] : v.Get<tinygltf::Value::Object>()) {
+        std::string k = key;
+        fix(k);
+        fix_value(e);
+        fixed.emplace(std::move(k), std::move(e));
+      }
+      v = tinygltf::Value(std::move(fixed));
+    }
+  };
+  for (auto& n : document_.nodes) fix(n.name);
+  for (auto& m : document_.meshes) fix(m.name);
+  for (auto& m : document_.materials) {
+    fix(m.name);
+    fix_value(m.extras);
+  }
+  for (auto& i : document_.images) {
+    fix(i.name);
+    fix(i.uri);
+  }
+  for (auto& t : document_.textures) fix(t.name);
+  for (auto& a : document_.accessors) fix(a.name);
+  if (!example.empty())
+    warn(name_ + ": names or file names that are not UTF-8 were read as Latin-1 (e.g. " +
+         in_quotes(example) + ")");
 }
 
 // Counts the v, vt and vn statements to size their arrays exactly once: growing them by

@@ -119,7 +119,7 @@ std::vector<std::uint8_t> decode_data_uri(std::string_view uri, std::string& mim
 
 fs::path resolve_uri(std::string_view uri, const fs::path& folder, bool allow_external,
                      const std::string& where) {
-  const std::string quoted = "uri '" + std::string(uri.substr(0, 200)) + "'";
+  const std::string quoted = "uri '" + printable(uri) + "'";
   const std::string unless = " (refused; external URIs must be allowed explicitly)";
   if (uri.empty()) throw Error(where + ": empty uri");
   std::string path_text;
@@ -138,7 +138,7 @@ fs::path resolve_uri(std::string_view uri, const fs::path& folder, bool allow_ex
       const auto slash = rest.find('/');
       const std::string_view host = rest.substr(0, slash);
       if (!host.empty() && host != "localhost")
-        throw Error(where + ": " + quoted + " names host '" + std::string(host) + "', not read");
+        throw Error(where + ": " + quoted + " names host '" + printable(host) + "', not read");
       rest = slash == std::string_view::npos ? std::string_view{} : rest.substr(slash);
     }
     return fs::path(percent_decode(rest));
@@ -170,7 +170,7 @@ fs::path resolve_uri(std::string_view uri, const fs::path& folder, bool allow_ex
     const fs::path real = fs::canonical(resolved, ec1);
     const fs::path real_folder = fs::canonical(folder.empty() ? fs::path(".") : folder, ec2);
     if (!ec1 && !ec2 && !is_inside(real, real_folder))
-      throw Error(where + ": " + quoted + " resolves to " + real.string() +
+      throw Error(where + ": " + quoted + " resolves to " + printable(real.string(), 400) +
                   ", outside the asset's folder" + unless);
   }
   return resolved;
@@ -178,10 +178,13 @@ fs::path resolve_uri(std::string_view uri, const fs::path& folder, bool allow_ex
 
 std::string encode_uri_file_name(std::string_view name) {
   static const char* hex = "0123456789ABCDEF";
+  // UTF-8 stays as it is; a name that is not UTF-8 (a Latin-1 file name) is percent-encoded
+  // byte by byte, which the JSON can hold and the reader decodes back to the same bytes.
+  const bool utf8 = to_utf8(name) == name;
   std::string out;
   for (const char ch : name) {
     const auto c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c >= 0x80) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || (c >= 0x80 && utf8)) {
       out.push_back(ch);
     } else {
       out.push_back('%');

@@ -272,12 +272,17 @@ void check_node_forest(const tinygltf::Model& m, const std::string& what,
       i = std::size_t(parent[i]);
     }
     if (state[i] == 1 && parent[i] >= 0) {
-      // i is on the current walk and has a parent we already visited in it: a cycle.
+      // i is on the current walk and has a parent we already visited in it: a cycle. It is
+      // listed parent to child from i, at most 16 nodes of it (a cycle may hold them all).
+      std::vector<std::size_t> cycle;
+      for (std::size_t j = std::size_t(parent[i]); j != i; j = std::size_t(parent[j])) cycle.push_back(j);
+      std::reverse(cycle.begin(), cycle.end());
       std::string loop = index_name("nodes", i);
-      for (std::size_t j = std::size_t(parent[i]); j != i; j = std::size_t(parent[j]))
-        loop = index_name("nodes", j) + " -> " + loop;
-      throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" +
-                  index_name("nodes", i) + " -> " + loop + ")");
+      const std::size_t shown = std::min<std::size_t>(cycle.size(), 16);
+      for (std::size_t k = 0; k < shown; ++k) loop += " -> " + index_name("nodes", cycle[k]);
+      loop += shown < cycle.size() ? " -> ... (" + std::to_string(cycle.size() + 1) + " nodes)"
+                                   : " -> " + index_name("nodes", i);
+      throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" + loop + ")");
     }
     for (std::size_t j = start; state[j] == 1; j = std::size_t(parent[j])) {
       state[j] = 2;

@@ -1,0 +1,6 @@
+# bench_render: frame time of the preview renderer on a 1M-triangle converted scene.
+if(NOT CURVIFY_BUILD_VIEWER OR NOT TARGET curvify_render OR NOT TARGET curvify_convert)
+  return()
+endif()
+add_executable(bench_render render_bench.cpp)
+target_link_libraries(bench_render PRIVATE curvify_render curvify_convert curvify_warnings)

@@ -1,0 +1,20 @@
+# curvify_convert: porting, placements, adaptive refinement and the CURVIFY_curved_space format.
+find_package(OpenMesh REQUIRED)
+
+add_library(curvify_convert
+  src/convert.cpp
+  src/placement.cpp
+  src/meshes.cpp
+  src/refine.cpp
+  src/connectivity.cpp
+  src/uniform.cpp
+  src/lines.cpp
+  src/deviation.cpp
+  src/attributes.cpp
+  src/port.cpp
+  src/extras.cpp
+  src/linear.cpp)
+add_library(curvify::convert ALIAS curvify_convert)
+target_include_directories(curvify_convert PUBLIC include PRIVATE src)
+target_link_libraries(curvify_convert PUBLIC curvify_kernel curvify_scene
+                      PRIVATE OpenMeshCore curvify_warnings)

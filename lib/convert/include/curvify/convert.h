@@ -1,0 +1,182 @@
+// curvify convert: turns a Euclidean scene into a curved-space scene in place, following
+// docs/format.md (the CURVIFY_curved_space extension) and ../shared/docs/math.md.
+//
+// Stages, in order (each in its own source file):
+//   placement.cpp   node scale baked into meshes (object) or world transforms baked and the
+//                   hierarchy flattened (world); nodes become isometries; skins, animations
+//   refine.cpp      adaptive refinement (a face array with neighbour links, shared edges in a
+//                   map); uniform.cpp and lines.cpp for the uniform mode and line primitives;
+//                   connectivity.cpp the welded connectivity analysis (OpenMesh)
+//   attributes.cpp  attributes of new vertices (linear, renormalized, joints merged)
+//   port.cpp        _POSITION4D/_NORMAL4D/_TANGENT4D and per-primitive frames
+//   extras.cpp      cameras, lights, the root extension object
+// convert.cpp runs them. The library never prints: warnings go to ConvertOptions::warn.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "curvify/kernel.h"
+#include "curvify/scene.h"
+
+namespace curvify {
+
+// The extension's name, as written in extensionsUsed and in every extension object.
+inline constexpr std::string_view kCurvedSpaceExtension = "CURVIFY_curved_space";
+
+// Object: each mesh is ported around its node's origin, nodes become isometries (scale baked
+// into meshes). World: world transforms are baked into meshes, everything is ported from the
+// world origin, the hierarchy is flattened and per-primitive frames keep coordinates small.
+enum class Placement { object, world };
+
+// Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
+// tolerance. Uniform: split every edge of a mesh into the same number of parts, the smallest
+// that meets the tolerance (the baseline of bench/convert). None: port only.
+enum class Refine { adaptive, uniform, none };
+
+std::string_view placement_name(Placement p);  // "object", "world"
+std::optional<Placement> parse_placement(std::string_view name);
+std::string_view refine_name(Refine r);  // "adaptive", "uniform", "none"
+std::optional<Refine> parse_refine(std::string_view name);
+
+struct ConvertOptions {
+  Geometry geometry = Geometry::hyperbolic;
+  // The curvature radius R in source units. When unset, R is chosen so that the scene's
+  // farthest vertex lies at curved distance fit_distance (default 1) from the origin.
+  // Euclidean geometry without either uses R = 1. At most one of the two may be set.
+  std::optional<double> radius;
+  std::optional<double> fit_distance;
+  Placement placement = Placement::object;
+  Refine refine = Refine::adaptive;
+  // Largest deviation of a drawn triangle or segment from its ideal surface, in source units.
+  // Default: kDefaultRelativeTolerance times the diagonal of the scene's world bounding box.
+  std::optional<double> tolerance;
+  // Largest geodesic length of an output edge, in source units (curved distance times R).
+  std::optional<double> max_edge;
+  // Refinement stops with an Error once the scene would exceed this many triangles.
+  std::size_t max_triangles = 50'000'000;
+  // A directional light becomes a point light this far (source units) from the world origin,
+  // in the direction the light comes from. 0 = automatic: twice the distance of the scene's
+  // farthest vertex from the origin (R when the scene has no extent), kept below 0.9 times
+  // the injective radius in elliptic (pi/2 R) and spherical (pi R) space.
+  double directional_light_distance = 0;
+  WarningSink warn;  // may be empty
+};
+
+inline constexpr double kDefaultRelativeTolerance = 1e-3;
+
+struct ConvertReport {
+  // Triangles and line segments of all meshes of the document, before and after (meshes
+  // duplicated by scale baking or world placement count once per copy).
+  std::size_t triangles_in = 0, triangles_out = 0;
+  std::size_t segments_in = 0, segments_out = 0;
+  std::size_t vertices_in = 0, vertices_out = 0;
+  // The largest deviation of an output triangle or segment, in source units, as measured by
+  // the refinement (math.md samples); nullopt when nothing was refined (Refine::none).
+  std::optional<double> max_deviation;
+  double radius = 0;     // R used, source units
+  double tolerance = 0;  // tolerance used, source units (0 with Refine::none)
+  // The largest curved distance of a vertex from the origin (curved units).
+  double max_curved_distance = 0;
+  std::size_t warnings = 0;
+};
+
+// Converts `scene` in place: afterwards it carries the CURVIFY_curved_space extension and
+// still is a valid Euclidean glTF scene (docs/format.md). Throws curvify::Error, naming the
+// file (scene.source) and the element, for an invalid scene or options, or when refinement
+// would pass options.max_triangles.
+ConvertReport convert_scene(Scene& scene, const ConvertOptions& options);
+
+// ---------------------------------------------------------------------------------------------
+// Building blocks, exposed for tests and benchmarks. Positions here are Euclidean, in source
+// units; `radius` converts them to curved units.
+
+// The deviation (curved units) of the segment ab: the distance of exp((a + b) / 2R) from the
+// geodesic segment between exp(a / R) and exp(b / R).
+double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b);
+
+// The deviation (curved units) of the triangle abc: the largest of its three segment deviations
+// and the distance of exp(centroid / R) from the geodesic plane through the three ported
+// vertices (for collinear vertices: from the nearest of the three geodesic segments).
+double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// A vertex made by refinement: position = p[0] + w1 (p[1] - p[0]) + w2 (p[2] - p[0]) in double,
+// rounded to float; other attributes interpolate with weights (1 - w1 - w2, w1, w2). Parents are
+// indices of earlier vertices of the same output (original vertices first).
+struct VertexRecipe {
+  std::uint32_t parent[3] = {0, 0, 0};
+  double w1 = 0, w2 = 0;
+};
+
+// Blends positions by a recipe (the one formula refinement and attribute output share).
+Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, double w2);
+
+struct RefineParams {
+  Geometry geometry = Geometry::hyperbolic;
+  double radius = 1;                                              // source units
+  double tolerance = 1e-3;                                        // source units, > 0
+  double max_edge = std::numeric_limits<double>::infinity();      // source units
+  std::size_t max_triangles = std::numeric_limits<std::size_t>::max();  // for all patches
+};
+
+// One triangle list to refine: `positions` (float values held in double, source units) and
+// `indices` (3 a triangle, into positions).
+struct Patch {
+  std::span<const Vec3> positions;
+  std::span<const std::uint32_t> indices;
+};
+
+struct RefinedPatch {
+  std::vector<std::uint32_t> indices;      // 3 a triangle, into original + new vertices
+  std::vector<VertexRecipe> new_vertices;  // vertex positions.size() + k is new_vertices[k]
+  std::vector<Vec3> new_positions;         // their positions (blend_position, float values)
+};
+
+struct RefineResult {
+  std::vector<RefinedPatch> patches;
+  double max_deviation = 0;  // source units, over every output triangle
+  std::size_t precision_limited_edges = 0;  // edges that float32 could not split further
+  // What the input held besides a plain 2-manifold (all refined, none dropped).
+  std::size_t nonmanifold_edges = 0;  // welded edges with 3 or more faces
+  std::size_t degenerate_faces = 0;   // a welded vertex repeated
+  std::size_t duplicate_faces = 0;    // the vertices of an earlier face (copies, reversed copies)
+};
+
+// Refines triangle patches that form one surface (welded by exact position across patches, so
+// that a seam between patches, e.g. two materials, gets the same splits on both sides).
+// Adaptive mode splits edges until every triangle meets the tolerance and max_edge; uniform
+// mode splits every edge into n parts, n the smallest that does. A triangle keeps its patch and
+// its orientation; faces are output in the order of the faces they came from. Throws Error
+// (message without a file name) when the triangle count would pass max_triangles.
+RefineResult refine_triangles(std::span<const Patch> patches, const RefineParams& params,
+                              Refine mode);
+
+// Welded connectivity of triangle patches, from an OpenMesh TriMesh of the manifold part:
+// vertices welded by exact position across patches, faces OpenMesh accepts (manifold), the
+// rest (non-manifold, repeated vertex, duplicate), and the boundary edges by position (edges
+// of exactly one face, counting every face). A closed mesh has boundary_edges == 0.
+struct Connectivity {
+  std::size_t vertices = 0, faces = 0;
+  std::size_t manifold_faces = 0, nonmanifold_faces = 0, degenerate_faces = 0;
+  std::size_t boundary_edges = 0;
+  bool closed() const { return faces > 0 && boundary_edges == 0; }
+};
+Connectivity analyze_connectivity(std::span<const Patch> patches);
+
+// Line segments: `indices` holds pairs (LINES) or a sequence (LINE_STRIP, LINE_LOOP; the loop's
+// closing segment included). Every segment is split until it meets the tolerance and max_edge.
+struct RefinedLines {
+  std::vector<std::uint32_t> indices;  // in the same mode as the input
+  std::vector<VertexRecipe> new_vertices;
+  std::vector<Vec3> new_positions;
+  double max_deviation = 0;  // source units
+};
+RefinedLines refine_lines(std::span<const Vec3> positions, std::span<const std::uint32_t> indices,
+                          int mode, const RefineParams& params, Refine refine);
+
+}  // namespace curvify

@@ -1,0 +1,324 @@
+// convert_scene: runs the stages of converter.h in order and reports.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include "converter.h"
+
+namespace curvify {
+
+std::string_view placement_name(Placement p) { return p == Placement::object ? "object" : "world"; }
+
+std::optional<Placement> parse_placement(std::string_view name) {
+  if (name == "object") return Placement::object;
+  if (name == "world") return Placement::world;
+  return std::nullopt;
+}
+
+std::string_view refine_name(Refine r) {
+  switch (r) {
+    case Refine::adaptive: return "adaptive";
+    case Refine::uniform: return "uniform";
+    case Refine::none: return "none";
+  }
+  return "adaptive";
+}
+
+std::optional<Refine> parse_refine(std::string_view name) {
+  if (name == "adaptive") return Refine::adaptive;
+  if (name == "uniform") return Refine::uniform;
+  if (name == "none") return Refine::none;
+  return std::nullopt;
+}
+
+namespace convert_detail {
+
+Converter::Converter(Scene& s, const ConvertOptions& o)
+    : scene(s),
+      doc(s.document),
+      options(o),
+      g(o.geometry),
+      placement(o.placement),
+      refine(o.refine),
+      file(s.source.string()) {}
+
+void Converter::warn(const std::string& what) {
+  ++warnings;
+  if (options.warn) options.warn(prefix() + what);
+}
+
+void Converter::fail(const std::string& what) const { throw Error(prefix() + what); }
+
+Isometry Converter::node_matrix(int node) const {
+  const NodePlacement& np = nodes[node];
+  return node_isometry(g, np.translation, np.rotation, radius);
+}
+
+int Converter::replace_accessor(int old, AccessorData data, const std::string& name) {
+  if (old >= 0) replaced.insert(old);
+  return scene.add_accessor(std::move(data), name);
+}
+
+namespace {
+
+// Every accessor reference we know of, for counting and for renumbering.
+template <typename F>
+void for_each_accessor_reference(tinygltf::Model& doc, F&& f) {
+  for (auto& mesh : doc.meshes)
+    for (auto& p : mesh.primitives) {
+      for (auto& [name, acc] : p.attributes) f(acc);
+      for (auto& t : p.targets)
+        for (auto& [name, acc] : t) f(acc);
+      if (p.indices >= 0) f(p.indices);
+    }
+  for (auto& skin : doc.skins)
+    if (skin.inverseBindMatrices >= 0) f(skin.inverseBindMatrices);
+  for (auto& a : doc.animations)
+    for (auto& s : a.samplers) {
+      if (s.input >= 0) f(s.input);
+      if (s.output >= 0) f(s.output);
+    }
+}
+
+std::size_t triangles_of(const tinygltf::Primitive& p, std::size_t n) {
+  switch (p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode) {
+    case TINYGLTF_MODE_TRIANGLES: return n / 3;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+    case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
+    default: return 0;
+  }
+}
+
+std::size_t segments_of(const tinygltf::Primitive& p, std::size_t n) {
+  switch (p.mode) {
+    case TINYGLTF_MODE_LINE: return n / 2;
+    case TINYGLTF_MODE_LINE_STRIP: return n >= 2 ? n - 1 : 0;
+    case TINYGLTF_MODE_LINE_LOOP: return n >= 2 ? n : 0;
+    default: return 0;
+  }
+}
+
+struct Counts {
+  std::size_t triangles = 0, segments = 0, vertices = 0;
+};
+
+std::size_t element_count(const Scene& s, const tinygltf::Primitive& p) {
+  if (p.indices >= 0) return s.accessor(p.indices).count;
+  const auto it = p.attributes.find("POSITION");
+  return it == p.attributes.end() ? 0 : s.accessor(it->second).count;
+}
+
+Counts count(const Scene& s) {
+  Counts c;
+  std::set<int> positions;
+  for (const auto& mesh : s.document.meshes)
+    for (const auto& p : mesh.primitives) {
+      const std::size_t n = element_count(s, p);
+      c.triangles += triangles_of(p, n);
+      c.segments += segments_of(p, n);
+      const auto it = p.attributes.find("POSITION");
+      if (it != p.attributes.end() && positions.insert(it->second).second)
+        c.vertices += s.accessor(it->second).count;
+    }
+  return c;
+}
+
+void check_options(const Converter& c) {
+  const ConvertOptions& o = c.options;
+  auto positive = [&](const std::optional<double>& v, const char* what) {
+    if (v && !(std::isfinite(*v) && *v > 0))
+      c.fail(std::string(what) + " must be a positive number, not " + std::to_string(*v));
+  };
+  positive(o.radius, "the radius");
+  positive(o.fit_distance, "the fit distance");
+  positive(o.tolerance, "the tolerance");
+  positive(o.max_edge, "the maximum edge length");
+  if (o.radius && o.fit_distance) c.fail("give either a radius or a fit distance, not both");
+  if (!(o.directional_light_distance >= 0) || !std::isfinite(o.directional_light_distance))
+    c.fail("the directional light distance must be 0 (automatic) or positive");
+  if (o.max_triangles == 0) c.fail("the triangle limit must be positive");
+}
+
+// The farthest curved distance (curved units) of the vertices of units whose nodes move them
+// off the origin, for radius r (object placement).
+double farthest_curved(Converter& c, double r, double closed_form_max) {
+  const Geometry gm = c.g == Geometry::elliptic ? Geometry::spherical : c.g;
+  double best = closed_form_max / r;
+  std::vector<Isometry> world(c.doc.nodes.size());
+  for (const int i : c.order) {
+    const NodePlacement& np = c.nodes[i];
+    const Isometry m = node_isometry(c.g, np.translation, np.rotation, r);
+    world[i] = c.parent[i] >= 0 ? world[c.parent[i]] * m : m;
+  }
+  for (const MeshUnit& u : c.units) {
+    std::set<int> accessors;
+    for (const auto& p : c.doc.meshes[u.mesh].primitives)
+      if (auto it = p.attributes.find("POSITION"); it != p.attributes.end())
+        accessors.insert(it->second);
+    for (const int node : u.nodes) {
+      if (c.nodes[node].new_world.t == Vec3{}) continue;  // closed form
+      for (const int acc : accessors) {
+        const AccessorData& d = c.scene.accessor(acc);
+        for (std::size_t i = 0; i < d.count; ++i) {
+          const Vec3 x = u.bake.apply(read_vec3(d, i)) / r;
+          best = std::max(best, distance(gm, origin(), world[node] * exp_map(c.g, x)));
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void fit_radius(Converter& c) {
+  // The scene's extent in the Euclidean source (world coordinates).
+  double closed_form_max = 0;  // |bake x| of units whose nodes sit at the origin
+  for (const MeshUnit& u : c.units) {
+    std::set<int> accessors;
+    for (const auto& p : c.doc.meshes[u.mesh].primitives)
+      if (auto it = p.attributes.find("POSITION"); it != p.attributes.end())
+        accessors.insert(it->second);
+    std::vector<int> nodes = u.nodes;
+    if (nodes.empty()) nodes.push_back(-1);
+    for (const int node : nodes) {
+      const Affine w = node >= 0 ? c.nodes[node].new_world * u.bake : u.bake;
+      const bool at_origin = node < 0 || c.nodes[node].new_world.t == Vec3{};
+      for (const int acc : accessors) {
+        const AccessorData& d = c.scene.accessor(acc);
+        if (d.components() != 3) continue;
+        for (std::size_t i = 0; i < d.count; ++i) {
+          const Vec3 p = read_vec3(d, i);
+          const Vec3 x = w.apply(p);
+          c.box_min = {std::min(c.box_min.x, x.x), std::min(c.box_min.y, x.y),
+                       std::min(c.box_min.z, x.z)};
+          c.box_max = {std::max(c.box_max.x, x.x), std::max(c.box_max.y, x.y),
+                       std::max(c.box_max.z, x.z)};
+          c.farthest = std::max(c.farthest, length(x));
+          if (at_origin) closed_form_max = std::max(closed_form_max, length(u.bake.apply(p)));
+        }
+      }
+    }
+  }
+  const bool empty = !(c.box_max.x >= c.box_min.x);
+  if (empty) c.box_min = c.box_max = {};
+  const double diagonal = length(c.box_max - c.box_min);
+
+  if (c.options.radius) {
+    c.radius = *c.options.radius;
+  } else if (c.g == Geometry::euclidean && !c.options.fit_distance) {
+    c.radius = 1;
+  } else {
+    const double d = c.options.fit_distance.value_or(1.0);
+    if (!(c.farthest > 0))
+      c.fail("cannot fit the radius: the scene has no extent (give a radius instead)");
+    c.radius = c.farthest / d;
+    // Object placement composes node isometries: the curved distance of a vertex is not
+    // |world x| / R. Iterate R <- R f(R) / d on the exact distances (f ~ 1/R, so a few steps).
+    const bool measurable = c.g == Geometry::hyperbolic ||
+                            (c.g != Geometry::euclidean && d < 0.95 * std::numbers::pi);
+    if (c.placement == Placement::object && measurable) {
+      for (int it = 0; it < 30; ++it) {
+        const double f = farthest_curved(c, c.radius, closed_form_max);
+        if (!(f > 0)) break;
+        const double next = c.radius * f / d;
+        if (std::abs(next - c.radius) <= 1e-13 * c.radius) break;
+        c.radius = next;
+      }
+    }
+  }
+  if (c.refine == Refine::none) {
+    c.tolerance = 0;
+  } else {
+    c.tolerance = c.options.tolerance.value_or(
+        kDefaultRelativeTolerance * (diagonal > 0 ? diagonal : c.radius));
+  }
+  c.max_edge = c.options.max_edge.value_or(INFINITY);
+}
+
+void remove_unused_accessors(Converter& c) {
+  std::vector<char> used(c.doc.accessors.size(), 0);
+  for_each_accessor_reference(c.doc, [&](int& acc) {
+    if (acc >= 0 && std::size_t(acc) < used.size()) used[acc] = 1;
+  });
+  std::vector<int> remap(c.doc.accessors.size());
+  int next = 0;
+  for (std::size_t i = 0; i < remap.size(); ++i)
+    remap[i] = used[i] || !c.replaced.count(int(i)) ? next++ : -1;
+  if (next == int(remap.size())) return;
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < remap.size(); ++i) {
+    if (remap[i] < 0) continue;
+    if (out != i) {
+      c.doc.accessors[out] = std::move(c.doc.accessors[i]);
+      c.scene.data[out] = std::move(c.scene.data[i]);
+    }
+    ++out;
+  }
+  c.doc.accessors.resize(out);
+  c.scene.data.resize(out);
+  for_each_accessor_reference(c.doc, [&](int& acc) {
+    if (acc >= 0) acc = remap[acc];
+  });
+}
+
+}  // namespace convert_detail
+
+ConvertReport convert_scene(Scene& scene, const ConvertOptions& options) {
+  using namespace convert_detail;
+  Converter c(scene, options);
+  check_options(c);
+  check_scene(scene, c.file.empty() ? std::string("scene") : c.file);
+  if (c.doc.extensions.count(std::string(kCurvedSpaceExtension)))
+    c.fail("already carries " + std::string(kCurvedSpaceExtension) + " (converted twice?)");
+  ConvertReport report;
+  const Counts in = count(scene);
+  report.triangles_in = in.triangles, report.segments_in = in.segments,
+  report.vertices_in = in.vertices;
+
+  expand_instancing(c);
+  compute_transforms(c);
+  place_nodes(c);
+  fit_radius(c);
+  compute_curved_world(c);
+  for (const MeshUnit& u : c.units)
+    for (const auto& p : c.doc.meshes[u.mesh].primitives)
+      c.pending_triangles += triangles_of(p, element_count(scene, p));
+  if (c.pending_triangles > options.max_triangles)
+    c.fail("the scene has " + std::to_string(c.pending_triangles) +
+           " triangles (meshes duplicated by placement counted once per copy), more than the "
+           "limit of " + std::to_string(options.max_triangles));
+  convert_meshes(c);
+  convert_skins(c);
+  convert_animations(c);
+  convert_cameras_and_lights(c);
+  write_node_extensions(c);
+  write_root_extension(c);
+  remove_unused_accessors(c);
+
+  // Past the injective radius the exponential map wraps around (elliptic pi/2, spherical pi).
+  const double reach = std::max(c.max_curved_distance, c.farthest / c.radius);
+  const double limit = c.g == Geometry::elliptic    ? std::numbers::pi / 2
+                       : c.g == Geometry::spherical ? std::numbers::pi
+                                                    : INFINITY;
+  if (reach > limit * (1 + 1e-9))
+    c.warn("the scene reaches curved distance " + std::to_string(reach) +
+           ", past the injective radius " + std::to_string(limit) + " of " +
+           std::string(geometry_name(c.g)) +
+           " space: points beyond it wrap around; use a larger radius or a smaller --fit");
+
+  const Counts out = count(scene);
+  report.triangles_out = out.triangles, report.segments_out = out.segments,
+  report.vertices_out = out.vertices;
+  report.max_deviation = c.refine == Refine::none ? std::nullopt : c.max_deviation;
+  if (c.refine != Refine::none && !report.max_deviation) report.max_deviation = 0.0;
+  report.radius = c.radius;
+  report.tolerance = c.tolerance;
+  report.max_curved_distance = c.max_curved_distance;
+  report.warnings = c.warnings;
+  return report;
+}
+
+}  // namespace curvify

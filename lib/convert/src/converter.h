@@ -1,0 +1,101 @@
+// The state of one convert_scene call, shared by its stages (convert.cpp runs them in order).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <tuple>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "convert_internal.h"
+
+namespace curvify::convert_detail {
+
+// One mesh as placed: a mesh index (after duplication) and the Euclidean map baked into its
+// vertices (object placement: the node's scale/shear, linear; world: the node's world matrix).
+struct MeshUnit {
+  int mesh = -1;
+  Affine bake;
+  std::vector<int> nodes;  // nodes that draw this unit
+};
+
+struct NodePlacement {
+  Vec3 translation;    // new fallback TRS (no scale)
+  Quat rotation;
+  Affine new_world;    // the new fallback world matrix (rigid)
+  Mat3 parent_bake;    // object placement: the bake B of the parent (translation keys map by it)
+  Vec3 static_scale{1, 1, 1};  // the scale that was baked (TRS nodes), for scale channels
+  bool flattened = false;      // world placement
+};
+
+struct Converter {
+  Converter(Scene& s, const ConvertOptions& o);
+
+  Scene& scene;
+  tinygltf::Model& doc;
+  const ConvertOptions& options;
+  Geometry g;
+  Placement placement;
+  Refine refine;
+  double radius = 1;
+  double tolerance = 0;  // source units; 0: no refinement
+  double max_edge = INFINITY;
+  std::string file;  // scene.source, for messages
+  std::size_t warnings = 0;
+  // Triangle cap bookkeeping: output of units done, input of units still to do.
+  std::size_t committed_triangles = 0, pending_triangles = 0;
+  std::optional<double> max_deviation;
+  double max_curved_distance = 0;
+
+  // Euclidean source transforms, per node.
+  std::vector<int> parent;
+  std::vector<Affine> local, world;
+  std::vector<int> order;  // nodes, parents before children
+  // Results of placement.
+  std::vector<NodePlacement> nodes;
+  std::vector<MeshUnit> units;
+  // Curved world isometry of every node (after fit_radius).
+  std::vector<Isometry> curved_world;
+  // Ported data per (POSITION, NORMAL, TANGENT) accessor triple, shared by primitives.
+  struct Ported {
+    int position4d = -1, normal4d = -1, tangent4d = -1;
+    std::optional<Isometry> frame;
+  };
+  std::map<std::tuple<int, int, int>, Ported> ported;
+  std::set<std::pair<int, int>> measured;  // (_POSITION4D accessor, node) already measured
+  // Accessors replaced by new ones (removed at the end if nothing else uses them).
+  std::set<int> replaced;
+  // Scene extent (source units): world bounding box and farthest vertex from the origin.
+  Vec3 box_min{INFINITY, INFINITY, INFINITY}, box_max{-INFINITY, -INFINITY, -INFINITY};
+  double farthest = 0;
+
+  void warn(const std::string& what);
+  [[noreturn]] void fail(const std::string& what) const;
+  std::string prefix() const { return file.empty() ? std::string() : file + ": "; }
+
+  // The node's curved local isometry from its (new) fallback TRS: T(exp(t / R)) Rot(r).
+  Isometry node_matrix(int node) const;
+  // Adds an accessor for new data and records `old` (>= 0) as replaced.
+  int replace_accessor(int old, AccessorData data, const std::string& name = {});
+};
+
+// Stages.
+void expand_instancing(Converter& c);
+void compute_transforms(Converter& c);
+void place_nodes(Converter& c);           // object or world: node TRS, units, duplication
+void fit_radius(Converter& c);            // radius from options (fit or given)
+void compute_curved_world(Converter& c);  // extras.cpp
+void convert_meshes(Converter& c);        // bake, refine, port (meshes.cpp)
+void convert_skins(Converter& c);         // inverse bind matrices (placement.cpp)
+void convert_animations(Converter& c);    // channels (placement.cpp)
+void convert_cameras_and_lights(Converter& c);  // extras.cpp
+void write_node_extensions(Converter& c);       // extras.cpp
+void write_root_extension(Converter& c);        // extras.cpp
+void remove_unused_accessors(Converter& c);     // convert.cpp
+
+// tinygltf::Value helpers.
+tinygltf::Value matrix_value(const Mat4& m);
+std::optional<Mat4> matrix_from_value(const tinygltf::Value& v);
+
+}  // namespace curvify::convert_detail

@@ -1,0 +1,174 @@
+// The deviation of drawn geodesic triangles from their ideal surface (math.md, "Adaptive
+// refinement"): the ideal surface is the exponential-map image of the flat triangle; we sample
+// each edge midpoint against the geodesic segment and the centroid against the geodesic plane.
+//
+// The refinement's hot path avoids inverse trigonometric functions: for a unit point m and the
+// geodesic through a and b (the 2-plane span(a, b)), write m = P + m_perp with P in the plane;
+// then <m_perp, m_perp> = sin^2 d (S) or sinh^2 d (H), d the distance of m from the geodesic
+// (<m, m> = L splits into <P, P> + <m_perp, m_perp> and the foot is P normalized). The plane is
+// spanned by a and the tangent t = (b - a) + L <b-a, b-a> / 2 a at a, and everything is computed
+// from differences of nearby points, which keeps small triangles far from the origin accurate.
+// Likewise the plane of a triangle (Eq. 18, the 4D cross product): sin d = <x, n> / |n|.
+#include <algorithm>
+#include <cmath>
+
+#include "convert_internal.h"
+
+namespace curvify {
+
+using convert_detail::DeviationContext;
+
+namespace {
+
+inline double mdot(double L, const Vec4& a, const Vec4& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z + L * a.w * b.w;
+}
+
+inline double det3(double a0, double a1, double a2, double b0, double b1, double b2, double c0,
+                   double c1, double c2) {
+  return a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0);
+}
+
+// The covector m with dot4(m, r) = det(r; a; b; c).
+inline Vec4 cross4(const Vec4& a, const Vec4& b, const Vec4& c) {
+  return {det3(a.y, a.z, a.w, b.y, b.z, b.w, c.y, c.z, c.w),
+          -det3(a.x, a.z, a.w, b.x, b.z, b.w, c.x, c.z, c.w),
+          det3(a.x, a.y, a.w, b.x, b.y, b.w, c.x, c.y, c.w),
+          -det3(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z)};
+}
+
+inline double s2_of(Geometry g, double d) {
+  const double s = g == Geometry::hyperbolic ? std::sinh(d) : std::sin(std::min(d, M_PI / 2));
+  return s * s;
+}
+
+}  // namespace
+
+void DeviationContext::init() {
+  L = curvature_sign(g);
+  tolerance_s2 = g == Geometry::euclidean ? 0 : s2_of(g, tolerance);
+  if (std::isfinite(max_edge)) {
+    if (g == Geometry::euclidean) {
+      max_chord2 = max_edge * max_edge;
+    } else {
+      // <p - q, p - q> = 4 sinh^2(d / 2) (H), |p - q|^2 = 4 sin^2(d / 2) (S).
+      const double h = g == Geometry::hyperbolic ? std::sinh(max_edge / 2)
+                                                 : std::sin(std::min(max_edge / 2, M_PI / 2));
+      max_chord2 = 4 * h * h;
+    }
+  } else {
+    max_chord2 = INFINITY;
+  }
+}
+
+Point4 DeviationContext::port(const Vec3& source) const {
+  const Vec3 x = source * inv_radius;
+  const double d2 = dot(x, x);
+  if (g == Geometry::euclidean) return {{x.x, x.y, x.z, 1.0}};
+  double S, C;
+  if (d2 < 1e-6) {
+    // Series to d^6: the first omitted term is below 1e-21.
+    const double l = -L;  // sinh: +, sin: -
+    S = 1 + l * d2 / 6 * (1 + l * d2 / 20);
+    C = 1 + l * d2 / 2 * (1 + l * d2 / 12);
+  } else {
+    const double d = std::sqrt(d2);
+    if (g == Geometry::hyperbolic) {
+      const double em = std::expm1(d);
+      const double e = em + 1, inv = 1 / e;
+      S = 0.5 * (em + em * inv) / d;  // (e - 1/e) / 2d without cancellation
+      C = 0.5 * (e + inv);
+    } else {
+      S = std::sin(d) / d;
+      C = std::cos(d);
+    }
+  }
+  return {{x.x * S, x.y * S, x.z * S, C}};
+}
+
+double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& pa,
+                                    const Point4& pb) const {
+  if (g == Geometry::euclidean) return 0;
+  const Point4 m = port((a + b) * 0.5);
+  const Vec4 d = pb.v - pa.v;
+  const double dd = mdot(L, d, d);
+  const bool near = g == Geometry::hyperbolic || dot4(pa.v, pb.v) > 0;
+  if (dd > 0 && near) {
+    const Vec4 t = d + pa.v * (L * dd * 0.5);
+    const double tt = dd * (1 - L * dd * 0.25);
+    const Vec4 x = m.v - pa.v;
+    const double alpha = L * mdot(L, x, pa.v), beta = mdot(L, x, t) / tt;
+    const double a_coef = 1 + alpha;
+    // The foot lies on the segment when its t-to-a ratio is in [0, 1 / (1 - L dd / 2)].
+    if (a_coef > 0 && beta >= 0 && beta * (1 - L * dd * 0.5) <= a_coef) {
+      const Vec4 perp = x - pa.v * alpha - t * beta;
+      return std::max(0.0, mdot(L, perp, perp));
+    }
+  }
+  if (!(dd > 0)) {
+    // Coincident ends: the distance to the point.
+    const Vec4 x = m.v - pa.v;
+    const double chord2 = std::max(0.0, mdot(L, x, x));
+    // chord^2 = 4 s2(d / 2); s2(d) = chord^2 (1 - L chord^2 / 4).
+    return chord2 * std::max(0.0, 1 - L * chord2 * 0.25);
+  }
+  return s2_of(g, point_segment_distance(g, m, pa, pb));
+}
+
+double DeviationContext::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c,
+                                     const Point4& pa, const Point4& pb, const Point4& pc) const {
+  if (g == Geometry::euclidean) return 0;
+  const Point4 x = port((a + b + c) * (1.0 / 3.0));
+  const Vec4 d1 = pb.v - pa.v, d2 = pc.v - pa.v;
+  const Vec4 m = cross4(pa.v, d1, d2);  // dot4(m, y) = 0 on the plane
+  const double nn = m.x * m.x + m.y * m.y + m.z * m.z + L * m.w * m.w;
+  const bool near = g == Geometry::hyperbolic || (dot4(pa.v, pb.v) > 0 && dot4(pa.v, pc.v) > 0);
+  if (nn > 0 && near) {
+    const double s = dot4(m, x.v - pa.v);
+    const double s2 = s * s / nn;
+    // A plane so degenerate that nn is rounding noise gives nonsense: take the segments then.
+    const double scale = dot4(d1, d1) * dot4(d2, d2);
+    if (nn > 1e-24 * scale * std::max(1.0, dot4(pa.v, pa.v))) return s2;
+  }
+  // Collinear (or coincident) vertices: the drawn triangle is a segment.
+  return std::min({segment_s2(a, b, pa, pb), segment_s2(b, c, pb, pc), segment_s2(c, a, pc, pa)});
+}
+
+bool DeviationContext::too_long(const Point4& pa, const Point4& pb) const {
+  if (!std::isfinite(max_chord2)) return false;
+  const Vec4 d = pb.v - pa.v;
+  double chord2 = g == Geometry::euclidean ? dot(d.xyz(), d.xyz()) : mdot(L, d, d);
+  if (g == Geometry::elliptic) {
+    const Vec4 e = pb.v + pa.v;
+    chord2 = std::min(chord2, dot4(e, e));
+  }
+  return chord2 > max_chord2;
+}
+
+double DeviationContext::distance_of(double s2) const {
+  if (g == Geometry::euclidean || !(s2 > 0)) return 0;
+  return g == Geometry::hyperbolic ? std::asinh(std::sqrt(s2)) : std::asin(std::min(1.0, std::sqrt(s2)));
+}
+
+double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b) {
+  DeviationContext ctx{g, 1.0 / radius};
+  ctx.init();
+  return ctx.segment(a, b, ctx.port(a), ctx.port(b));
+}
+
+double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b,
+                          const Vec3& c) {
+  DeviationContext ctx{g, 1.0 / radius};
+  ctx.init();
+  const Point4 pa = ctx.port(a), pb = ctx.port(b), pc = ctx.port(c);
+  return ctx.distance_of(std::max({ctx.segment_s2(a, b, pa, pb), ctx.segment_s2(b, c, pb, pc),
+                                   ctx.segment_s2(c, a, pc, pa),
+                                   ctx.centroid_s2(a, b, c, pa, pb, pc)}));
+}
+
+Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, double w2) {
+  const Vec3 r = p0 + (p1 - p0) * w1 + (p2 - p0) * w2;
+  return convert_detail::canonical_zero(convert_detail::round_to_float(r));
+}
+
+}  // namespace curvify

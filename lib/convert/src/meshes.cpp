@@ -1,0 +1,417 @@
+// Meshes, one placed unit at a time: bake the unit's Euclidean transform into the vertex data
+// (positions, normals by the cofactor matrix, tangents, morph deltas; winding reversed for a
+// negative determinant), refine triangles and lines, then port every primitive (port.cpp).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <numeric>
+#include <string>
+#include <tuple>
+
+#include "converter.h"
+#include "port.h"
+
+namespace curvify::convert_detail {
+
+namespace {
+
+enum class Role { position, normal, tangent, position_delta, normal_delta, tangent_delta };
+
+std::string prim_name(int mesh, std::size_t prim) {
+  return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
+}
+
+int mode_of(const tinygltf::Primitive& p) { return p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode; }
+
+// The primitive's vertex indices (an explicit list for non-indexed primitives).
+std::vector<std::uint32_t> indices_of(const Converter& c, const tinygltf::Primitive& p,
+                                      std::size_t vertex_count, const std::string& where) {
+  std::vector<std::uint32_t> idx;
+  if (p.indices >= 0) {
+    idx = c.scene.accessor(p.indices).to_indices();
+    for (const std::uint32_t i : idx)
+      if (i >= vertex_count)
+        c.fail(where + ": index " + std::to_string(i) + " is out of range (" +
+               std::to_string(vertex_count) + " vertices)");
+  } else {
+    idx.resize(vertex_count);
+    std::iota(idx.begin(), idx.end(), 0u);
+  }
+  return idx;
+}
+
+// Triangle strips and fans as lists (readers already do this; scenes built in memory may not).
+void to_triangle_list(Converter& c, tinygltf::Primitive& p, std::size_t vertex_count,
+                      const std::string& where) {
+  const int mode = mode_of(p);
+  if (mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) return;
+  const std::vector<std::uint32_t> in = indices_of(c, p, vertex_count, where);
+  std::vector<std::uint32_t> out;
+  for (std::size_t i = 2; i < in.size(); ++i) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
+      out.insert(out.end(), {in[0], in[i - 1], in[i]});
+    else if (i % 2 == 0)
+      out.insert(out.end(), {in[i - 2], in[i - 1], in[i]});
+    else
+      out.insert(out.end(), {in[i - 1], in[i - 2], in[i]});
+  }
+  p.indices = c.replace_accessor(p.indices, AccessorData::from_indices(out));
+  p.mode = TINYGLTF_MODE_TRIANGLES;
+}
+
+class UnitConverter {
+ public:
+  UnitConverter(Converter& c, const MeshUnit& u) : c_(c), u_(u) {
+    const double det = u.bake.a.determinant();
+    flip_ = det < 0;
+    identity_ = u.bake.is_identity();
+    normal_map_ = u.bake.a.cofactor();
+    if (det < 0)
+      for (auto& row : normal_map_.m)
+        for (double& v : row) v = -v;
+  }
+
+  void run();
+
+ private:
+  int bake(int acc, Role role, int base, const std::string& where);
+  void repair_directions(tinygltf::Primitive& p, const std::string& where);
+  void refine_triangles_of_unit();
+  void refine_lines_of(std::size_t prim);
+  void rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
+               std::span<const VertexRecipe> recipes, std::span<const Vec3> new_positions,
+               std::vector<std::uint32_t> indices);
+  std::size_t vertex_count(const tinygltf::Primitive& p) const {
+    return c_.scene.accessor(p.attributes.at("POSITION")).count;
+  }
+
+  Converter& c_;
+  const MeshUnit& u_;
+  bool flip_ = false, identity_ = true;
+  Mat3 normal_map_;
+  std::map<std::tuple<int, Role, int>, int> baked_;
+  std::vector<char> active_;  // primitives with POSITION
+};
+
+int UnitConverter::bake(int acc, Role role, int base, const std::string& where) {
+  if (identity_ || acc < 0) return acc;
+  const auto key = std::make_tuple(acc, role, base);
+  if (auto it = baked_.find(key); it != baked_.end()) return it->second;
+  const AccessorData& in = c_.scene.accessor(acc);
+  const int n = in.components();
+  if ((role == Role::tangent && n != 4) || (role != Role::tangent && n != 3))
+    c_.fail(where + ": accessor " + std::to_string(acc) + " has " + std::to_string(n) +
+            " components, not " + (role == Role::tangent ? "4" : "3"));
+  const AccessorData* base_data = base >= 0 ? &c_.scene.accessor(base) : nullptr;
+  if (base_data && base_data->count != in.count)
+    c_.fail(where + ": a morph target has " + std::to_string(in.count) + " values for " +
+            std::to_string(base_data->count) + " vertices");
+  const Mat3& lin = u_.bake.a;
+  std::vector<float> out(in.count * std::size_t(n));
+  for (std::size_t i = 0; i < in.count; ++i) {
+    Vec3 v = read_vec3(in, i), r;
+    switch (role) {
+      case Role::position: r = u_.bake.apply(v); break;
+      case Role::position_delta: r = lin * v; break;
+      case Role::normal:
+      case Role::tangent: {
+        const Mat3& m = role == Role::normal ? normal_map_ : lin;
+        r = normalize(m * v);
+        if (r == Vec3{}) r = v;
+        break;
+      }
+      case Role::normal_delta:
+      case Role::tangent_delta: {
+        const Mat3& m = role == Role::normal_delta ? normal_map_ : lin;
+        Vec3 b{};
+        if (base_data) b = read_vec3(*base_data, i);
+        r = normalize(m * (b + v)) - normalize(m * b);
+        break;
+      }
+    }
+    out[i * n] = float(r.x), out[i * n + 1] = float(r.y), out[i * n + 2] = float(r.z);
+    if (n == 4) out[i * n + 3] = float(flip_ ? -in.get(i, 3) : in.get(i, 3));
+  }
+  const int type = n == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3;
+  const std::string name = c_.doc.accessors[acc].name;
+  const int result = c_.replace_accessor(acc, AccessorData::from_floats(type, out), name);
+  baked_.emplace(key, result);
+  return result;
+}
+
+// Normals and tangents must be unit vectors (glTF 3.7.2.1); some sources hold zero normals
+// ("vn 0 0 0") or unnormalized ones. Zero ones take the area-weighted normal of their faces,
+// the rest are normalized; tangents are normalized and their handedness made +-1.
+void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string& where) {
+  for (const char* name : {"NORMAL", "TANGENT"}) {
+    const auto it = p.attributes.find(name);
+    if (it == p.attributes.end()) continue;
+    const AccessorData& in = c_.scene.accessor(it->second);
+    const int n = in.components();
+    if (n != (std::string(name) == "NORMAL" ? 3 : 4)) continue;
+    std::vector<std::size_t> zero;
+    bool change = false;
+    for (std::size_t i = 0; i < in.count; ++i) {
+      const Vec3 v = read_vec3(in, i);
+      const double l2 = dot(v, v);
+      if (!(l2 > 1e-24) || !std::isfinite(l2)) zero.push_back(i), change = true;
+      else if (std::abs(l2 - 1) > 1e-6) change = true;
+      if (n == 4 && std::abs(in.get(i, 3)) != 1) change = true;
+    }
+    if (!change) continue;
+    std::vector<Vec3> fix(in.count);
+    if (!zero.empty()) {
+      // Area-weighted face normals (triangles), or +y for lines and points.
+      const int mode = mode_of(p);
+      const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
+        for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+          Vec3 q[3];
+          for (int k = 0; k < 3; ++k)
+            q[k] = read_vec3(pos, idx[t + k]);
+          Vec3 face = cross(q[1] - q[0], q[2] - q[0]);
+          if (flip_) face = -face;  // the winding is reversed later
+          if (std::string(name) == "TANGENT") face = normalize(q[1] - q[0]) * length(face);
+          for (int k = 0; k < 3; ++k) fix[idx[t + k]] = fix[idx[t + k]] + face;
+        }
+      }
+    }
+    std::vector<float> out(in.count * std::size_t(n));
+    for (std::size_t i = 0; i < in.count; ++i) {
+      Vec3 v = normalize(read_vec3(in, i));
+      if (!(dot(v, v) > 0.5) || !std::isfinite(v.x + v.y + v.z)) {
+        v = normalize(fix[i]);
+        if (!(dot(v, v) > 0.5)) v = {0, 1, 0};
+      }
+      out[i * n] = float(v.x), out[i * n + 1] = float(v.y), out[i * n + 2] = float(v.z);
+      if (n == 4) out[i * n + 3] = in.get(i, 3) < 0 ? -1.f : 1.f;
+    }
+    if (!zero.empty())
+      c_.warn(where + ": " + std::to_string(zero.size()) + " zero-length " + name +
+              " vectors replaced (by face normals where faces use them)");
+    const std::string acc_name = c_.doc.accessors[it->second].name;
+    it->second = c_.replace_accessor(
+        it->second,
+        AccessorData::from_floats(n == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, out),
+        acc_name);
+  }
+}
+
+void UnitConverter::run() {
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
+  active_.assign(mesh.primitives.size(), 0);
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    tinygltf::Primitive& p = mesh.primitives[pi];
+    const std::string where = prim_name(u_.mesh, pi);
+    const auto pos = p.attributes.find("POSITION");
+    if (pos == p.attributes.end()) {
+      c_.warn(where + ": no POSITION; left without curved-space data");
+      continue;
+    }
+    for (const char* name : {"_POSITION4D", "_NORMAL4D", "_TANGENT4D"})
+      if (p.attributes.count(name))
+        c_.fail(where + ": already has " + std::string(name) + " (converted twice?)");
+    const AccessorData& pd = c_.scene.accessor(pos->second);
+    if (pd.components() != 3) c_.fail(where + ": POSITION is not VEC3");
+    for (std::size_t i = 0; i < pd.count; ++i) {
+      const Vec3 q = read_vec3(pd, i);
+      if (!std::isfinite(q.x + q.y + q.z))
+        c_.fail(where + ": POSITION " + std::to_string(i) + " is not finite");
+    }
+    active_[pi] = 1;
+    to_triangle_list(c_, p, pd.count, where);
+    const auto original = p.attributes;
+    for (auto& [name, acc] : p.attributes) {
+      if (name == "POSITION") acc = bake(acc, Role::position, -1, where);
+      if (name == "NORMAL") acc = bake(acc, Role::normal, -1, where);
+      if (name == "TANGENT") acc = bake(acc, Role::tangent, -1, where);
+    }
+    auto base = [&](const char* name) {
+      const auto it = original.find(name);
+      return it == original.end() ? -1 : it->second;
+    };
+    for (auto& target : p.targets)
+      for (auto& [name, acc] : target) {
+        if (name == "POSITION") acc = bake(acc, Role::position_delta, -1, where);
+        if (name == "NORMAL") acc = bake(acc, Role::normal_delta, base("NORMAL"), where);
+        if (name == "TANGENT") acc = bake(acc, Role::tangent_delta, base("TANGENT"), where);
+      }
+    repair_directions(p, where);
+  }
+  if (!mesh.primitives.empty() &&
+      std::any_of(mesh.primitives.begin(), mesh.primitives.end(),
+                  [](const auto& p) { return !p.targets.empty(); }))
+    c_.warn("meshes[" + std::to_string(u_.mesh) +
+            "]: morph targets apply to the Euclidean fallback only; the base pose is ported");
+
+  refine_triangles_of_unit();
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    const int mode = mode_of(mesh.primitives[pi]);
+    if (active_[pi] && (mode == TINYGLTF_MODE_LINE || mode == TINYGLTF_MODE_LINE_LOOP ||
+                        mode == TINYGLTF_MODE_LINE_STRIP))
+      refine_lines_of(pi);
+  }
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
+    if (active_[pi]) port_primitive(c_, u_, int(pi));
+}
+
+void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
+                            std::span<const VertexRecipe> recipes,
+                            std::span<const Vec3> new_positions,
+                            std::vector<std::uint32_t> indices) {
+  tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
+  VertexSource in;
+  for (const auto& [name, acc] : p.attributes) in.attributes.push_back({name, &c_.scene.accessor(acc)});
+  for (const auto& target : p.targets) {
+    auto& t = in.targets.emplace_back();
+    for (const auto& [name, acc] : target) t.push_back({name, &c_.scene.accessor(acc)});
+  }
+  VertexData out = interpolate_vertices(in, kept, recipes, new_positions);
+  in = {};
+  std::size_t k = 0;
+  for (auto& [name, acc] : p.attributes) {
+    const std::string acc_name = c_.doc.accessors[acc].name;
+    acc = c_.replace_accessor(acc, std::move(out.attributes[k++].data), acc_name);
+  }
+  for (std::size_t t = 0; t < p.targets.size(); ++t) {
+    k = 0;
+    for (auto& [name, acc] : p.targets[t]) acc = c_.replace_accessor(acc, std::move(out.targets[t][k++].data));
+  }
+  p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(indices));
+}
+
+void UnitConverter::refine_triangles_of_unit() {
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
+  struct Input {
+    std::size_t prim;
+    std::vector<std::uint32_t> kept, indices;
+    std::vector<Vec3> positions;
+  };
+  std::vector<Input> inputs;
+  std::size_t triangles_in = 0;
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    tinygltf::Primitive& p = mesh.primitives[pi];
+    if (!active_[pi] || mode_of(p) != TINYGLTF_MODE_TRIANGLES) continue;
+    const std::string where = prim_name(u_.mesh, pi);
+    const std::size_t count = vertex_count(p);
+    std::vector<std::uint32_t> idx = indices_of(c_, p, count, where);
+    if (idx.size() % 3 != 0)
+      c_.fail(where + ": " + std::to_string(idx.size()) + " indices, not a multiple of 3");
+    if (flip_)
+      for (std::size_t t = 0; t < idx.size(); t += 3) std::swap(idx[t + 1], idx[t + 2]);
+    triangles_in += idx.size() / 3;
+    const bool refine =
+        c_.refine != Refine::none && (c_.g != Geometry::euclidean || std::isfinite(c_.max_edge));
+    if (!refine) {
+      if (flip_) p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(idx));
+      continue;
+    }
+    Input in;
+    in.prim = pi;
+    std::vector<std::uint32_t> remap(count, UINT32_MAX);
+    for (const std::uint32_t i : idx) remap[i] = 0;
+    for (std::uint32_t i = 0; i < count; ++i)
+      if (remap[i] == 0) remap[i] = std::uint32_t(in.kept.size()), in.kept.push_back(i);
+    in.indices.resize(idx.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) in.indices[i] = remap[idx[i]];
+    const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+    in.positions.reserve(in.kept.size());
+    for (const std::uint32_t v : in.kept)
+      in.positions.push_back(canonical_zero(read_vec3(pos, v)));
+    inputs.push_back(std::move(in));
+  }
+  c_.pending_triangles -= triangles_in;
+  if (inputs.empty()) {
+    c_.committed_triangles += triangles_in;
+    return;
+  }
+  std::vector<Patch> patches;
+  for (const Input& in : inputs) patches.push_back({in.positions, in.indices});
+  RefineParams params;
+  params.geometry = c_.g;
+  params.radius = c_.radius;
+  params.tolerance = c_.tolerance;
+  params.max_edge = c_.max_edge;
+  const std::size_t reserved = c_.committed_triangles + c_.pending_triangles;
+  params.max_triangles =
+      c_.options.max_triangles > reserved ? c_.options.max_triangles - reserved : 0;
+  RefineResult r;
+  try {
+    r = refine_triangles(patches, params, c_.refine);
+  } catch (const Error& e) {
+    c_.fail("meshes[" + std::to_string(u_.mesh) + "]: " + e.what());
+  }
+  c_.max_deviation = std::max(c_.max_deviation.value_or(0.0), r.max_deviation);
+  if (r.nonmanifold_edges || r.degenerate_faces || r.duplicate_faces)
+    c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " + std::to_string(r.nonmanifold_edges) +
+            " non-manifold edges, " + std::to_string(r.degenerate_faces) + " degenerate and " +
+            std::to_string(r.duplicate_faces) +
+            " duplicate (or reversed) triangles; all refined conformingly, none dropped");
+  if (r.precision_limited_edges)
+    c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " +
+            std::to_string(r.precision_limited_edges) +
+            " edges could not be split further in float32; the tolerance is not met there");
+  patches.clear();
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    RefinedPatch& rp = r.patches[k];
+    c_.committed_triangles += rp.indices.size() / 3;
+    if (rp.new_vertices.empty()) {
+      tinygltf::Primitive& p = mesh.primitives[inputs[k].prim];
+      if (flip_) {
+        std::vector<std::uint32_t> idx(rp.indices.size());
+        for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = inputs[k].kept[inputs[k].indices[i]];
+        p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(idx));
+      }
+      continue;
+    }
+    rebuild(inputs[k].prim, inputs[k].kept, rp.new_vertices, rp.new_positions,
+            std::move(rp.indices));
+    rp = {};
+  }
+}
+
+void UnitConverter::refine_lines_of(std::size_t prim) {
+  tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
+  if (c_.refine == Refine::none || (c_.g == Geometry::euclidean && !std::isfinite(c_.max_edge)))
+    return;
+  const std::string where = prim_name(u_.mesh, prim);
+  const std::size_t count = vertex_count(p);
+  const std::vector<std::uint32_t> idx = indices_of(c_, p, count, where);
+  std::vector<std::uint32_t> remap(count, UINT32_MAX), kept, local(idx.size());
+  for (const std::uint32_t i : idx) remap[i] = 0;
+  for (std::uint32_t i = 0; i < count; ++i)
+    if (remap[i] == 0) remap[i] = std::uint32_t(kept.size()), kept.push_back(i);
+  for (std::size_t i = 0; i < idx.size(); ++i) local[i] = remap[idx[i]];
+  const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+  std::vector<Vec3> positions;
+  for (const std::uint32_t v : kept)
+    positions.push_back(canonical_zero(read_vec3(pos, v)));
+  RefineParams params;
+  params.geometry = c_.g;
+  params.radius = c_.radius;
+  params.tolerance = c_.tolerance;
+  params.max_edge = c_.max_edge;
+  params.max_triangles = c_.options.max_triangles;
+  RefinedLines r;
+  try {
+    r = refine_lines(positions, local, mode_of(p), params, c_.refine);
+  } catch (const Error& e) {
+    c_.fail(where + ": " + e.what());
+  }
+  c_.max_deviation = std::max(c_.max_deviation.value_or(0.0), r.max_deviation);
+  if (r.new_vertices.empty()) return;
+  rebuild(prim, kept, r.new_vertices, r.new_positions, std::move(r.indices));
+}
+
+}  // namespace
+
+void convert_meshes(Converter& c) {
+  for (const MeshUnit& u : c.units) {
+    UnitConverter uc(c, u);
+    uc.run();
+  }
+}
+
+}  // namespace curvify::convert_detail

@@ -1,0 +1,532 @@
+// Placement (docs/format.md, section 5): object placement bakes node scale (and the shear a
+// non-uniformly scaled parent gives a rotated child) into meshes and keeps node translations
+// and rotations, which become isometries T(exp(t/R)) Rot(r); world placement bakes world
+// transforms into meshes and flattens the hierarchy. Skins and animations are adjusted so that
+// the Euclidean fallback looks and moves exactly as before wherever that is possible.
+//
+// Object placement, for node n with local T_n R_n S_n (S_n diagonal for TRS, R_n^T A for a
+// matrix node) and parent bake B_p: the bake is B_n = R_n^T B_p R_n S_n, the new translation
+// t'_n = B_p t_n, the rotation is kept. Then W'_n B_n = W_n for the new rigid world W'_n.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "converter.h"
+
+namespace curvify::convert_detail {
+
+namespace {
+
+const char* kInstancing = "EXT_mesh_gpu_instancing";
+
+Vec3 vec3_of(const std::vector<double>& v, Vec3 fallback) {
+  return v.size() == 3 ? Vec3{v[0], v[1], v[2]} : fallback;
+}
+
+Quat quat_of(const std::vector<double>& v) {
+  if (v.size() != 4) return {};
+  Quat q{v[0], v[1], v[2], v[3]};
+  const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (!(n > 0)) return {};
+  return {q.x / n, q.y / n, q.z / n, q.w / n};
+}
+
+std::string node_name(const tinygltf::Model& doc, int i) {
+  std::string s = "nodes[" + std::to_string(i) + "]";
+  if (!doc.nodes[i].name.empty()) s += " '" + doc.nodes[i].name + "'";
+  return s;
+}
+
+bool is_multiple_of_identity(const Mat3& m) {
+  const double s = m.m[0][0];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(m.m[i][j] - (i == j ? s : 0.0)) > 1e-12 * std::max(1.0, std::abs(s)))
+        return false;
+  return true;
+}
+
+// Key for deduplicating meshes and skins by their bake (bitwise).
+std::array<double, 12> bake_key(const Affine& a) {
+  return {a.a.m[0][0], a.a.m[0][1], a.a.m[0][2], a.a.m[1][0], a.a.m[1][1], a.a.m[1][2],
+          a.a.m[2][0], a.a.m[2][1], a.a.m[2][2], a.t.x,       a.t.y,       a.t.z};
+}
+
+bool has_light(const tinygltf::Node& n) { return n.extensions.count("KHR_lights_punctual") > 0; }
+
+}  // namespace
+
+void expand_instancing(Converter& c) {
+  auto& doc = c.doc;
+  std::size_t expanded = 0;
+  const std::size_t n_nodes = doc.nodes.size();
+  for (std::size_t i = 0; i < n_nodes; ++i) {
+    const auto it = doc.nodes[i].extensions.find(kInstancing);
+    if (it == doc.nodes[i].extensions.end()) continue;
+    const std::string where = node_name(doc, int(i)) + ": " + kInstancing;
+    const tinygltf::Value& attrs = it->second.Get("attributes");
+    if (!attrs.IsObject()) c.fail(where + ": no attributes");
+    const AccessorData* parts[3] = {nullptr, nullptr, nullptr};
+    const char* names[3] = {"TRANSLATION", "ROTATION", "SCALE"};
+    std::size_t count = 0;
+    bool have_count = false;
+    for (int k = 0; k < 3; ++k) {
+      if (!attrs.Has(names[k])) continue;
+      const int acc = attrs.Get(names[k]).GetNumberAsInt();
+      parts[k] = &c.scene.accessor(acc);
+      c.replaced.insert(acc);
+      if (have_count && parts[k]->count != count)
+        c.fail(where + ": attribute " + names[k] + " has " + std::to_string(parts[k]->count) +
+               " elements, not " + std::to_string(count));
+      count = parts[k]->count, have_count = true;
+    }
+    const int mesh = doc.nodes[i].mesh;
+    for (std::size_t k = 0; k < count; ++k) {
+      tinygltf::Node child;
+      child.name = doc.nodes[i].name + "#" + std::to_string(k);
+      child.mesh = mesh;
+      if (parts[0]) child.translation = {parts[0]->get(k, 0), parts[0]->get(k, 1), parts[0]->get(k, 2)};
+      if (parts[1])
+        child.rotation = {parts[1]->get(k, 0), parts[1]->get(k, 1), parts[1]->get(k, 2),
+                          parts[1]->get(k, 3)};
+      if (parts[2]) child.scale = {parts[2]->get(k, 0), parts[2]->get(k, 1), parts[2]->get(k, 2)};
+      doc.nodes.push_back(std::move(child));
+      doc.nodes[i].children.push_back(int(doc.nodes.size() - 1));
+    }
+    doc.nodes[i].mesh = -1;
+    doc.nodes[i].extensions.erase(kInstancing);
+    expanded += count;
+  }
+  if (expanded == 0) return;
+  for (auto* list : {&doc.extensionsUsed, &doc.extensionsRequired}) std::erase(*list, kInstancing);
+  c.warn(std::string(kInstancing) + ": " + std::to_string(expanded) +
+         " instances expanded into nodes (instances are placed as nodes in curved space)");
+}
+
+void compute_transforms(Converter& c) {
+  const auto& doc = c.doc;
+  const std::size_t n = doc.nodes.size();
+  c.parent.assign(n, -1);
+  c.local.assign(n, Affine{});
+  c.world.assign(n, Affine{});
+  for (std::size_t i = 0; i < n; ++i) {
+    const tinygltf::Node& node = doc.nodes[i];
+    for (const int child : node.children) {
+      if (child < 0 || std::size_t(child) >= n)
+        c.fail(node_name(doc, int(i)) + ": child " + std::to_string(child) + " is out of range");
+      if (c.parent[child] != -1)
+        c.fail(node_name(doc, child) + " has two parents (" + std::to_string(c.parent[child]) +
+               " and " + std::to_string(i) + ")");
+      c.parent[child] = int(i);
+    }
+    if (node.matrix.size() == 16) {
+      Mat4 m;
+      std::copy(node.matrix.begin(), node.matrix.end(), m.m.begin());
+      if (m(3, 0) != 0 || m(3, 1) != 0 || m(3, 2) != 0 || m(3, 3) != 1)
+        c.fail(node_name(doc, int(i)) + ": matrix is not affine (last row " +
+               std::to_string(m(3, 0)) + " " + std::to_string(m(3, 1)) + " " +
+               std::to_string(m(3, 2)) + " " + std::to_string(m(3, 3)) + ")");
+      c.local[i] = Affine::from_mat4(m);
+    } else {
+      const Mat3 r = rotation_matrix(quat_of(node.rotation));
+      c.local[i] = {r * Mat3::diagonal(vec3_of(node.scale, {1, 1, 1})),
+                    vec3_of(node.translation, {0, 0, 0})};
+    }
+    for (const auto& row : c.local[i].a.m)
+      for (const double v : row)
+        if (!std::isfinite(v)) c.fail(node_name(doc, int(i)) + ": transform is not finite");
+  }
+  c.order.clear();
+  std::vector<int> stack;
+  for (std::size_t i = n; i-- > 0;)
+    if (c.parent[i] == -1) stack.push_back(int(i));
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    c.order.push_back(i);
+    c.world[i] = c.parent[i] >= 0 ? c.world[c.parent[i]] * c.local[i] : c.local[i];
+    const auto& ch = doc.nodes[i].children;
+    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
+  }
+  if (c.order.size() != n) c.fail("the node hierarchy has a cycle");
+}
+
+namespace {
+
+// Assigns a unit (mesh copy) to node i's mesh for a given bake.
+void assign_unit(Converter& c, std::map<std::pair<int, std::array<double, 12>>, int>& units,
+                 std::vector<int>& mesh_used, int node, const Affine& bake) {
+  auto& doc = c.doc;
+  const int mesh = doc.nodes[node].mesh;
+  if (mesh < 0) return;
+  if (std::size_t(mesh) >= doc.meshes.size())
+    c.fail(node_name(doc, node) + ": mesh " + std::to_string(mesh) + " is out of range");
+  const auto key = std::make_pair(mesh, bake_key(bake));
+  auto it = units.find(key);
+  if (it == units.end()) {
+    int target = mesh;
+    if (mesh_used[mesh]) {
+      // The same mesh with another bake: a copy (sharing accessors until they change).
+      doc.meshes.push_back(doc.meshes[mesh]);
+      target = int(doc.meshes.size() - 1);
+      mesh_used.push_back(1);
+    }
+    mesh_used[mesh] = 1;
+    c.units.push_back({target, bake, {}});
+    it = units.emplace(key, int(c.units.size() - 1)).first;
+  }
+  MeshUnit& u = c.units[it->second];
+  u.nodes.push_back(node);
+  doc.nodes[node].mesh = u.mesh;
+}
+
+std::vector<char> scale_animated_nodes(const tinygltf::Model& doc) {
+  std::vector<char> r(doc.nodes.size(), 0);
+  for (const auto& a : doc.animations)
+    for (const auto& ch : a.channels)
+      if (ch.target_path == "scale" && ch.target_node >= 0 &&
+          std::size_t(ch.target_node) < r.size())
+        r[ch.target_node] = 1;
+  return r;
+}
+
+std::vector<char> joint_nodes(const tinygltf::Model& doc) {
+  std::vector<char> r(doc.nodes.size(), 0);
+  for (const auto& s : doc.skins)
+    for (const int j : s.joints)
+      if (j >= 0 && std::size_t(j) < r.size()) r[j] = 1;
+  return r;
+}
+
+void place_object(Converter& c) {
+  auto& doc = c.doc;
+  const std::size_t n = doc.nodes.size();
+  c.nodes.assign(n, NodePlacement{});
+  std::vector<Mat3> bake(n);
+  const std::vector<char> scale_animated = scale_animated_nodes(doc);
+  std::map<std::pair<int, std::array<double, 12>>, int> units;
+  std::vector<int> mesh_used(doc.meshes.size(), 0);
+  for (const int i : c.order) {
+    const tinygltf::Node& node = doc.nodes[i];
+    const int p = c.parent[i];
+    const Mat3 parent_bake = p >= 0 ? bake[p] : Mat3{};
+    Mat3 rot, shape;
+    Quat q;
+    Vec3 t = c.local[i].t;
+    NodePlacement& out = c.nodes[i];
+    if (node.matrix.size() == 16) {
+      rot = polar_rotation(c.local[i].a);
+      shape = rot.transposed() * c.local[i].a;
+      q = quaternion_of(rot);
+    } else {
+      q = quat_of(node.rotation);
+      rot = rotation_matrix(q);
+      Vec3 s = vec3_of(node.scale, {1, 1, 1});
+      // A zero scale that an animation later grows cannot be baked: keep 1 there.
+      if (scale_animated[i]) {
+        if (s.x == 0) s.x = 1;
+        if (s.y == 0) s.y = 1;
+        if (s.z == 0) s.z = 1;
+      }
+      out.static_scale = s;
+      shape = Mat3::diagonal(s);
+    }
+    bake[i] = rot.transposed() * parent_bake * rot * shape;
+    out.translation = parent_bake * t;
+    out.rotation = q;
+    out.parent_bake = parent_bake;
+    const Affine rigid{rot, out.translation};
+    out.new_world = p >= 0 ? c.nodes[p].new_world * rigid : rigid;
+    assign_unit(c, units, mesh_used, i, Affine{bake[i], {}});
+  }
+  // Meshes no node uses are still ported (as if at the origin, unscaled).
+  for (std::size_t m = 0; m < mesh_used.size() && m < doc.meshes.size(); ++m)
+    if (!mesh_used[m]) c.units.push_back({int(m), Affine{}, {}});
+}
+
+void place_world(Converter& c) {
+  auto& doc = c.doc;
+  const std::size_t n = doc.nodes.size();
+  const std::vector<char> joints = joint_nodes(doc);
+  c.nodes.assign(n, NodePlacement{});
+  std::map<std::pair<int, std::array<double, 12>>, int> units;
+  std::vector<int> mesh_used(doc.meshes.size(), 0);
+  std::vector<int> mesh_node(n, -1);  // a mesh split off a node that must stay rigid
+  // Skeletons stay trees (glTF requires the joints of a skin to have a common root): joints and
+  // their ancestors keep their parents, with rigid local transforms. Everything else becomes a
+  // root.
+  std::vector<char> keep(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (joints[i])
+      for (int x = int(i); x >= 0 && !keep[x]; x = c.parent[x]) keep[x] = 1;
+  const std::vector<int> order = c.order;
+  for (const int i : order) {
+    const Affine w = c.world[i];  // a copy: c.world grows below
+    c.nodes[i].flattened = !keep[i];
+    const Mat3 rot = polar_rotation(w.a);
+    const bool has_mesh = doc.nodes[i].mesh >= 0;
+    const bool rigid_role = doc.nodes[i].camera >= 0 || has_light(doc.nodes[i]) || joints[i];
+    int target = i;
+    if (has_mesh && rigid_role) {
+      // The node keeps its camera/light/joint role at its rigid world placement; its mesh goes
+      // to a new node at the identity.
+      tinygltf::Node m;
+      m.name = doc.nodes[i].name.empty() ? "mesh" : doc.nodes[i].name + " (mesh)";
+      m.mesh = doc.nodes[i].mesh;
+      m.skin = doc.nodes[i].skin;
+      m.weights = doc.nodes[i].weights;
+      doc.nodes[i].mesh = -1;
+      doc.nodes[i].skin = -1;
+      doc.nodes[i].weights.clear();
+      doc.nodes.push_back(std::move(m));
+      target = int(doc.nodes.size() - 1);
+      mesh_node[i] = target;
+      c.nodes.push_back(NodePlacement{});
+      c.nodes[target].flattened = true;
+      c.parent.push_back(-1);
+      c.local.push_back(Affine{});
+      c.world.push_back(w);
+      c.order.push_back(target);
+    }
+    NodePlacement& self = c.nodes[i];
+    if (has_mesh && !rigid_role) {
+      self.translation = {};
+      self.rotation = {};
+      self.new_world = Affine{};
+    } else {
+      self.new_world = Affine{rot, w.t};
+      Affine local = self.new_world;
+      const int p = c.parent[i];
+      if (keep[i] && p >= 0) {  // relative to the kept parent (rigid, so invertible)
+        Affine parent_inverse;
+        invert(c.nodes[p].new_world, parent_inverse);
+        local = parent_inverse * self.new_world;
+        local.a = polar_rotation(local.a);  // exactly a rotation again
+      }
+      self.translation = local.t;
+      self.rotation = quaternion_of(local.a);
+    }
+    if (has_mesh) {
+      c.nodes[target].new_world = Affine{};
+      assign_unit(c, units, mesh_used, target, w);
+    }
+  }
+  for (std::size_t m = 0; m < mesh_used.size() && m < doc.meshes.size(); ++m)
+    if (!mesh_used[m]) c.units.push_back({int(m), Affine{}, {}});
+  // Flatten: every node a root (kept skeleton nodes keep their kept children); each scene lists
+  // its whole former tree (preorder).
+  std::vector<std::vector<int>> children(doc.nodes.size());
+  for (std::size_t i = 0; i < n; ++i) children[i] = doc.nodes[i].children;
+  for (std::size_t i = 0; i < doc.nodes.size(); ++i) {
+    auto& ch = doc.nodes[i].children;
+    if (i < n && keep[i])
+      std::erase_if(ch, [&](int x) { return !(x >= 0 && std::size_t(x) < n && keep[x]); });
+    else
+      ch.clear();
+  }
+  for (auto& scene : doc.scenes) {
+    std::vector<int> flat, stack(scene.nodes.rbegin(), scene.nodes.rend());
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      if (i < 0 || std::size_t(i) >= doc.nodes.size()) continue;
+      const bool owned = std::size_t(i) < n && keep[i] && c.parent[i] >= 0;
+      if (!owned) flat.push_back(i);
+      if (std::size_t(i) < mesh_node.size() && mesh_node[i] >= 0) flat.push_back(mesh_node[i]);
+      if (std::size_t(i) < children.size())
+        for (auto it = children[i].rbegin(); it != children[i].rend(); ++it) stack.push_back(*it);
+    }
+    scene.nodes = flat;
+  }
+  for (std::size_t i = 0; i < c.parent.size(); ++i)
+    if (!(i < n && keep[i])) c.parent[i] = -1;
+  // Remember the split for weights channels (convert_animations).
+  for (auto& a : doc.animations)
+    for (auto& ch : a.channels)
+      if (ch.target_path == "weights" && ch.target_node >= 0 && std::size_t(ch.target_node) < n &&
+          mesh_node[ch.target_node] >= 0)
+        ch.target_node = mesh_node[ch.target_node];
+}
+
+}  // namespace
+
+void place_nodes(Converter& c) {
+  if (c.placement == Placement::object)
+    place_object(c);
+  else
+    place_world(c);
+}
+
+void convert_skins(Converter& c) {
+  auto& doc = c.doc;
+  std::map<std::pair<int, std::array<double, 12>>, int> done;
+  std::vector<char> skin_used(doc.skins.size(), 0);
+  for (const MeshUnit& u : c.units) {
+    for (const int node : u.nodes) {
+      const int s = doc.nodes[node].skin;
+      if (s < 0) continue;
+      if (std::size_t(s) >= doc.skins.size())
+        c.fail(node_name(doc, node) + ": skin " + std::to_string(s) + " is out of range");
+      const auto key = std::make_pair(s, bake_key(u.bake));
+      if (auto it = done.find(key); it != done.end()) {
+        doc.nodes[node].skin = it->second;
+        continue;
+      }
+      int target = s;
+      if (skin_used[s]) {
+        doc.skins.push_back(doc.skins[s]);
+        target = int(doc.skins.size() - 1);
+      }
+      skin_used[s] = 1;
+      done.emplace(key, target);
+      doc.nodes[node].skin = target;
+      const std::string where = "skins[" + std::to_string(s) + "]";
+      tinygltf::Skin& skin = doc.skins[target];
+      Affine unbake;
+      if (!invert(u.bake, unbake)) {
+        c.warn(where + ": the baked transform of its mesh is singular; inverse bind matrices "
+                       "left unchanged (the fallback may deform differently)");
+        continue;
+      }
+      const std::size_t joints = skin.joints.size();
+      std::vector<float> values(joints * 16);
+      const AccessorData* ibm =
+          skin.inverseBindMatrices >= 0 ? &c.scene.accessor(skin.inverseBindMatrices) : nullptr;
+      if (ibm && ibm->count < joints)
+        c.fail(where + ": inverseBindMatrices has " + std::to_string(ibm->count) +
+               " matrices for " + std::to_string(joints) + " joints");
+      bool changed = false;
+      for (std::size_t j = 0; j < joints; ++j) {
+        const int jn = skin.joints[j];
+        if (jn < 0 || std::size_t(jn) >= c.nodes.size())
+          c.fail(where + ": joint " + std::to_string(jn) + " is out of range");
+        Mat4 m = Mat4::identity();
+        if (ibm)
+          for (int k = 0; k < 16; ++k) m.m[k] = ibm->get(j, k);
+        Affine new_world_inv;
+        invert(c.nodes[jn].new_world, new_world_inv);  // rigid: always invertible
+        const Affine adjusted = new_world_inv * c.world[jn] * Affine::from_mat4(m) * unbake;
+        const Mat4 out = adjusted.to_mat4();
+        for (int k = 0; k < 16; ++k) {
+          values[j * 16 + k] = float(out.m[k]);
+          if (values[j * 16 + k] != float(m.m[k])) changed = true;
+        }
+      }
+      if (changed)
+        skin.inverseBindMatrices = c.replace_accessor(
+            skin.inverseBindMatrices, AccessorData::from_floats(TINYGLTF_TYPE_MAT4, values),
+            "inverseBindMatrices");
+    }
+  }
+  for (std::size_t s = 0; s < skin_used.size(); ++s)
+    if (skin_used[s])
+      c.warn("skins[" + std::to_string(s) +
+             "]: the skinned mesh is ported in its bind pose; skinning applies to the Euclidean "
+             "fallback only");
+}
+
+void convert_animations(Converter& c) {
+  auto& doc = c.doc;
+  for (std::size_t ai = 0; ai < doc.animations.size(); ++ai) {
+    tinygltf::Animation& anim = doc.animations[ai];
+    const std::string where = "animations[" + std::to_string(ai) + "]";
+    std::size_t dropped = 0, scaled = 0, sheared = 0;
+    std::vector<tinygltf::AnimationChannel> kept;
+    std::map<std::pair<int, std::array<double, 12>>, int> sampler_for;
+    for (auto& ch : anim.channels) {
+      if (ch.target_node < 0 || std::size_t(ch.target_node) >= c.nodes.size() ||
+          ch.sampler < 0 || std::size_t(ch.sampler) >= anim.samplers.size())
+        c.fail(where + ": a channel's node or sampler is out of range");
+      const NodePlacement& np = c.nodes[ch.target_node];
+      if (ch.target_path == "weights") {
+        kept.push_back(ch);
+        continue;
+      }
+      if (np.flattened) {
+        ++dropped;
+        for (const int acc : {anim.samplers[ch.sampler].input, anim.samplers[ch.sampler].output})
+          if (acc >= 0) c.replaced.insert(acc);
+        continue;
+      }
+      // Object placement: the new translation is B_parent t; scale keys lose the baked scale.
+      Affine map;
+      bool transform = false;
+      if (ch.target_path == "translation" && !np.parent_bake.is_identity()) {
+        map.a = np.parent_bake;
+        transform = true;
+      } else if (ch.target_path == "rotation" && !is_multiple_of_identity(np.parent_bake)) {
+        ++sheared;
+      } else if (ch.target_path == "scale") {
+        ++scaled;
+        const Vec3 s = np.static_scale;
+        if (!(s == Vec3{1, 1, 1})) {
+          map.a = Mat3::diagonal({s.x != 0 ? 1 / s.x : 1, s.y != 0 ? 1 / s.y : 1,
+                                  s.z != 0 ? 1 / s.z : 1});
+          transform = true;
+        }
+      }
+      if (transform) {
+        const auto key = std::make_pair(ch.sampler, bake_key(map));
+        auto it = sampler_for.find(key);
+        if (it == sampler_for.end()) {
+          tinygltf::AnimationSampler sampler = anim.samplers[ch.sampler];
+          const AccessorData& in = c.scene.accessor(sampler.output);
+          if (in.components() != 3)
+            c.fail(where + ": a " + ch.target_path + " sampler output is not VEC3");
+          std::vector<float> values(in.count * 3);
+          for (std::size_t k = 0; k < in.count; ++k) {
+            const Vec3 v = map.a * Vec3{in.get(k, 0), in.get(k, 1), in.get(k, 2)};
+            values[k * 3] = float(v.x), values[k * 3 + 1] = float(v.y),
+            values[k * 3 + 2] = float(v.z);
+          }
+          // A new sampler (the old one may serve other channels; unused ones go below).
+          sampler.output = c.replace_accessor(
+              sampler.output, AccessorData::from_floats(TINYGLTF_TYPE_VEC3, values));
+          anim.samplers.push_back(sampler);
+          const int index = int(anim.samplers.size() - 1);
+          it = sampler_for.emplace(key, index).first;
+        }
+        ch.sampler = it->second;
+      }
+      kept.push_back(ch);
+    }
+    anim.channels = std::move(kept);
+    if (dropped)
+      c.warn(where + ": " + std::to_string(dropped) +
+             " translation/rotation/scale channels removed: world placement flattens and bakes "
+             "the nodes they move (use object placement to keep them)");
+    if (scaled)
+      c.warn(where + ": " + std::to_string(scaled) +
+             " scale channels kept for the Euclidean fallback only: scale is not an isometry");
+    if (sheared)
+      c.warn(where + ": " + std::to_string(sheared) +
+             " rotation channels under a non-uniformly scaled parent: the fallback is exact only "
+             "in the rest pose");
+  }
+  // Drop samplers no channel uses and animations left without channels.
+  std::vector<tinygltf::Animation> animations;
+  for (auto& anim : doc.animations) {
+    if (anim.channels.empty()) {
+      for (const auto& s : anim.samplers) c.replaced.insert(s.input), c.replaced.insert(s.output);
+      continue;
+    }
+    std::vector<int> remap(anim.samplers.size(), -1);
+    std::vector<tinygltf::AnimationSampler> samplers;
+    for (auto& ch : anim.channels) {
+      if (remap[ch.sampler] < 0) {
+        remap[ch.sampler] = int(samplers.size());
+        samplers.push_back(anim.samplers[ch.sampler]);
+      }
+      ch.sampler = remap[ch.sampler];
+    }
+    for (std::size_t s = 0; s < anim.samplers.size(); ++s)
+      if (remap[s] < 0)
+        c.replaced.insert(anim.samplers[s].input), c.replaced.insert(anim.samplers[s].output);
+    anim.samplers = std::move(samplers);
+    animations.push_back(std::move(anim));
+  }
+  doc.animations = std::move(animations);
+}
+
+}  // namespace curvify::convert_detail

@@ -1,0 +1,177 @@
+#include "port.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace curvify::convert_detail {
+
+namespace {
+
+constexpr std::size_t kChunk = 4096;
+constexpr double kFloatEpsilon = 6e-8;  // float32: 24 bits (math.md, Precision)
+
+void store(const Isometry* frame_inverse, std::span<const Vec4> in, float* out) {
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Vec4 v = frame_inverse ? frame_inverse->m * in[i] : in[i];
+    out[i * 4] = float(v.x), out[i * 4 + 1] = float(v.y), out[i * 4 + 2] = float(v.z),
+    out[i * 4 + 3] = float(v.w);
+  }
+}
+
+Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::string& where) {
+  const AccessorData& P = c.scene.accessor(pos);
+  const std::size_t n = P.count;
+  const AccessorData* N = nrm >= 0 ? &c.scene.accessor(nrm) : nullptr;
+  const AccessorData* T = tan >= 0 ? &c.scene.accessor(tan) : nullptr;
+  if (N && (N->count != n || N->components() != 3)) c.fail(where + ": NORMAL does not match POSITION");
+  if (T && (T->count != n || T->components() != 4)) c.fail(where + ": TANGENT does not match POSITION");
+
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 p = read_vec3(P, i);
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  Converter::Ported out;
+  const Isometry* frame_inverse = nullptr;
+  Isometry inv;
+  if (n > 0) {
+    const Vec3 centre = (lo + hi) * 0.5;
+    const double half = length(hi - lo) * 0.5;
+    const bool use = c.placement == Placement::world ? !(centre == Vec3{})
+                                                      : length(centre) > half;
+    if (use) {
+      out.frame = translation(c.g, exp_map(c.g, centre / c.radius));
+      inv = inverse(c.g, *out.frame);
+      frame_inverse = &inv;
+    }
+  }
+  // Written in place into the accessors' bytes: no temporary copies of a million vertices.
+  AccessorData p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+  AccessorData n4 = N ? float_accessor(TINYGLTF_TYPE_VEC4, n) : AccessorData{};
+  AccessorData t4 = T ? float_accessor(TINYGLTF_TYPE_VEC4, n) : AccessorData{};
+  std::vector<Vec3> xs(kChunk), dirs(kChunk);
+  std::vector<Vec4> pts(kChunk), vecs(kChunk);
+  const double inv_r = 1.0 / c.radius;
+  double w_max = -INFINITY, w_min = INFINITY;  // how far the stored points reach
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = std::min(kChunk, n - start);
+    for (std::size_t i = 0; i < m; ++i) xs[i] = read_vec3(P, start + i) * inv_r;
+    const std::span<const Vec3> x(xs.data(), m);
+    if (N) {
+      for (std::size_t i = 0; i < m; ++i) dirs[i] = read_vec3(*N, start + i);
+      port_points_and_normals(c.g, x, std::span(dirs.data(), m), pts, vecs);
+      store(frame_inverse, std::span(vecs.data(), m), float_data(n4) + start * 4);
+    } else {
+      port_points(c.g, x, pts);
+    }
+    float* stored = float_data(p4) + start * 4;
+    store(frame_inverse, std::span(pts.data(), m), stored);
+    if (T) {
+      for (std::size_t i = 0; i < m; ++i) dirs[i] = read_vec3(*T, start + i);
+      port_points_and_normals(c.g, x, std::span(dirs.data(), m), pts, vecs);
+      store(frame_inverse, std::span(vecs.data(), m), float_data(t4) + start * 4);
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const double w = stored[i * 4 + 3];
+      w_max = std::max(w_max, w), w_min = std::min(w_min, w);
+    }
+  }
+  // The distance of the farthest stored point from the origin: acosh(w) (H), acos(w) (S),
+  // and for flat space the extent of the stored coordinates.
+  double local_max = 0;
+  if (n > 0) {
+    if (c.g == Geometry::hyperbolic) local_max = std::acosh(std::max(1.0, w_max));
+    else if (c.g != Geometry::euclidean) local_max = std::acos(std::clamp(w_min, -1.0, 1.0));
+  }
+  // float32 rounds each coordinate by 6e-8 of its size. A drawn hyperbolic point at distance
+  // D (coordinates ~cosh D) moves by about 6e-8 cosh^2 D: the relative errors of x and w
+  // change the ray x/w that the GPU projects, and the metric stretches that by cosh^2 D
+  // (measured: D = 5 gives 5e-4; math.md's 6e-8 e^D holds for one coordinate, not the ray).
+  const double reference =
+      c.tolerance > 0 ? c.tolerance
+                      : kDefaultRelativeTolerance * std::max(length(c.box_max - c.box_min), 1e-30);
+  const double float_error =
+      kFloatEpsilon * (c.g == Geometry::hyperbolic ? std::pow(std::cosh(local_max), 2) : 1.0) *
+      c.radius;
+  if (float_error > reference)
+    c.warn(where + ": stored 4D coordinates reach curved distance " + std::to_string(local_max) +
+           " from their frame, where float32 keeps only about " + std::to_string(float_error) +
+           " (source units), more than " + std::to_string(reference) +
+           (c.placement == Placement::object ? "; world placement adds frames"
+                                             : "; use a larger radius"));
+  if (out.frame && c.g == Geometry::hyperbolic) {
+    // The frame inverse is applied in double to points with coordinates ~e^D.
+    const double d = distance(c.g, origin(), *out.frame * origin());
+    const double double_error = 1.1e-16 * std::exp(2 * (d + local_max)) * c.radius;
+    if (double_error > reference)
+      c.warn(where + ": the primitive lies at curved distance " + std::to_string(d) +
+             "; even double precision keeps its frame-relative coordinates only to about " +
+             std::to_string(double_error) + " (source units); use a larger radius");
+  }
+  out.position4d = c.scene.add_accessor(std::move(p4));
+  if (N) out.normal4d = c.scene.add_accessor(std::move(n4));
+  if (T) out.tangent4d = c.scene.add_accessor(std::move(t4));
+  return out;
+}
+
+}  // namespace
+
+void port_primitive(Converter& c, const MeshUnit& u, int prim) {
+  tinygltf::Primitive& p = c.doc.meshes[u.mesh].primitives[prim];
+  const std::string where =
+      "meshes[" + std::to_string(u.mesh) + "].primitives[" + std::to_string(prim) + "]";
+  auto find = [&](const char* name) {
+    const auto it = p.attributes.find(name);
+    return it == p.attributes.end() ? -1 : it->second;
+  };
+  const auto key = std::make_tuple(find("POSITION"), find("NORMAL"), find("TANGENT"));
+  auto it = c.ported.find(key);
+  const bool fresh = it == c.ported.end();
+  if (fresh)
+    it = c.ported.emplace(key, compute(c, std::get<0>(key), std::get<1>(key), std::get<2>(key),
+                                       where)).first;
+  const Converter::Ported& ported = it->second;
+  p.attributes["_POSITION4D"] = ported.position4d;
+  if (ported.normal4d >= 0) p.attributes["_NORMAL4D"] = ported.normal4d;
+  if (ported.tangent4d >= 0) p.attributes["_TANGENT4D"] = ported.tangent4d;
+  const std::string ext(kCurvedSpaceExtension);
+  if (ported.frame) {
+    tinygltf::Value::Object obj;
+    obj["frame"] = matrix_value(ported.frame->m);
+    p.extensions[ext] = tinygltf::Value(std::move(obj));
+  } else {
+    p.extensions.erase(ext);
+  }
+
+  // How far the scene reaches (curved units), per node that draws it: only the w row of
+  // C F matters, w = cosh d (H) or cos d (S; elliptic measured on S^3 so that pi/2 shows).
+  const AccessorData& p4 = c.scene.accessor(ported.position4d);
+  std::vector<int> nodes = u.nodes;
+  if (nodes.empty()) nodes.push_back(-1);
+  for (const int node : nodes) {
+    if (!c.measured.insert({ported.position4d, node}).second) continue;
+    Isometry q = node >= 0 ? c.curved_world[node] : Isometry{};
+    if (ported.frame) q = q * *ported.frame;
+    double reach = 0;
+    if (c.g == Geometry::euclidean) {
+      for (std::size_t i = 0; i < p4.count; ++i)
+        reach = std::max(reach, length((q.m * read_vec4(p4, i)).xyz()));
+    } else {
+      const double r0 = q.m(3, 0), r1 = q.m(3, 1), r2 = q.m(3, 2), r3 = q.m(3, 3);
+      double w_max = -INFINITY, w_min = INFINITY;
+      for (std::size_t i = 0; i < p4.count; ++i) {
+        const Vec4 v = read_vec4(p4, i);
+        const double w = r0 * v.x + r1 * v.y + r2 * v.z + r3 * v.w;
+        w_max = std::max(w_max, w), w_min = std::min(w_min, w);
+      }
+      if (p4.count > 0)
+        reach = c.g == Geometry::hyperbolic ? std::acosh(std::max(1.0, w_max))
+                                            : std::acos(std::clamp(w_min, -1.0, 1.0));
+    }
+    c.max_curved_distance = std::max(c.max_curved_distance, reach);
+  }
+}
+
+}  // namespace curvify::convert_detail

@@ -1,0 +1,13 @@
+// Porting a primitive (docs/format.md, sections 4 and 5): _POSITION4D by the exponential map,
+// _NORMAL4D and _TANGENT4D by parallel transport (math.md, Eq. 29 and 30), in double, stored
+// as float; a frame F = T(exp(c / R)) around the primitive's bounding-box centre c keeps the
+// stored coordinates small where that matters (always in world placement).
+#pragma once
+
+#include "converter.h"
+
+namespace curvify::convert_detail {
+
+void port_primitive(Converter& c, const MeshUnit& u, int prim);
+
+}  // namespace curvify::convert_detail

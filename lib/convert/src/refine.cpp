@@ -1,0 +1,664 @@
+// Adaptive refinement of triangle patches (math.md, "Adaptive refinement").
+//
+// Connectivity is by welded position, so UV and normal seams do not open. Every split bisects
+// one welded edge in every face that shares it, so there are never T-junctions; a new vertex
+// takes the Euclidean midpoint (it lies on the ideal surface) and one attribute vertex (a
+// "wedge") per distinct pair of corner wedges, so seams stay seams.
+//
+// The surface is kept as a face array with neighbour links across each edge (a face-based
+// half-edge structure, all in flat arrays: a bisection touches the two faces of the edge and
+// their neighbours, nothing is hashed). Edges that are not shared by exactly two faces in a
+// plain way - non-manifold edges, edges of degenerate faces (a repeated welded vertex), edges
+// of a triangle that also appears reversed or twice - are "shared" edges, kept in a map from
+// the welded edge to all its faces, and bisected in all of them at once. No face is dropped.
+// (An OpenMesh TriMesh held the manifold part in a first version; its general-purpose split
+// costs about 2.5 us an edge on the development machine, too slow for a million output
+// triangles a second, so OpenMesh now serves the connectivity analysis in connectivity.cpp.)
+//
+// A face is split at its most deviating failing edge (midpoint deviation from the geodesic
+// segment, or geodesic length over max_edge); when every edge passes but the centroid is too
+// far from the geodesic plane, at its longest edge. Faces are measured in rounds (breadth first: a
+// depth-first order can spiral into ever smaller similar triangles around a fixed point), and
+// faces a split touches are measured again, so every output face was measured after its last
+// change.
+#include <algorithm>
+#include <array>
+#include <map>
+#include <string>
+#include <unordered_map>
+
+#include "convert_internal.h"
+
+namespace curvify {
+
+namespace {
+
+using convert_detail::DeviationContext;
+using convert_detail::edge_key;
+
+constexpr std::uint32_t kBoundary = UINT32_MAX;      // no face across the edge
+constexpr std::uint32_t kShared = UINT32_MAX - 1;    // see Refiner::shared_
+constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repeated vertex)
+
+enum EdgeState : std::uint8_t { kUnknown = 0, kPass = 1, kFail = 2, kStuck = 3 };
+
+struct Face {
+  std::uint32_t w[3];   // corner wedges
+  std::uint32_t v[3];   // welded vertices
+  std::uint32_t nb[3];  // across edge i = (v[i], v[i+1]): a face, kBoundary, kShared or kZero
+  std::uint32_t origin;
+  float edge_s2[3];     // cached edge deviations (s2), valid when edge_state[i] != kUnknown
+  float dev_s2;         // the face's deviation when last measured
+  std::uint8_t edge_state[3];
+  std::uint8_t queued, touched;
+};
+
+class Refiner {
+ public:
+  Refiner(std::span<const Patch> patches, const RefineParams& params);
+  RefineResult run();
+
+ private:
+  struct NewWedge {
+    std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint
+    std::uint32_t vertex;
+  };
+  struct WedgePair {
+    std::uint32_t w_u, w_v, id;
+  };
+
+  std::uint32_t patch_of(std::uint32_t wedge) const {
+    return std::uint32_t(std::upper_bound(wedge_base_.begin(), wedge_base_.end(), wedge) -
+                         wedge_base_.begin() - 1);
+  }
+  bool edge_fails(std::uint32_t u, std::uint32_t v, double& s2) const {
+    if (u > v) std::swap(u, v);
+    return ctx_.segment_fails(pos_[u], pos_[v], p4_[u], p4_[v], s2);
+  }
+  double length2(std::uint32_t u, std::uint32_t v) const {
+    const Vec3 d = pos_[u] - pos_[v];
+    return dot(d, d);
+  }
+  // Edge order for "the longest edge": by length, ties by welded key, so that every face that
+  // holds the same edges (a triangle and its reversed copy) picks the same one.
+  bool longer(std::uint32_t u, std::uint32_t v, double len2, std::uint64_t key) const {
+    const double l = length2(u, v);
+    return l > len2 || (l == len2 && edge_key(u, v) < key);
+  }
+  // The slot of face g whose edge joins u and v (either orientation), or -1.
+  int slot_of(const Face& g, std::uint32_t u, std::uint32_t v) const {
+    for (int j = 0; j < 3; ++j) {
+      const std::uint32_t a = g.v[j], b = g.v[(j + 1) % 3];
+      if ((a == u && b == v) || (a == v && b == u)) return j;
+    }
+    return -1;
+  }
+  std::uint32_t wedge_between(std::uint32_t w_at_u, std::uint32_t w_at_v, std::uint32_t m);
+  void link_shared(std::uint32_t f);
+  void unlink_shared(std::uint32_t f);
+  bool split(std::uint32_t f, int i);
+  void bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m);
+  void queue(std::uint32_t f) {
+    Face& x = faces_[f];
+    x.touched = 1;
+    if (!x.queued) x.queued = 1, next_.push_back(f);
+  }
+  void process(std::uint32_t f);
+  void check_budget() const {
+    if (faces_.size() > params_.max_triangles)
+      throw Error("refinement needs more than " + std::to_string(params_.max_triangles) +
+                  " triangles (the --max-triangles limit); raise the tolerance or the limit");
+  }
+
+  const RefineParams params_;
+  DeviationContext ctx_;
+  std::span<const Patch> patches_;
+  std::vector<std::uint32_t> wedge_base_;  // first global wedge of each patch
+  std::vector<std::uint32_t> face_base_;   // first origin of each patch
+  std::uint32_t original_wedges_ = 0;
+
+  convert_detail::ChunkedArray<Vec3> pos_;  // welded vertices
+  convert_detail::ChunkedArray<Point4> p4_;
+  convert_detail::ChunkedArray<std::uint32_t> wedge_vertex_;
+  convert_detail::ChunkedArray<NewWedge> new_wedges_;
+  convert_detail::ChunkedArray<Face> faces_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> shared_;  // edge -> faces
+  std::vector<WedgePair> wedges_seen_;  // scratch of one split
+  // A triangle whose three welded vertices another face already has (a duplicate, or the
+  // reversed copy of double-sided geometry) follows that face: it is not refined itself but
+  // receives the same sub-triangles, with its own corner attributes and orientation.
+  struct Follower {
+    std::uint32_t origin, leader_origin;
+    std::uint32_t w[3];
+  };
+  std::vector<Follower> followers_;
+  std::size_t nonmanifold_edges_ = 0, degenerate_faces_ = 0;
+  convert_detail::HugeVector<std::uint32_t> next_;
+  std::size_t precision_limited_ = 0;
+};
+
+Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params)
+    : params_(params), patches_(patches) {
+  ctx_.g = params.geometry;
+  ctx_.inv_radius = 1.0 / params.radius;
+  ctx_.tolerance = params.tolerance / params.radius;
+  ctx_.max_edge = params.max_edge / params.radius;
+  ctx_.init();
+
+  std::vector<Vec3> all;
+  std::size_t n_faces = 0;
+  for (const Patch& p : patches) {
+    wedge_base_.push_back(std::uint32_t(all.size()));
+    all.insert(all.end(), p.positions.begin(), p.positions.end());
+    n_faces += p.indices.size() / 3;
+  }
+  original_wedges_ = std::uint32_t(all.size());
+  {
+    std::vector<Vec3> welded;
+    const std::vector<std::uint32_t> ids = convert_detail::weld_positions(all, welded);
+    for (const std::uint32_t id : ids) wedge_vertex_.push_back(id);
+    for (const Vec3& p : welded) pos_.push_back(p), p4_.push_back(ctx_.port(p));
+  }
+  all = {};
+  (void)n_faces;
+  std::uint32_t origin = 0;
+  std::map<std::array<std::uint32_t, 3>, std::uint32_t> triples;  // sorted vertices -> origin
+  for (std::size_t pi = 0; pi < patches.size(); ++pi) {
+    face_base_.push_back(origin);
+    const auto& idx = patches[pi].indices;
+    const std::uint32_t base = wedge_base_[pi];
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3, ++origin) {
+      Face f{};
+      for (int k = 0; k < 3; ++k) {
+        f.w[k] = base + idx[t + k];
+        f.v[k] = wedge_vertex_[f.w[k]];
+      }
+      f.origin = origin;
+      if (f.v[0] != f.v[1] && f.v[1] != f.v[2] && f.v[0] != f.v[2]) {
+        std::array<std::uint32_t, 3> key = {f.v[0], f.v[1], f.v[2]};
+        std::sort(key.begin(), key.end());
+        const auto [it, fresh] = triples.emplace(key, origin);
+        if (!fresh) {
+          followers_.push_back({origin, it->second, {f.w[0], f.w[1], f.w[2]}});
+          continue;
+        }
+      }
+      faces_.push_back(f);
+    }
+  }
+  face_base_.push_back(origin);
+
+  // Neighbours: pair the two faces of each welded edge; anything else is a shared edge.
+  struct Use {
+    std::uint64_t key;
+    std::uint32_t face;
+    std::uint32_t slot;
+  };
+  convert_detail::HugeVector<Use> uses;
+  uses.reserve(faces_.size() * 3);
+  std::vector<char> special(faces_.size(), 0);  // degenerate faces: all edges shared
+  for (std::uint32_t f = 0; f < faces_.size(); ++f) {
+    const Face& x = faces_[f];
+    if (x.v[0] == x.v[1] || x.v[1] == x.v[2] || x.v[0] == x.v[2]) special[f] = 1, ++degenerate_faces_;
+    for (std::uint32_t i = 0; i < 3; ++i)
+      if (x.v[i] != x.v[(i + 1) % 3]) uses.push_back({edge_key(x.v[i], x.v[(i + 1) % 3]), f, i});
+  }
+  std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) {
+    return a.key != b.key ? a.key < b.key : a.face != b.face ? a.face < b.face : a.slot < b.slot;
+  });
+  for (std::size_t f = 0; f < faces_.size(); ++f)
+    for (Face& x = faces_[f]; int i : {0, 1, 2}) x.nb[i] = x.v[i] == x.v[(i + 1) % 3] ? kZero : kBoundary;
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    while (j < uses.size() && uses[j].key == uses[i].key) ++j;
+    bool plain = j - i == 2 && uses[i].face != uses[i + 1].face && !special[uses[i].face] &&
+                 !special[uses[i + 1].face];
+    if (plain) {
+      // Two faces with the same three vertices (a reversed or repeated triangle) would give
+      // two distinct edges between the same vertices after a split: keep them shared.
+      const Face &a = faces_[uses[i].face], &b = faces_[uses[i + 1].face];
+      const std::uint32_t oa = a.v[(uses[i].slot + 2) % 3], ob = b.v[(uses[i + 1].slot + 2) % 3];
+      plain = oa != ob;
+    }
+    if (plain) {
+      faces_[uses[i].face].nb[uses[i].slot] = uses[i + 1].face;
+      faces_[uses[i + 1].face].nb[uses[i + 1].slot] = uses[i].face;
+    } else if (j - i > 1 || special[uses[i].face]) {
+      if (j - i > 2) ++nonmanifold_edges_;
+      auto& list = shared_[uses[i].key];
+      for (std::size_t k = i; k < j; ++k) {
+        faces_[uses[k].face].nb[uses[k].slot] = kShared;
+        list.push_back(uses[k].face);
+      }
+    }
+    i = j;
+  }
+}
+
+std::uint32_t Refiner::wedge_between(std::uint32_t w_u, std::uint32_t w_v, std::uint32_t m) {
+  for (const WedgePair& s : wedges_seen_)
+    if (s.w_u == w_u && s.w_v == w_v) return s.id;
+  const std::uint32_t id = original_wedges_ + std::uint32_t(new_wedges_.size());
+  new_wedges_.push_back({w_u, w_v, m});
+  wedge_vertex_.push_back(m);
+  wedges_seen_.push_back({w_u, w_v, id});
+  return id;
+}
+
+void Refiner::link_shared(std::uint32_t f) {
+  const Face& x = faces_[f];
+  for (int i = 0; i < 3; ++i)
+    if (x.nb[i] == kShared) shared_[edge_key(x.v[i], x.v[(i + 1) % 3])].push_back(f);
+}
+
+void Refiner::unlink_shared(std::uint32_t f) {
+  const Face& x = faces_[f];
+  for (int i = 0; i < 3; ++i) {
+    if (x.nb[i] != kShared) continue;
+    const auto it = shared_.find(edge_key(x.v[i], x.v[(i + 1) % 3]));
+    if (it == shared_.end()) continue;
+    auto& list = it->second;
+    const auto pos = std::find(list.begin(), list.end(), f);
+    if (pos != list.end()) list.erase(pos);
+    if (list.empty()) shared_.erase(it);
+  }
+}
+
+// Bisects face f at its edge i and the neighbour across it (if plain), or every face of a
+// shared edge. Returns false when float32 has no point between the ends.
+bool Refiner::split(std::uint32_t f, int i) {
+  std::uint32_t u = faces_[f].v[i], v = faces_[f].v[(i + 1) % 3];
+  if (u > v) std::swap(u, v);
+  const Vec3 pm = blend_position(pos_[u], pos_[v], pos_[u], 0.5, 0.0);
+  if (pm == pos_[u] || pm == pos_[v]) return false;
+  const std::uint32_t m = std::uint32_t(pos_.size());
+  pos_.push_back(pm);
+  p4_.push_back(ctx_.port(pm));
+  wedges_seen_.clear();
+
+  if (faces_[f].nb[i] == kShared) {
+    bisect_shared(u, v, m);
+    check_budget();
+    return true;
+  }
+
+  // Plain bisection of f and (if any) its neighbour g. For a face (c0, c1, c2) split at edge
+  // c0 c1: A = (c0, m, c2) stays in place, B = (m, c1, c2) is new.
+  const std::uint32_t g = faces_[f].nb[i];
+  const int j = g < kZero ? slot_of(faces_[g], u, v) : -1;
+  std::uint32_t halves[2][2];  // [side][0: the half holding the edge's first vertex, 1: second]
+  const std::uint32_t sides[2] = {f, g < kZero ? g : kBoundary};
+  const int slots[2] = {i, j};
+  for (int s = 0; s < 2; ++s) {
+    const std::uint32_t x = sides[s];
+    if (x == kBoundary) break;
+    const int k = slots[s];
+    const Face old = faces_[x];
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    // Wedge at u first: the canonical parent order.
+    const bool u_first = old.v[k] == u;
+    const std::uint32_t mw = u_first ? wedge_between(old.w[k], old.w[k1], m)
+                                     : wedge_between(old.w[k1], old.w[k], m);
+    const std::uint32_t b = std::uint32_t(faces_.size());
+    Face A = old, B = old;
+    A.w[k1] = mw, A.v[k1] = m;
+    B.w[k] = mw, B.v[k] = m;
+    // A: edges (c0, m) [slot k, across: the other side's half], (m, c2) [slot k1 -> B],
+    // (c2, c0) [slot k2, unchanged]. B: (m, c1) [slot k], (c1, c2) [slot k1, old], (c2, m)
+    // [slot k2 -> A].
+    A.nb[k1] = b, A.edge_state[k] = A.edge_state[k1] = kUnknown;
+    B.nb[k2] = x, B.edge_state[k] = B.edge_state[k2] = kUnknown;
+    A.nb[k] = B.nb[k] = kBoundary;  // linked below
+    B.queued = 0;  // B is new (A keeps x's place in the queue)
+    faces_[x] = A;
+    faces_.push_back(B);
+    // The old neighbour across (c1, c2) now borders B.
+    const std::uint32_t n12 = old.nb[k1];
+    if (n12 < kZero) {
+      Face& n = faces_[n12];
+      const int t = slot_of(n, old.v[k1], old.v[k2]);
+      n.nb[t] = b;
+    } else if (n12 == kShared) {
+      auto& list = shared_[edge_key(old.v[k1], old.v[k2])];
+      std::replace(list.begin(), list.end(), x, b);
+    }
+    // halves[s][0] holds u, halves[s][1] holds v (A holds old.v[k], B old.v[k1]).
+    halves[s][0] = old.v[k] == u ? x : b;
+    halves[s][1] = old.v[k] == u ? b : x;
+    queue(x);
+    queue(b);
+  }
+  // Link the halves across the split edge: the u halves together, the v halves together.
+  for (int h = 0; h < 2; ++h) {
+    const std::uint32_t a = halves[0][h];
+    const std::uint32_t c = sides[1] == kBoundary ? kBoundary : halves[1][h];
+    const std::uint32_t end = h == 0 ? u : v;
+    Face& fa = faces_[a];
+    fa.nb[slot_of(fa, end, m)] = c;
+    if (c != kBoundary) {
+      Face& fc = faces_[c];
+      fc.nb[slot_of(fc, end, m)] = a;
+    }
+  }
+  check_budget();
+  return true;
+}
+
+void Refiner::bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m) {
+  const auto it = shared_.find(edge_key(u, v));
+  if (it == shared_.end()) return;
+  std::vector<std::uint32_t> list = it->second;
+  std::sort(list.begin(), list.end());
+  list.erase(std::unique(list.begin(), list.end()), list.end());
+  for (const std::uint32_t e : list) {
+    unlink_shared(e);
+    const Face old = faces_[e];
+    auto mid = [&](std::uint32_t wa, std::uint32_t wb) {
+      if (wedge_vertex_[wa] != u) std::swap(wa, wb);
+      return wedge_between(wa, wb, m);
+    };
+    int rep = -1;
+    for (int k = 0; k < 3; ++k)
+      if (old.v[k] == old.v[(k + 1) % 3]) rep = k;
+    Face A = old, B = old;
+    std::uint32_t wa[3], wb[3];
+    if (rep >= 0) {
+      // (c0, c1, c2) with c0, c1 at one position: the face is the segment c1 c2 (and c2 c0);
+      // it becomes (c0, c1, m) and (m, m, c2), both still degenerate.
+      const int k0 = rep, k1 = (rep + 1) % 3, k2 = (rep + 2) % 3;
+      const std::uint32_t m1 = mid(old.w[k1], old.w[k2]), m2 = mid(old.w[k2], old.w[k0]);
+      wa[0] = old.w[k0], wa[1] = old.w[k1], wa[2] = m1;
+      wb[0] = m2, wb[1] = m1, wb[2] = old.w[k2];
+    } else {
+      int k = 0;
+      while (edge_key(old.v[k], old.v[(k + 1) % 3]) != edge_key(u, v)) ++k;
+      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+      const std::uint32_t mw = mid(old.w[k], old.w[k1]);
+      wa[0] = old.w[k], wa[1] = mw, wa[2] = old.w[k2];
+      wb[0] = mw, wb[1] = old.w[k1], wb[2] = old.w[k2];
+    }
+    // The two halves keep only shared links: edges touching m are shared between the faces
+    // of this split, the others keep their old classification (re-derived by position).
+    auto make = [&](Face& x, const std::uint32_t (&w)[3]) {
+      for (int k = 0; k < 3; ++k) x.w[k] = w[k], x.v[k] = wedge_vertex_[w[k]];
+      for (int k = 0; k < 3; ++k) {
+        x.edge_state[k] = kUnknown;
+        x.nb[k] = x.v[k] == x.v[(k + 1) % 3] ? kZero : kShared;
+      }
+    };
+    make(A, wa);
+    make(B, wb);
+    B.queued = 0;
+    const std::uint32_t b = std::uint32_t(faces_.size());
+    faces_[e] = A;
+    faces_.push_back(B);
+    // An old plain edge of the face (c1 c2 now in B, c2 c0 in A) keeps its neighbour.
+    for (const std::uint32_t x : {e, b}) {
+      Face& fx = faces_[x];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a0 = fx.v[k], a1 = fx.v[(k + 1) % 3];
+        if (a0 == m || a1 == m || a0 == a1) continue;
+        const int ok = slot_of(old, a0, a1);
+        if (ok >= 0 && old.nb[ok] < kZero) {
+          fx.nb[k] = old.nb[ok];
+          fx.edge_state[k] = old.edge_state[ok], fx.edge_s2[k] = old.edge_s2[ok];
+          Face& n = faces_[old.nb[ok]];
+          n.nb[slot_of(n, a0, a1)] = x;
+        }
+      }
+      link_shared(x);
+      queue(x);
+    }
+  }
+}
+
+void Refiner::process(std::uint32_t f) {
+  bool stuck[3] = {false, false, false};  // edges float32 cannot split (this visit)
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    Face& x = faces_[f];
+    double s2[3] = {0, 0, 0};
+    int worst = -1, worst_rank = -1;
+    double worst_s2 = -1;
+    std::uint64_t worst_key = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (x.nb[i] == kZero) continue;
+      const std::uint32_t u = x.v[i], v = x.v[(i + 1) % 3];
+      bool fails;
+      if (x.edge_state[i] != kUnknown) {
+        fails = x.edge_state[i] == kFail;
+        s2[i] = x.edge_s2[i];
+      } else {
+        fails = edge_fails(u, v, s2[i]);
+        x.edge_state[i] = fails ? kFail : kPass;
+        x.edge_s2[i] = float(s2[i]);
+        s2[i] = x.edge_s2[i];  // as the cache holds it, so that every visit ranks alike
+        if (x.nb[i] < kZero) {  // the neighbour would compute the same
+          Face& n = faces_[x.nb[i]];
+          const int j = slot_of(n, u, v);
+          n.edge_state[j] = x.edge_state[i], n.edge_s2[j] = x.edge_s2[i];
+        }
+      }
+      // Too long (max_edge): the longest such edge. Otherwise the failing edge that deviates
+      // most (ties: lower welded key): far from the origin in hyperbolic space this picks the
+      // tangential edges, which the exponential map bends, over the radial ones (2.6x fewer
+      // triangles than "the longest failing edge" on the floors benchmark scene).
+      if (fails && !stuck[i]) {
+        const bool too_long = ctx_.too_long(p4_[u], p4_[v]);
+        const double score = too_long ? length2(u, v) : s2[i];
+        const int rank = too_long ? 1 : 0;
+        if (rank > worst_rank ||
+            (rank == worst_rank &&
+             (score > worst_s2 || (score == worst_s2 && edge_key(u, v) < worst_key)))) {
+          worst = i, worst_rank = rank;
+          worst_s2 = score, worst_key = edge_key(u, v);
+        }
+      }
+    }
+    if (worst >= 0) {
+      if (split(f, worst)) return;
+      // float32 cannot split it: accept the edge as it is.
+      ++precision_limited_;
+      stuck[worst] = true;
+      faces_[f].edge_state[worst] = kStuck;
+      continue;
+    }
+    double dev = std::max({s2[0], s2[1], s2[2]});
+    const bool degenerate = x.v[0] == x.v[1] || x.v[1] == x.v[2] || x.v[0] == x.v[2];
+    if (!degenerate && ctx_.g != Geometry::euclidean) {
+      const double c = ctx_.centroid_s2(pos_[x.v[0]], pos_[x.v[1]], pos_[x.v[2]], p4_[x.v[0]],
+                                        p4_[x.v[1]], p4_[x.v[2]]);
+      if (c > ctx_.tolerance_s2) {
+        int order[3] = {0, 1, 2};
+        std::sort(order, order + 3, [&](int a, int b) {
+          const std::uint32_t a0 = x.v[a], a1 = x.v[(a + 1) % 3];
+          return longer(a0, a1, length2(x.v[b], x.v[(b + 1) % 3]),
+                        edge_key(x.v[b], x.v[(b + 1) % 3]));
+        });
+        for (const int i : order)
+          if (split(f, i)) return;
+        ++precision_limited_;
+      }
+      dev = std::max(dev, c);
+    }
+    faces_[f].dev_s2 = float(dev);
+    return;
+  }
+}
+
+RefineResult Refiner::run() {
+  check_budget();
+  // Rounds: every face, then the faces the previous round touched.
+  convert_detail::HugeVector<std::uint32_t> round(faces_.size());
+  for (std::uint32_t f = 0; f < faces_.size(); ++f) round[f] = f, faces_[f].queued = 1;
+  while (!round.empty()) {
+    next_.clear();
+    for (const std::uint32_t f : round) {
+      faces_[f].queued = 0;
+      process(f);
+    }
+    std::swap(round, next_);
+  }
+
+  // Leaders' faces by origin, for the followers.
+  const std::uint32_t n_origins = face_base_.back();
+  convert_detail::HugeVector<std::uint32_t> start(n_origins + 1, 0);
+  for (std::size_t f = 0; f < faces_.size(); ++f) ++start[faces_[f].origin + 1];
+  for (std::uint32_t i = 0; i < n_origins; ++i) start[i + 1] += start[i];
+  convert_detail::HugeVector<std::uint32_t> order(faces_.size());
+  {
+    convert_detail::HugeVector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t f = 0; f < faces_.size(); ++f) order[fill[faces_[f].origin]++] = f;
+  }
+  RefineResult result;
+  double max_s2 = 0;
+  for (std::size_t f = 0; f < faces_.size(); ++f)
+    max_s2 = std::max(max_s2, double(faces_[f].dev_s2));
+  result.max_deviation = ctx_.distance_of(max_s2) * params_.radius;
+  result.precision_limited_edges = precision_limited_;
+  result.nonmanifold_edges = nonmanifold_edges_;
+  result.degenerate_faces = degenerate_faces_;
+  result.duplicate_faces = followers_.size();
+
+  // Output faces: (origin, corner wedges); followers repeat their leader's faces with their own
+  // wedges (new ones where their corners differ) and their own orientation.
+  // Faces beyond faces_ (the followers' copies); face f >= faces_.size() is extra[f - size].
+  convert_detail::HugeVector<std::uint32_t> out_origin;
+  convert_detail::HugeVector<std::array<std::uint32_t, 3>> out_w;
+  for (const Follower& fl : followers_) {
+    std::uint32_t corner_of[3][2];  // welded vertex -> follower wedge
+    for (int k = 0; k < 3; ++k) corner_of[k][0] = wedge_vertex_[fl.w[k]], corner_of[k][1] = fl.w[k];
+    std::unordered_map<std::uint32_t, std::uint32_t> mapped;
+    auto map = [&](auto&& self, std::uint32_t w) -> std::uint32_t {
+      if (w < original_wedges_) {
+        for (const auto& c : corner_of)
+          if (c[0] == wedge_vertex_[w]) return c[1];
+        return w;
+      }
+      if (const auto it = mapped.find(w); it != mapped.end()) return it->second;
+      const NewWedge nw = new_wedges_[w - original_wedges_];
+      const std::uint32_t mu = self(self, nw.parent_u), mv = self(self, nw.parent_v);
+      std::uint32_t id = w;
+      if (mu != nw.parent_u || mv != nw.parent_v) {
+        id = original_wedges_ + std::uint32_t(new_wedges_.size());
+        new_wedges_.push_back({mu, mv, nw.vertex});
+        wedge_vertex_.push_back(nw.vertex);
+      }
+      mapped.emplace(w, id);
+      return id;
+    };
+    // Same orientation as the leader's original corners, or reversed?
+    const std::size_t lp = std::upper_bound(face_base_.begin(), face_base_.end(), fl.leader_origin) -
+                           face_base_.begin() - 1;
+    const std::size_t lt = std::size_t(fl.leader_origin - face_base_[lp]) * 3;
+    std::uint32_t lv[3];
+    for (int k = 0; k < 3; ++k) lv[k] = wedge_vertex_[wedge_base_[lp] + patches_[lp].indices[lt + k]];
+    const std::uint32_t fv0 = corner_of[0][0], fv1 = corner_of[1][0];
+    bool reversed = true;
+    for (int k = 0; k < 3; ++k)
+      if (lv[k] == fv0 && lv[(k + 1) % 3] == fv1) reversed = false;
+    for (std::uint32_t i = start[fl.leader_origin]; i < start[fl.leader_origin + 1]; ++i) {
+      const Face& x = faces_[order[i]];
+      std::array<std::uint32_t, 3> w;
+      if (!x.touched) {
+        w = {fl.w[0], fl.w[1], fl.w[2]};
+      } else {
+        for (int k = 0; k < 3; ++k) w[k] = map(map, x.w[k]);
+        if (reversed) std::swap(w[1], w[2]);
+      }
+      out_origin.push_back(fl.origin);
+      out_w.push_back(w);
+    }
+  }
+  // Grouped by the face they came from (counting sort on the origin): untouched faces come out
+  // exactly as they were given, refined ones in place of their origin.
+  const std::uint32_t n_faces = std::uint32_t(faces_.size());
+  auto origin_of = [&](std::uint32_t f) { return f < n_faces ? faces_[f].origin : out_origin[f - n_faces]; };
+  auto corners_of = [&](std::uint32_t f) {
+    return f < n_faces ? std::array<std::uint32_t, 3>{faces_[f].w[0], faces_[f].w[1], faces_[f].w[2]}
+                       : out_w[f - n_faces];
+  };
+  // Without followers the leaders' grouping is the output's.
+  convert_detail::HugeVector<std::uint32_t> out_start, out_order;
+  if (!out_origin.empty()) {
+    const std::uint32_t total = n_faces + std::uint32_t(out_origin.size());
+    out_start.assign(n_origins + 1, 0);
+    for (std::uint32_t f = 0; f < total; ++f) ++out_start[origin_of(f) + 1];
+    for (std::uint32_t i = 0; i < n_origins; ++i) out_start[i + 1] += out_start[i];
+    out_order.resize(total);
+    convert_detail::HugeVector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
+    for (std::uint32_t f = 0; f < total; ++f) out_order[fill[origin_of(f)]++] = f;
+  } else {
+    out_start.swap(start);
+    out_order.swap(order);
+  }
+
+  // Per patch: local vertex ids (originals, then new wedges in creation order).
+  result.patches.resize(patches_.size());
+  {
+    std::vector<std::size_t> per_patch(patches_.size(), 0);
+    for (std::size_t k = 0; k < new_wedges_.size(); ++k) ++per_patch[patch_of(new_wedges_[k].parent_u)];
+    for (std::size_t p = 0; p < patches_.size(); ++p) {
+      result.patches[p].new_vertices.reserve(per_patch[p]);
+      result.patches[p].new_positions.reserve(per_patch[p]);
+    }
+  }
+  convert_detail::HugeVector<std::uint32_t> local(new_wedges_.size());
+  for (std::size_t k = 0; k < new_wedges_.size(); ++k) {
+    const NewWedge& nw = new_wedges_[k];
+    const std::uint32_t p = patch_of(nw.parent_u);
+    RefinedPatch& out = result.patches[p];
+    const std::uint32_t base = wedge_base_[p];
+    auto to_local = [&](std::uint32_t wedge) {
+      return wedge < original_wedges_ ? wedge - base : local[wedge - original_wedges_];
+    };
+    local[k] = std::uint32_t(patches_[p].positions.size() + out.new_vertices.size());
+    VertexRecipe r;
+    r.parent[0] = r.parent[2] = to_local(nw.parent_u);
+    r.parent[1] = to_local(nw.parent_v);
+    r.w1 = 0.5;
+    out.new_vertices.push_back(r);
+    out.new_positions.push_back(pos_[nw.vertex]);
+  }
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    RefinedPatch& out = result.patches[p];
+    const std::uint32_t base = wedge_base_[p];
+    const std::uint32_t first = out_start[face_base_[p]], last = out_start[face_base_[p + 1]];
+    out.indices.reserve(std::size_t(last - first) * 3);
+    for (std::uint32_t i = first; i < last; ++i)
+      for (const std::uint32_t wedge : corners_of(out_order[i]))
+        out.indices.push_back(wedge < original_wedges_ ? wedge - base
+                                                       : local[wedge - original_wedges_]);
+  }
+  return result;
+}
+
+}  // namespace
+
+RefineResult refine_uniform(std::span<const Patch> patches, const RefineParams& params);
+
+RefineResult refine_triangles(std::span<const Patch> patches, const RefineParams& params,
+                              Refine mode) {
+  if (!(params.radius > 0) || !(params.tolerance > 0))
+    throw Error("refinement needs a positive radius and tolerance");
+  for (const Patch& p : patches) {
+    if (p.indices.size() % 3 != 0)
+      throw Error("refinement: a triangle list has " + std::to_string(p.indices.size()) +
+                  " indices, not a multiple of 3");
+    for (const std::uint32_t i : p.indices)
+      if (i >= p.positions.size())
+        throw Error("refinement: index " + std::to_string(i) + " is out of range (" +
+                    std::to_string(p.positions.size()) + " vertices)");
+  }
+  if (mode == Refine::uniform) return refine_uniform(patches, params);
+  if (mode == Refine::none) {
+    RefineResult r;
+    r.patches.resize(patches.size());
+    for (std::size_t i = 0; i < patches.size(); ++i)
+      r.patches[i].indices.assign(patches[i].indices.begin(), patches[i].indices.end());
+    return r;
+  }
+  Refiner refiner(patches, params);
+  return refiner.run();
+}
+
+}  // namespace curvify

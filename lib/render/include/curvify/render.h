@@ -1,0 +1,234 @@
+// curvify render: the preview renderer for curved-space scenes, following the rendering
+// pipeline of Szirmay-Kalos & Magdics 2021 (Sect. 4 and 7) with the corrections of
+// docs/math.md (Lorentzian products, transported normals, direction with -L, attenuation).
+//
+// The pipeline, one stage per call:
+//   1. pose_scene       the scene's draws, lights and cameras as curved world isometries
+//                       (double, CPU), for a time of its animations;
+//   2. HeadlessContext  an OpenGL 3.3 core context through EGL (a window's context works too);
+//   3. Renderer         the scene's primitives, materials and textures uploaded to that context;
+//   4. Renderer::render one frame: per primitive view * world * frame composed in double, only the
+//                       camera-relative float matrix reaches the GPU; elliptic scenes drawn twice
+//                       (p and -p) in one depth range, spherical twice (far pass behind);
+//   5. write_image      PNG/JPEG (sRGB, 8 bit) or EXR (linear float), written atomically.
+//
+// Units: a View holds curved units (source units / radius); RenderSettings and the depth AOV use
+// source units, like the file. Every function throws curvify::Error with a one-line message on
+// failure and never prints.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "curvify/kernel.h"
+#include "curvify/scene.h"
+
+namespace curvify {
+
+// ---------------------------------------------------------------------------------------------
+// 1. The posed scene (CPU, double)
+
+// True when the document carries the root extension CURVIFY_curved_space.
+bool is_curved(const Scene& scene);
+
+// One primitive to draw: curved world position of a stored vertex p4 is world_from_stored * p4,
+// with world_from_stored = C * F (C the node's curved world isometry, F the primitive frame).
+struct Draw {
+  int node = -1;
+  int mesh = -1;
+  int primitive = -1;
+  Isometry world_from_stored;
+};
+
+// A KHR_lights_punctual point or spot light placed by its node's curved isometry.
+struct Light {
+  enum class Type { point, spot };
+  Type type = Type::point;
+  std::array<double, 3> color{1, 1, 1};
+  double intensity = 1;        // candela; radiance falls off as 1/(R^2 sin^2 d) etc.
+  double inner_cone = 0;       // spot only, radians
+  double outer_cone = 0.7854;  // spot only, radians
+  double range = 0;            // geodesic distance in source units beyond which it is dark; 0: none
+  Point4 position;             // curved world
+  Tangent4 direction;          // spot axis at position (the node's -z), unit
+};
+
+// A glTF camera placed by its node's curved isometry.
+struct SceneCamera {
+  int camera = -1;   // index into document.cameras
+  std::string name;  // the camera's name, else its node's name
+  Isometry world_from_camera;
+  double yfov = 0.8;  // radians
+  double znear = 0;   // source units
+  double zfar = 0;    // source units; 0: infinite
+};
+
+struct PosedScene {
+  Geometry geometry = Geometry::euclidean;
+  double radius = 1;  // curvature radius in source units
+  std::vector<Draw> draws;
+  std::vector<Light> lights;
+  std::vector<SceneCamera> cameras;
+};
+
+// Reads CURVIFY_curved_space (geometry, radius, node matrices, primitive frames) and walks the
+// default scene's node tree: world = parent * local. At `time` (seconds) the translation and
+// rotation channels of every animation pose their nodes by the object rule
+// T(exp(t / R)) * Rot(r); other nodes use their stored matrix. Throws Error if the scene is not
+// curved. Directional lights, orthographic cameras, scale channels and primitives without
+// _POSITION4D are skipped with a warning.
+PosedScene pose_scene(const Scene& scene, double time = 0, const WarningSink& warn = {});
+
+// The smallest time after which no animation changes (0 without animations).
+double animation_duration(const Scene& scene);
+
+// ---------------------------------------------------------------------------------------------
+// Cameras
+
+// What the renderer looks through: a camera isometry (columns right, up, back, eye) and a
+// perspective, all in curved units. Spherical: near and far bound each of the two passes.
+struct View {
+  Isometry world_from_camera;
+  double yfov = 0.8;      // vertical, radians
+  double near = 0.01;     // curved units
+  double far = 100;       // curved units; elliptic and spherical at most pi - near
+  double focus = 1;       // curved distance to the subject: the headlight lights it with 1
+};
+
+// A geodesic ball holding the scene's vertices (every draw, positions sampled).
+struct Bounds {
+  Point4 center;
+  double radius = 0;  // curved units
+};
+Bounds scene_bounds(const Scene& scene, const PosedScene& posed);
+
+// A camera looking at the bounds' center from slightly above, at the distance where the ball
+// fills the field of view (asin(sinh r / sinh d) = fov / 2 and its elliptic and Euclidean
+// forms), near and far to fit.
+View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect);
+
+// The view through one of the scene's cameras; zfar 0 (infinite) takes a far plane that holds
+// the bounds.
+View camera_view(const PosedScene& posed, const SceneCamera& camera, const Bounds& bounds);
+
+// A view from eye toward target with up, given in the source's Euclidean coordinates and ported
+// with the exponential map (eye -> exp(eye / R), up carried to the eye by parallel transport).
+View look_at_view(const PosedScene& posed, const Vec3& eye, const Vec3& target, const Vec3& up,
+                  double yfov, const Bounds& bounds);
+
+// Frame k of n of a camera path around (orbit) or through (fly) the bounds, starting from
+// `start`: orbit turns the eye on the geodesic circle around the bounds' center through the
+// start eye; fly moves the camera along its own view geodesic (a parallel transport) from the
+// start through the center and as far beyond it.
+View orbit_view(const PosedScene& posed, const View& start, const Bounds& bounds, int k, int n);
+View fly_view(const PosedScene& posed, const View& start, const Bounds& bounds, int k, int n);
+
+// The camera-relative perspective of a view (kernel perspective for the geometry).
+Mat4 projection_matrix(Geometry g, const View& view, double aspect);
+
+// ---------------------------------------------------------------------------------------------
+// 2. OpenGL context
+
+// An OpenGL 3.3+ core profile context with no window, made current on the calling thread:
+// EGL_MESA_platform_surfaceless, then EGL_EXT_platform_device, then the default display; the
+// renderer draws into its own framebuffer objects, so no surface is created.
+class HeadlessContext {
+ public:
+  // Throws Error("no OpenGL 3.3 core context through EGL: ...") when none can be created.
+  HeadlessContext();
+  ~HeadlessContext();
+  HeadlessContext(const HeadlessContext&) = delete;
+  HeadlessContext& operator=(const HeadlessContext&) = delete;
+  // "llvmpipe (LLVM 15.0.6, 256 bits) | 4.5 (Core Profile) Mesa 22.3.6 | surfaceless".
+  std::string description() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// 3-4. The renderer
+
+enum class Shading { lit, unlit, normals, depth };
+std::optional<Shading> parse_shading(std::string_view name);
+std::string_view shading_name(Shading s);
+
+struct RenderSettings {
+  int width = 512;
+  int height = 512;
+  int samples = 4;  // MSAA samples per pixel (1: none); clamped to what the GL offers
+  std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};  // linear RGBA
+  Shading shading = Shading::lit;
+  double ambient = 0.03;     // ambient light La, times the base colour
+  double exposure = 1;       // scales lit radiance
+  double fog_distance = 0;   // source units: colour mixes toward the background by
+                             // 1 - exp(-path / fog_distance); 0: no fog
+  bool depth_aov = false;    // also fill Image::depth
+};
+
+// A rendered frame: linear RGBA float, top row first; depth (when asked) is the length of the
+// viewing geodesic from the eye to the visible surface in source units (+inf where nothing is
+// hit). For a direct image that is the geodesic distance; for the elliptic antipodal image and
+// the spherical far pass it is the longer way the light travelled (pi R - d, 2 pi R - d).
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;   // width * height * 4
+  std::vector<float> depth;  // width * height, or empty
+
+  const float* pixel(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
+  float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
+};
+
+// The GPU copy of a scene. Needs a current OpenGL 3.3 core context for its whole life.
+class Renderer {
+ public:
+  // Uploads every primitive with _POSITION4D (as float vec4; _NORMAL4D, TEXCOORD_0/1 and COLOR_0
+  // where present), the materials and the textures they use (images decoded from their bytes
+  // with OpenImageIO). `scene` must outlive the Renderer. Warnings go to `warn`.
+  explicit Renderer(const Scene& scene, const WarningSink& warn = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Renders one frame into offscreen buffers and reads it back.
+  Image render(const PosedScene& posed, const View& view, const RenderSettings& settings);
+
+  // Draws one frame into the framebuffer bound now (a window), viewport width x height.
+  void draw(const PosedScene& posed, const View& view, const RenderSettings& settings);
+
+  // Triangles uploaded (each primitive once), and drawn per pass for a posed scene.
+  std::size_t triangle_count() const;
+  std::size_t drawn_triangles(const PosedScene& posed) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// 5. Images
+
+// Writes by extension through OpenImageIO: .png (8-bit sRGB, RGBA when the image has any alpha
+// below 1), .jpg/.jpeg (8-bit sRGB RGB), .exr (linear float RGBA, plus a float "Z" channel
+// holding the depth AOV when present), .gif (8-bit sRGB). Atomic: a temporary file in the same
+// folder is renamed over the target. Throws Error naming the file and the reason.
+void write_image(const Image& image, const std::filesystem::path& file);
+
+// Writes frames as one animated GIF (fps frames a second), atomically.
+void write_gif(std::span<const Image> frames, const std::filesystem::path& file, double fps);
+
+// Places images (all the same size) in a grid of `columns`, each with its label written in its
+// top-left corner when a font is available (DejaVu Sans; else the labels are left out and
+// `warn` says so).
+Image compose_grid(std::span<const Image> images, std::span<const std::string> labels,
+                   int columns, const WarningSink& warn = {});
+
+}  // namespace curvify

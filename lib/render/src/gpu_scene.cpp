@@ -1,0 +1,336 @@
+// Uploading a scene: vertex arrays of the curved attributes, materials, textures and samplers.
+#include "gpu_scene.h"
+
+#include "shaders.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace curvify {
+
+namespace {
+
+// The accessor's elements as `components` floats each: missing components are filled from
+// (0, 0, 0, 1), so a VEC3 colour gets alpha 1; normalized integers map to [0, 1] or [-1, 1].
+std::vector<float> floats(const AccessorData& a, int components) {
+  std::vector<float> out(a.count * std::size_t(components));
+  const int have = a.components();
+  if (a.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT && have == components) {
+    std::memcpy(out.data(), a.bytes.data(), out.size() * sizeof(float));
+    return out;
+  }
+  for (std::size_t i = 0; i < a.count; ++i)
+    for (int c = 0; c < components; ++c)
+      out[i * std::size_t(components) + std::size_t(c)] =
+          c < have ? float(a.get(i, c)) : (c == 3 ? 1.0f : 0.0f);
+  return out;
+}
+
+GLenum gl_mode(int mode) {
+  switch (mode) {
+    case TINYGLTF_MODE_POINTS: return GL_POINTS;
+    case TINYGLTF_MODE_LINE: return GL_LINES;
+    case TINYGLTF_MODE_LINE_LOOP: return GL_LINE_LOOP;
+    case TINYGLTF_MODE_LINE_STRIP: return GL_LINE_STRIP;
+    case TINYGLTF_MODE_TRIANGLE_STRIP: return GL_TRIANGLE_STRIP;
+    case TINYGLTF_MODE_TRIANGLE_FAN: return GL_TRIANGLE_FAN;
+    default: return GL_TRIANGLES;
+  }
+}
+
+std::size_t triangles_of(GLenum mode, std::size_t n) {
+  if (mode == GL_TRIANGLES) return n / 3;
+  if (mode == GL_TRIANGLE_STRIP || mode == GL_TRIANGLE_FAN) return n >= 3 ? n - 2 : 0;
+  return 0;
+}
+
+// The image file's extension, from the MIME type or the first bytes.
+std::string image_extension(const tinygltf::Image& image) {
+  if (image.mimeType == "image/png") return "png";
+  if (image.mimeType == "image/jpeg") return "jpg";
+  if (image.mimeType == "image/webp") return "webp";
+  const auto& b = image.image;
+  if (b.size() >= 4 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "png";
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "jpg";
+  if (b.size() >= 12 && std::memcmp(b.data(), "RIFF", 4) == 0 &&
+      std::memcmp(b.data() + 8, "WEBP", 4) == 0)
+    return "webp";
+  return {};
+}
+
+struct Pixels {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgba;
+};
+
+// Decodes the image's bytes into RGBA8: from memory where the format's reader takes an
+// IOProxy (PNG, JPEG in OpenImageIO 2.4), else through a temporary file.
+std::optional<Pixels> decode(const tinygltf::Image& image, std::string& why) {
+  const std::string ext = image_extension(image);
+  if (ext.empty()) {
+    why = "unknown image format (" + (image.mimeType.empty() ? "no MIME type" : image.mimeType) + ")";
+    return std::nullopt;
+  }
+  const std::string name = "image." + ext;
+  OIIO::Filesystem::IOMemReader memory(image.image.data(), image.image.size());
+  auto input = OIIO::ImageInput::open(name, nullptr, &memory);
+  std::filesystem::path temporary;
+  if (!input) {
+    std::random_device random;
+    temporary = std::filesystem::temp_directory_path() /
+                ("curvify-image-" + std::to_string(random()) + "." + ext);
+    std::ofstream(temporary, std::ios::binary)
+        .write(reinterpret_cast<const char*>(image.image.data()), std::streamsize(image.image.size()));
+    input = OIIO::ImageInput::open(temporary.string());
+  }
+  auto cleanup = [&] {
+    std::error_code ignored;
+    if (!temporary.empty()) std::filesystem::remove(temporary, ignored);
+  };
+  if (!input) {
+    why = OIIO::geterror();
+    cleanup();
+    return std::nullopt;
+  }
+  const OIIO::ImageSpec& spec = input->spec();
+  const int channels = spec.nchannels;
+  std::vector<unsigned char> raw(std::size_t(spec.width) * std::size_t(spec.height) *
+                                 std::size_t(channels));
+  const bool ok = input->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, raw.data());
+  if (!ok) why = input->geterror();
+  input->close();
+  cleanup();
+  if (!ok || channels < 1) return std::nullopt;
+  Pixels px;
+  px.width = spec.width;
+  px.height = spec.height;
+  px.rgba.resize(std::size_t(spec.width) * std::size_t(spec.height) * 4);
+  for (std::size_t i = 0, n = std::size_t(spec.width) * std::size_t(spec.height); i < n; ++i) {
+    const unsigned char* s = &raw[i * std::size_t(channels)];
+    unsigned char* d = &px.rgba[i * 4];
+    if (channels >= 3) {
+      d[0] = s[0], d[1] = s[1], d[2] = s[2], d[3] = channels >= 4 ? s[3] : 255;
+    } else {  // grey, grey + alpha
+      d[0] = d[1] = d[2] = s[0], d[3] = channels == 2 ? s[1] : 255;
+    }
+  }
+  return px;
+}
+
+GLint gl_wrap(int wrap) {
+  if (wrap == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return GL_CLAMP_TO_EDGE;
+  if (wrap == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return GL_MIRRORED_REPEAT;
+  return GL_REPEAT;
+}
+
+GLuint make_sampler(const tinygltf::Sampler* s) {
+  GLuint id = 0;
+  glGenSamplers(1, &id);
+  const int min = s ? s->minFilter : -1, mag = s ? s->magFilter : -1;
+  glSamplerParameteri(id, GL_TEXTURE_MIN_FILTER, min >= 0 ? min : GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(id, GL_TEXTURE_MAG_FILTER, mag >= 0 ? mag : GL_LINEAR);
+  glSamplerParameteri(id, GL_TEXTURE_WRAP_S, gl_wrap(s ? s->wrapS : TINYGLTF_TEXTURE_WRAP_REPEAT));
+  glSamplerParameteri(id, GL_TEXTURE_WRAP_T, gl_wrap(s ? s->wrapT : TINYGLTF_TEXTURE_WRAP_REPEAT));
+  return id;
+}
+
+}  // namespace
+
+GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
+  const tinygltf::Model& doc = scene.document;
+  const std::string what = scene.source.empty() ? "scene" : scene.source.filename().string();
+  auto warning = [&](const std::string& message) {
+    if (warn) warn(what + ": " + message);
+  };
+
+  // Samplers, and the default one last.
+  for (const tinygltf::Sampler& s : doc.samplers) samplers_.push_back(make_sampler(&s));
+  samplers_.push_back(make_sampler(nullptr));
+
+  // Images that materials use as base colour or emission (both sRGB), decoded once each.
+  textures_.assign(doc.images.size(), 0);
+  std::vector<bool> wanted(doc.images.size(), false);
+  auto want = [&](const tinygltf::TextureInfo& info) {
+    if (info.index >= 0 && info.index < int(doc.textures.size())) {
+      const int source = doc.textures[std::size_t(info.index)].source;
+      if (source >= 0 && source < int(wanted.size())) wanted[std::size_t(source)] = true;
+    }
+  };
+  for (const tinygltf::Material& m : doc.materials) {
+    want(m.pbrMetallicRoughness.baseColorTexture);
+    want(m.emissiveTexture);
+  }
+  for (std::size_t i = 0; i < doc.images.size(); ++i) {
+    if (!wanted[i]) continue;
+    std::string why;
+    const std::optional<Pixels> px = decode(doc.images[i], why);
+    if (!px) {
+      warning("images[" + std::to_string(i) + "] cannot be decoded (" + why + "); drawn untextured");
+      continue;
+    }
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    glBindTexture(GL_TEXTURE_2D, id);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, px->width, px->height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, px->rgba.data());
+    glGenerateMipmap(GL_TEXTURE_2D);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    textures_[i] = id;
+  }
+  gl::check("uploading textures");
+
+  auto texture = [&](const tinygltf::TextureInfo& info, GLuint& tex, GLuint& sampler, int& uv) {
+    if (info.index < 0 || info.index >= int(doc.textures.size())) return;
+    const tinygltf::Texture& t = doc.textures[std::size_t(info.index)];
+    if (t.source < 0 || t.source >= int(textures_.size())) return;
+    tex = textures_[std::size_t(t.source)];
+    sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())
+                  ? samplers_[std::size_t(t.sampler)]
+                  : samplers_.back();
+    uv = std::clamp(info.texCoord, 0, 1);
+    if (info.texCoord > 1) warning("TEXCOORD_" + std::to_string(info.texCoord) + " not supported; using TEXCOORD_1");
+  };
+  for (const tinygltf::Material& m : doc.materials) {
+    GpuMaterial g;
+    const auto& pbr = m.pbrMetallicRoughness;
+    for (std::size_t c = 0; c < 4 && c < pbr.baseColorFactor.size(); ++c)
+      g.base_color[c] = float(pbr.baseColorFactor[c]);
+    texture(pbr.baseColorTexture, g.base_texture, g.base_sampler, g.base_uv);
+    double strength = 1;
+    const auto es = m.extensions.find("KHR_materials_emissive_strength");
+    if (es != m.extensions.end() && es->second.Has("emissiveStrength"))
+      strength = es->second.Get("emissiveStrength").GetNumberAsDouble();
+    for (std::size_t c = 0; c < 3 && c < m.emissiveFactor.size(); ++c)
+      g.emissive[c] = float(m.emissiveFactor[c] * strength);
+    texture(m.emissiveTexture, g.emissive_texture, g.emissive_sampler, g.emissive_uv);
+    g.metallic = float(pbr.metallicFactor);
+    g.roughness = float(pbr.roughnessFactor);
+    g.alpha_mode = m.alphaMode == "MASK" ? 1 : m.alphaMode == "BLEND" ? 2 : 0;
+    g.alpha_cutoff = float(m.alphaCutoff);
+    g.double_sided = m.doubleSided;
+    g.unlit = m.extensions.count("KHR_materials_unlit") > 0;
+    materials_.push_back(g);
+  }
+  default_material_.metallic = 0;  // a neutral diffuse white, as viewers show untextured models
+
+  // Primitives with curved positions.
+  for (std::size_t mi = 0; mi < doc.meshes.size(); ++mi) {
+    const tinygltf::Mesh& mesh = doc.meshes[mi];
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = mesh.primitives[pi];
+      const auto pos = prim.attributes.find("_POSITION4D");
+      if (pos == prim.attributes.end()) continue;
+      const std::string where =
+          "meshes[" + std::to_string(mi) + "].primitives[" + std::to_string(pi) + "]";
+      const AccessorData& positions = scene.accessor(pos->second);
+      if (positions.components() != 4) {
+        warning(where + ": _POSITION4D is not VEC4; not drawn");
+        continue;
+      }
+      GpuPrimitive g;
+      g.mode = gl_mode(prim.mode);
+      g.material = prim.material >= 0 && prim.material < int(materials_.size()) ? prim.material : -1;
+      glGenVertexArrays(1, &g.vertex_array);
+      glBindVertexArray(g.vertex_array);
+      auto upload = [&](GLuint location, const std::vector<float>& data, int components) {
+        GLuint buffer = 0;
+        glGenBuffers(1, &buffer);
+        glBindBuffer(GL_ARRAY_BUFFER, buffer);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(),
+                     GL_STATIC_DRAW);
+        glEnableVertexAttribArray(location);
+        glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+        g.buffers.push_back(buffer);
+      };
+      const std::vector<float> p4 = floats(positions, 4);
+      upload(kPosition4, p4, 4);
+      double sum[4] = {0, 0, 0, 0};
+      for (std::size_t i = 0; i < positions.count; ++i)
+        for (int c = 0; c < 4; ++c) sum[c] += p4[i * 4 + std::size_t(c)];
+      const double n = double(std::max<std::size_t>(positions.count, 1));
+      g.center = {sum[0] / n, sum[1] / n, sum[2] / n, sum[3] / n};
+      auto optional_attribute = [&](const char* name, GLuint location, int components) {
+        const auto it = prim.attributes.find(name);
+        if (it == prim.attributes.end()) return false;
+        const AccessorData& a = scene.accessor(it->second);
+        if (a.count != positions.count) {
+          warning(where + ": " + name + " has " + std::to_string(a.count) + " elements for " +
+                  std::to_string(positions.count) + " vertices; ignored");
+          return false;
+        }
+        upload(location, floats(a, components), components);
+        return true;
+      };
+      g.has_normals = optional_attribute("_NORMAL4D", kNormal4, 4);
+      optional_attribute("TEXCOORD_0", kTexcoord0, 2);
+      optional_attribute("TEXCOORD_1", kTexcoord1, 2);
+      g.has_colors = optional_attribute("COLOR_0", kColor0, 4);
+      if (prim.indices >= 0) {
+        const std::vector<std::uint32_t> indices = scene.accessor(prim.indices).to_indices();
+        for (std::uint32_t i : indices)
+          if (i >= positions.count) {
+            warning(where + ": index " + std::to_string(i) + " out of range; not drawn");
+            g.count = -1;
+            break;
+          }
+        if (g.count == 0) {
+          GLuint buffer = 0;
+          glGenBuffers(1, &buffer);
+          glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffer);
+          glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
+                       indices.data(), GL_STATIC_DRAW);
+          g.buffers.push_back(buffer);
+          g.indexed = true;
+          g.count = GLsizei(indices.size());
+        }
+      } else {
+        g.count = GLsizei(positions.count);
+      }
+      glBindVertexArray(0);
+      if (g.count < 0) {
+        glDeleteBuffers(GLsizei(g.buffers.size()), g.buffers.data());
+        glDeleteVertexArrays(1, &g.vertex_array);
+        continue;
+      }
+      g.triangles = triangles_of(g.mode, std::size_t(g.count));
+      primitives_[{int(mi), int(pi)}] = std::move(g);
+    }
+  }
+  gl::check("uploading meshes");
+}
+
+GpuScene::~GpuScene() {
+  for (auto& [key, p] : primitives_) {
+    glDeleteBuffers(GLsizei(p.buffers.size()), p.buffers.data());
+    glDeleteVertexArrays(1, &p.vertex_array);
+  }
+  for (GLuint t : textures_)
+    if (t) glDeleteTextures(1, &t);
+  glDeleteSamplers(GLsizei(samplers_.size()), samplers_.data());
+}
+
+const GpuPrimitive* GpuScene::primitive(int mesh, int primitive) const {
+  const auto it = primitives_.find({mesh, primitive});
+  return it == primitives_.end() ? nullptr : &it->second;
+}
+
+const GpuMaterial& GpuScene::material(int index) const {
+  return index >= 0 && index < int(materials_.size()) ? materials_[std::size_t(index)]
+                                                      : default_material_;
+}
+
+std::size_t GpuScene::triangle_count() const {
+  std::size_t n = 0;
+  for (const auto& [key, p] : primitives_) n += p.triangles;
+  return n;
+}
+
+}  // namespace curvify

@@ -1,0 +1,66 @@
+// Stage 3: the scene on the GPU. Each primitive becomes a vertex array of float vec4 points and
+// normals as stored in the file (small, near their frame: the placement stays in double on the
+// CPU); materials become shader values; images are decoded with OpenImageIO from their bytes.
+#pragma once
+
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "curvify/render.h"
+#include "gl.h"
+
+namespace curvify {
+
+struct GpuPrimitive {
+  GLuint vertex_array = 0;
+  std::vector<GLuint> buffers;
+  GLenum mode = GL_TRIANGLES;
+  GLsizei count = 0;  // indices, or vertices when not indexed
+  bool indexed = false;
+  bool has_normals = false;
+  bool has_colors = false;
+  int material = -1;
+  Vec4 center;  // mean stored position, for sorting blended primitives
+  std::size_t triangles = 0;
+};
+
+struct GpuMaterial {
+  std::array<float, 4> base_color{1, 1, 1, 1};
+  GLuint base_texture = 0;  // 0: none
+  GLuint base_sampler = 0;
+  int base_uv = 0;
+  std::array<float, 3> emissive{0, 0, 0};
+  GLuint emissive_texture = 0;
+  GLuint emissive_sampler = 0;
+  int emissive_uv = 0;
+  float metallic = 1;
+  float roughness = 1;
+  int alpha_mode = 0;  // 0 opaque, 1 mask, 2 blend
+  float alpha_cutoff = 0.5f;
+  bool double_sided = false;
+  bool unlit = false;  // KHR_materials_unlit
+};
+
+class GpuScene {
+ public:
+  GpuScene(const Scene& scene, const WarningSink& warn);
+  ~GpuScene();
+  GpuScene(const GpuScene&) = delete;
+  GpuScene& operator=(const GpuScene&) = delete;
+
+  // nullptr when the primitive was not uploaded (no _POSITION4D, or unreadable).
+  const GpuPrimitive* primitive(int mesh, int primitive) const;
+  // The material of a primitive; a default white one for -1.
+  const GpuMaterial& material(int index) const;
+  std::size_t triangle_count() const;
+
+ private:
+  std::map<std::pair<int, int>, GpuPrimitive> primitives_;
+  std::vector<GpuMaterial> materials_;
+  GpuMaterial default_material_;
+  std::vector<GLuint> textures_;  // per image, 0 where it could not be decoded
+  std::vector<GLuint> samplers_;  // per glTF sampler, then one default at the end
+};
+
+}  // namespace curvify

@@ -1,0 +1,356 @@
+// Stage 4: drawing a frame. Per draw the camera-relative matrix V * C * F is composed in double
+// and only then rounded to float (docs/math.md, Precision); lights go to camera space the same
+// way. Passes per geometry:
+//   euclidean, hyperbolic  one pass;
+//   elliptic               p and -p in one depth range (points are diameters: every object is
+//                          seen twice, in front and behind; Sect. 7);
+//   spherical              p in the near half of the depth range, -p in the far half: the far
+//                          pass shows what lies more than pi away along each ray.
+// Opaque and masked primitives first, then blended ones back to front across all passes.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "curvify/render.h"
+#include "gl.h"
+#include "gpu_scene.h"
+#include "shaders.h"
+
+namespace curvify {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct Pass {
+  double anti;        // +1, or -1 for the antipodal / far copy
+  double depth_near;  // glDepthRange
+  double depth_far;
+  double path_offset;  // curved units added to the eye path
+};
+
+std::vector<Pass> passes(Geometry g) {
+  if (g == Geometry::elliptic) return {{1, 0, 1, 0}, {-1, 0, 1, 0}};
+  if (g == Geometry::spherical) return {{1, 0, 0.5, 0}, {-1, 0.5, 1, kPi}};
+  return {{1, 0, 1, 0}};
+}
+
+std::array<float, 16> to_float(const Mat4& m, double scale = 1) {
+  std::array<float, 16> f;
+  for (std::size_t i = 0; i < 16; ++i) f[i] = float(m.m[i] * scale);
+  return f;
+}
+
+// The length of the viewing geodesic to a camera-space point (as the shader's eye_path).
+double eye_path(Geometry g, const Vec4& p) {
+  const double r = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+  if (curvature_sign(g) > 0) return std::atan2(r, p.w);
+  if (curvature_sign(g) < 0) return std::atanh(std::min(r / p.w, 1 - 1e-16));
+  return r / p.w;
+}
+
+struct Framebuffer {
+  GLuint fbo = 0;
+  GLuint color = 0, depth = 0;  // renderbuffers
+  int width = 0, height = 0, samples = 0;
+  GLenum format = 0;
+
+  void destroy() {
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    if (color) glDeleteRenderbuffers(1, &color);
+    if (depth) glDeleteRenderbuffers(1, &depth);
+    *this = {};
+  }
+  // (Re)creates it when the size, samples or format change; depth is 32-bit float.
+  void ensure(int w, int h, int s, GLenum f, bool with_depth) {
+    if (fbo && w == width && h == height && s == samples && f == format) return;
+    destroy();
+    width = w, height = h, samples = s, format = f;
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glGenRenderbuffers(1, &color);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, s > 1 ? s : 0, f, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    if (with_depth) {
+      glGenRenderbuffers(1, &depth);
+      glBindRenderbuffer(GL_RENDERBUFFER, depth);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, s > 1 ? s : 0, GL_DEPTH_COMPONENT32F, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    }
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+      throw Error("framebuffer " + std::to_string(w) + "x" + std::to_string(h) + " with " +
+                  std::to_string(s) + " samples is incomplete (status " + std::to_string(status) + ")");
+    gl::check("creating a framebuffer");
+  }
+};
+
+}  // namespace
+
+std::optional<Shading> parse_shading(std::string_view name) {
+  if (name == "lit") return Shading::lit;
+  if (name == "unlit") return Shading::unlit;
+  if (name == "normals") return Shading::normals;
+  if (name == "depth") return Shading::depth;
+  return std::nullopt;
+}
+
+std::string_view shading_name(Shading s) {
+  switch (s) {
+    case Shading::lit: return "lit";
+    case Shading::unlit: return "unlit";
+    case Shading::normals: return "normals";
+    case Shading::depth: return "depth";
+  }
+  return "lit";
+}
+
+struct Renderer::Impl {
+  const Scene& scene;
+  CurvedShader opaque, masked;  // without and with `discard` (alphaMode MASK)
+  GpuScene gpu;
+  Framebuffer multisampled, resolved, distance;
+
+  Impl(const Scene& s, const WarningSink& warn)
+      : scene(s), opaque(CurvedShader::build(false)), masked(CurvedShader::build(true)), gpu(s, warn) {}
+  ~Impl() {
+    multisampled.destroy();
+    resolved.destroy();
+    distance.destroy();
+    opaque.destroy();
+    masked.destroy();
+  }
+
+  void draw_frame(const PosedScene& posed, const View& view, const RenderSettings& settings,
+                  int mode, int width, int height);
+};
+
+void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
+                                const RenderSettings& settings, int mode, int width, int height) {
+  const Geometry g = posed.geometry;
+  const double L = curvature_sign(g);
+  const double R = posed.radius;
+
+  glViewport(0, 0, width, height);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
+  glDepthRange(0, 1);
+  if (mode == kDistance) {
+    const float inf[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, inf);
+  } else {  // premultiplied, like everything blending writes
+    const std::array<float, 4>& b = settings.background;
+    const float clear[4] = {b[0] * b[3], b[1] * b[3], b[2] * b[3], b[3]};
+    glClearBufferfv(GL_COLOR, 0, clear);
+  }
+  glClearDepth(1);
+  glClear(GL_DEPTH_BUFFER_BIT);
+
+  const Mat4 V = view_matrix(g, view.world_from_camera);
+  const std::array<float, 16> P = to_float(projection_matrix(g, view, double(width) / height));
+  const double max_path = view.far + (g == Geometry::spherical ? kPi : 0);
+
+  // Lights in camera space; without any, a headlight at the eye that gives the subject (at the
+  // focus distance) unit irradiance.
+  std::vector<float> position, direction, radiance, cone, range;
+  auto add_light = [&](const Vec4& p, const Vec4& d, std::array<double, 3> rgb, double cos_outer,
+                       double cos_inner, double range_curved) {
+    range.push_back(float(range_curved));
+    for (double c : {p.x, p.y, p.z, p.w}) position.push_back(float(c));
+    for (double c : {d.x, d.y, d.z, d.w}) direction.push_back(float(c));
+    for (double c : rgb) radiance.push_back(float(c));
+    cone.push_back(float(cos_outer));
+    cone.push_back(float(cos_inner));
+  };
+  for (const Light& l : posed.lights) {
+    if (position.size() / 4 >= std::size_t(kMaxLights)) break;
+    const double k = l.intensity / (R * R);  // attenuation is R^2 <Lv,Lv> in source units
+    const bool spot = l.type == Light::Type::spot;
+    add_light((Isometry{V} * l.position).v, (Isometry{V} * l.direction).v,
+              {l.color[0] * k, l.color[1] * k, l.color[2] * k},
+              spot ? std::cos(l.outer_cone) : -2, spot ? std::cos(l.inner_cone) : -1, l.range / R);
+  }
+  if (position.empty()) {
+    const double a = attenuation(g, origin(), exp_map(g, Vec3{0, 0, -view.focus}));
+    add_light(origin().v, {0, 0, -1, 0}, {a, a, a}, -2, -1, 0);
+  }
+  const GLsizei lights = GLsizei(position.size() / 4);
+
+  // The frame's uniforms, in both program variants.
+  for (const CurvedShader* program : {&opaque, &masked}) {
+    const CurvedShader& s = *program;
+    glUseProgram(s.program);
+    glUniformMatrix4fv(s.projection, 1, GL_FALSE, P.data());
+    glUniform1f(s.curvature, float(L));
+    glUniform1i(s.elliptic, g == Geometry::elliptic);
+    glUniform1f(s.radius, float(R));
+    glUniform1i(s.shading, mode);
+    glUniform1f(s.depth_scale, float(1 / max_path));
+    glUniform1i(s.light_count, lights);
+    glUniform4fv(s.light_position, lights, position.data());
+    glUniform4fv(s.light_direction, lights, direction.data());
+    glUniform3fv(s.light_radiance, lights, radiance.data());
+    glUniform2fv(s.light_cone, lights, cone.data());
+    glUniform1fv(s.light_range, lights, range.data());
+    const float ambient = float(settings.ambient);
+    glUniform3f(s.ambient, ambient, ambient, ambient);
+    glUniform1f(s.exposure, float(settings.exposure));
+    glUniform1f(s.fog_distance, float(settings.fog_distance > 0 ? settings.fog_distance / R : 0));
+    glUniform4fv(s.fog_color, 1, settings.background.data());
+  }
+
+  const CurvedShader* current = nullptr;
+  auto draw_one = [&](const Draw& d, const GpuPrimitive& prim, const Pass& pass) {
+    const GpuMaterial& m = gpu.material(prim.material);
+    const CurvedShader& s = m.alpha_mode == 1 ? masked : opaque;
+    if (current != &s) glUseProgram(s.program);
+    current = &s;
+    // The camera-relative matrix, composed in double: only it is rounded to float.
+    const std::array<float, 16> MV = to_float(V * d.world_from_stored.m, pass.anti);
+    glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
+    glUniform1f(s.path_offset, float(pass.path_offset));
+    glUniform4fv(s.base_color, 1, m.base_color.data());
+    glUniform1i(s.has_base_texture, m.base_texture != 0);
+    glUniform1i(s.base_uv, m.base_uv);
+    glUniform3fv(s.emissive, 1, m.emissive.data());
+    glUniform1i(s.has_emissive_texture, m.emissive_texture != 0);
+    glUniform1i(s.emissive_uv, m.emissive_uv);
+    glUniform1f(s.metallic, m.metallic);
+    glUniform1f(s.roughness, m.roughness);
+    glUniform1i(s.alpha_mode, m.alpha_mode);
+    glUniform1f(s.alpha_cutoff, m.alpha_cutoff);
+    glUniform1i(s.unlit, m.unlit);
+    glUniform1i(s.has_normals, prim.has_normals);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, m.base_texture);
+    glBindSampler(0, m.base_sampler);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, m.emissive_texture);
+    glBindSampler(1, m.emissive_sampler);
+    if (m.double_sided) glDisable(GL_CULL_FACE);
+    else glEnable(GL_CULL_FACE);
+    glDepthRange(pass.depth_near, pass.depth_far);
+    // Context state, not vertex-array state: the values of attributes a primitive lacks.
+    glVertexAttrib4f(kNormal4, 0, 0, 0, 0);
+    glVertexAttrib2f(kTexcoord0, 0, 0);
+    glVertexAttrib2f(kTexcoord1, 0, 0);
+    glVertexAttrib4f(kColor0, 1, 1, 1, 1);
+    glBindVertexArray(prim.vertex_array);
+    if (prim.indexed) glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
+    else glDrawArrays(prim.mode, 0, prim.count);
+  };
+
+  // Opaque and masked draws front to back (the early depth test then skips hidden fragments),
+  // then blended ones back to front with no depth writes.
+  struct Item {
+    double path;  // of the primitive's mean point, along the viewing ray
+    const Draw* draw;
+    const GpuPrimitive* prim;
+    Pass pass;
+  };
+  std::vector<Item> solid, blended;
+  for (const Pass& pass : passes(g)) {
+    for (const Draw& d : posed.draws) {
+      const GpuPrimitive* prim = gpu.primitive(d.mesh, d.primitive);
+      if (!prim) continue;
+      const Vec4 c = (V * d.world_from_stored.m) * prim->center * pass.anti;
+      const Item item{eye_path(g, c) + pass.path_offset, &d, prim, pass};
+      if (gpu.material(prim->material).alpha_mode == 2 && mode != kDistance) blended.push_back(item);
+      else solid.push_back(item);
+    }
+  }
+  std::stable_sort(solid.begin(), solid.end(), [](const Item& a, const Item& b) { return a.path < b.path; });
+  for (const Item& i : solid) draw_one(*i.draw, *i.prim, i.pass);
+  if (!blended.empty()) {
+    std::stable_sort(blended.begin(), blended.end(),
+                     [](const Item& a, const Item& b) { return a.path > b.path; });
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    for (const Item& i : blended) draw_one(*i.draw, *i.prim, i.pass);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+  glBindVertexArray(0);
+  glDepthRange(0, 1);
+  glUseProgram(0);
+  gl::check("drawing a frame");
+}
+
+Renderer::Renderer(const Scene& scene, const WarningSink& warn)
+    : impl_(std::make_unique<Impl>(scene, warn)) {}
+
+Renderer::~Renderer() = default;
+
+std::size_t Renderer::triangle_count() const { return impl_->gpu.triangle_count(); }
+
+std::size_t Renderer::drawn_triangles(const PosedScene& posed) const {
+  std::size_t n = 0;
+  for (const Draw& d : posed.draws)
+    if (const GpuPrimitive* p = impl_->gpu.primitive(d.mesh, d.primitive)) n += p->triangles;
+  return n;
+}
+
+void Renderer::draw(const PosedScene& posed, const View& view, const RenderSettings& settings) {
+  impl_->draw_frame(posed, view, settings, int(settings.shading), settings.width, settings.height);
+}
+
+Image Renderer::render(const PosedScene& posed, const View& view, const RenderSettings& settings) {
+  const int w = settings.width, h = settings.height;
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+    throw Error("image size " + std::to_string(w) + "x" + std::to_string(h) +
+                " is outside 1..16384");
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::clamp(settings.samples, 1, std::max(1, int(max_samples)));
+
+  Image image;
+  image.width = w;
+  image.height = h;
+  image.rgba.resize(std::size_t(w) * std::size_t(h) * 4);
+  auto read_back = [&](std::vector<float>& out, GLenum format, int channels) {
+    std::vector<float> rows(std::size_t(w) * std::size_t(h) * std::size_t(channels));
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, w, h, format, GL_FLOAT, rows.data());
+    out.resize(rows.size());
+    const std::size_t row = std::size_t(w) * std::size_t(channels);
+    for (int y = 0; y < h; ++y)  // GL rows are bottom first
+      std::copy_n(&rows[std::size_t(h - 1 - y) * row], row, &out[std::size_t(y) * row]);
+  };
+
+  const int mode = int(settings.shading);
+  impl_->resolved.ensure(w, h, 1, GL_RGBA16F, true);
+  if (samples > 1) {
+    impl_->multisampled.ensure(w, h, samples, GL_RGBA16F, true);
+    glBindFramebuffer(GL_FRAMEBUFFER, impl_->multisampled.fbo);
+    impl_->draw_frame(posed, view, settings, mode, w, h);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->multisampled.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, impl_->resolved.fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, impl_->resolved.fbo);
+    impl_->draw_frame(posed, view, settings, mode, w, h);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->resolved.fbo);
+  read_back(image.rgba, GL_RGBA, 4);
+
+  if (settings.depth_aov) {
+    // One sample a pixel: a distance is never averaged across an edge.
+    impl_->distance.ensure(w, h, 1, GL_R32F, true);
+    glBindFramebuffer(GL_FRAMEBUFFER, impl_->distance.fbo);
+    impl_->draw_frame(posed, view, settings, kDistance, w, h);
+    read_back(image.depth, GL_RED, 1);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::check("reading a frame back");
+  return image;
+}
+
+}  // namespace curvify

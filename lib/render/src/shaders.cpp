@@ -1,0 +1,306 @@
+// GLSL of the curved pipeline (Szirmay-Kalos & Magdics 2021, Sect. 7, corrected as in
+// docs/math.md errata 1-5):
+// - vertices arrive already ported (_POSITION4D) and normals already transported (_NORMAL4D,
+//   Eq. 30), so the vertex stage is a single camera-relative matrix and the perspective;
+// - per fragment the interpolated point and normal are projected back (Eq. 36): the GPU
+//   interpolates along the flat 4D triangle, whose central projection is the geodesic triangle;
+// - dot products, normalization and directions use the metric <u,v> = u^T J v
+//   (Lorentzian in hyperbolic space) and direction = to - L <from,to> from;
+// - a point light's radiance is divided by the attenuation <Lv,Lv> (sin^2 d, sinh^2 d, d^2).
+// Everything is in camera space: the eye is the origin g = (0,0,0,1).
+#include "shaders.h"
+
+#include <string>
+
+#include "curvify/scene.h"
+
+namespace curvify {
+
+namespace {
+
+const char* kVertexSource = R"(#version 330 core
+uniform mat4 model_view;   // anti * V * C * F, camera-relative
+uniform mat4 projection;
+
+layout(location = 0) in vec4 position4;
+layout(location = 1) in vec4 normal4;
+layout(location = 2) in vec2 texcoord0;
+layout(location = 3) in vec2 texcoord1;
+layout(location = 4) in vec4 color0;
+
+out vec4 v_position;  // camera space, drawn representative
+out vec4 v_normal;
+out vec2 v_uv0;
+out vec2 v_uv1;
+out vec4 v_color;
+
+void main() {
+  v_position = model_view * position4;
+  v_normal = model_view * normal4;  // an isometry carries tangent vectors like points
+  v_uv0 = texcoord0;
+  v_uv1 = texcoord1;
+  v_color = color0;
+  gl_Position = projection * v_position;
+}
+)";
+
+const char* kFragmentSource = R"(
+const int MAX_LIGHTS = 8;
+
+uniform float curvature;    // L
+uniform bool elliptic;      // points are diameters: p ~ -p
+uniform float path_offset;  // curved units added to the eye path (spherical far pass)
+uniform float radius;       // source units per curved unit
+uniform int shading;        // 0 lit, 1 unlit, 2 normals, 3 depth, 4 distance (AOV)
+uniform float depth_scale;
+
+uniform vec4 base_color;
+uniform bool has_base_texture;
+uniform sampler2D base_texture;
+uniform int base_uv;
+uniform vec3 emissive;
+uniform bool has_emissive_texture;
+uniform sampler2D emissive_texture;
+uniform int emissive_uv;
+uniform float metallic;
+uniform float roughness;
+uniform int alpha_mode;     // 0 opaque, 1 mask, 2 blend
+uniform float alpha_cutoff;
+uniform bool unlit;
+uniform bool has_normals;
+
+uniform int light_count;
+uniform vec4 light_position[MAX_LIGHTS];   // camera space
+uniform vec4 light_direction[MAX_LIGHTS];  // spot axis, tangent at the light
+uniform vec3 light_radiance[MAX_LIGHTS];   // colour * intensity / R^2
+uniform vec2 light_cone[MAX_LIGHTS];       // cos outer, cos inner; x < -1.5 for point lights
+uniform float light_range[MAX_LIGHTS];     // curved units; 0: unlimited
+uniform vec3 ambient;
+uniform float exposure;
+uniform float fog_distance;  // curved units; 0: none
+uniform vec4 fog_color;
+
+in vec4 v_position;
+in vec4 v_normal;
+in vec2 v_uv0;
+in vec2 v_uv1;
+in vec4 v_color;
+
+out vec4 frag_color;
+
+const vec4 eye = vec4(0.0, 0.0, 0.0, 1.0);
+
+// <a, b> = a^T J b, J = diag(1, 1, 1, L); Euclidean vectors have w = 0.
+float mdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
+
+// Eq. 36: back onto the geometry, and into the tangent space at p.
+vec4 to_geometry(vec4 p) {
+  return curvature == 0.0 ? p / p.w : p * inversesqrt(abs(mdot(p, p)));
+}
+vec4 to_tangent(vec4 p, vec4 v) {
+  return curvature == 0.0 ? vec4(v.xyz, 0.0) : v - curvature * mdot(p, v) * p;
+}
+vec4 unit(vec4 v) {
+  float n = mdot(v, v);
+  return n > 0.0 ? v * inversesqrt(n) : vec4(0.0);
+}
+// Eq. 31 corrected (erratum 1): tangent at `from` toward `to`, metric length sin d / sinh d / d.
+vec4 direction(vec4 from, vec4 to) {
+  return curvature == 0.0 ? vec4(to.xyz - from.xyz, 0.0)
+                          : to - curvature * mdot(from, to) * from;
+}
+
+// Geodesic length from the eye to the drawn point, curved units. Ratio forms: they need no
+// normalization of p (p and any positive multiple give the same value).
+float eye_path(vec4 p) {
+  float r = length(p.xyz);
+  if (curvature > 0.0) return atan(r, p.w) + path_offset;
+  if (curvature < 0.0) return atanh(min(r / p.w, 0.99999994));
+  return r / p.w;
+}
+
+// The 4D cross product: orthogonal (plain dot) to a, b and c.
+vec4 cross4(vec4 a, vec4 b, vec4 c) {
+  return vec4(dot(a.yzw, cross(b.yzw, c.yzw)), -dot(a.xzw, cross(b.xzw, c.xzw)),
+              dot(a.xyw, cross(b.xyw, c.xyw)), -dot(a.xyz, cross(b.xyz, c.xyz)));
+}
+
+vec4 texel(sampler2D s, int set) { return texture(s, set == 0 ? v_uv0 : v_uv1); }
+
+// Corrected Blinn-Phong (docs/math.md), evaluated at the drawn point p with its normal n and
+// the unit direction V back along the viewing ray, all tangent at p. As in the paper's shaders
+// the antipodal (elliptic) and far (spherical) copies are shaded with their drawn coordinates:
+// the far copy of a spherical scene is lit by the light that went the long way round, like the
+// view ray. Elliptic lights use the representative nearer p (points are diameters), so both
+// images of a point look the same.
+vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo) {
+  vec3 kd = albedo * (1.0 - metallic);
+  vec3 ks = mix(vec3(0.04), albedo, metallic);
+  float a = max(roughness * roughness, 1e-3);
+  float s = max(2.0 / (a * a) - 2.0, 0.0);
+  vec3 color = ambient * albedo;
+  for (int i = 0; i < light_count; ++i) {
+    vec4 l = light_position[i];
+    vec4 axis = light_direction[i];
+    if (elliptic && mdot(p, l) < 0.0) {
+      l = -l;
+      axis = -axis;
+    }
+    vec4 Lv = direction(p, l);
+    float att = mdot(Lv, Lv);  // sin^2 d, sinh^2 d, d^2 (erratum 4)
+    if (att <= 0.0) continue;
+    vec4 Lh = Lv * inversesqrt(att);
+    float cos_t = mdot(n, Lh);
+    if (cos_t <= 0.0) continue;
+    float weight = 1.0;
+    if (light_range[i] > 0.0) {  // glTF's window on the length of the arc the light took
+      float sd = sqrt(att);
+      float d = curvature > 0.0 ? atan(sd, mdot(p, l)) + path_offset
+              : curvature < 0.0 ? asinh(sd) : sd;
+      float q = d / light_range[i];
+      float window = clamp(1.0 - q * q * q * q, 0.0, 1.0);
+      weight = window * window;
+    }
+    if (light_cone[i].x > -1.5) {
+      float c = mdot(unit(direction(l, p)), axis);
+      float cone = clamp((c - light_cone[i].x) / max(light_cone[i].y - light_cone[i].x, 1e-4), 0.0, 1.0);
+      weight *= cone * cone;
+    }
+    float cos_h = max(mdot(n, unit(Lh + V)), 0.0);
+    vec3 f = kd + ks * ((s + 8.0) / 8.0) * pow(cos_h, s);
+    color += f * cos_t * light_radiance[i] * (weight / att);
+  }
+  return color;
+}
+
+void main() {
+  vec4 base = base_color * v_color;
+  if (has_base_texture) base *= texel(base_texture, base_uv);
+#if ALPHA_MASK  // only here: a shader that can discard loses the early depth test
+  if (alpha_mode == 1 && base.a < alpha_cutoff) discard;
+#endif
+  if (alpha_mode == 0) base.a = 1.0;
+
+  float path = eye_path(v_position);
+  if (shading == 4) {
+    frag_color = vec4(path * radius);
+    return;
+  }
+
+  vec4 p = to_geometry(v_position);
+  // Back along the viewing ray toward the eye (for every t in (0, pi), also past the equator).
+  vec4 view = unit(direction(p, eye));
+  vec4 n;
+  if (has_normals) {
+    n = unit(to_tangent(p, v_normal));
+    if (!gl_FrontFacing) n = -n;  // only double-sided faces reach here from the back
+  } else {
+    // No normals: the face's own, orthogonal in the metric to p and the triangle's plane.
+    vec4 m = cross4(v_position, dFdx(v_position), dFdy(v_position));
+    n = unit(to_tangent(p, vec4(m.xyz, curvature * m.w)));
+    if (mdot(n, view) < 0.0) n = -n;
+  }
+
+  vec3 color;
+  if (shading == 2) {
+    color = n.xyz * 0.5 + 0.5;
+  } else if (shading == 3) {
+    color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
+  } else if (shading == 1 || unlit) {
+    color = base.rgb;
+  } else {
+    vec3 glow = emissive;
+    if (has_emissive_texture) glow *= texel(emissive_texture, emissive_uv).rgb;
+    color = (shade(p, n, view, base.rgb) + glow) * exposure;
+  }
+  if (fog_distance > 0.0) color = mix(fog_color.rgb, color, exp(-path / fog_distance));
+  frag_color = vec4(color, base.a);
+}
+)";
+
+GLuint compile(GLenum stage, const char* prelude, const char* source) {
+  const GLuint shader = glCreateShader(stage);
+  const char* sources[2] = {prelude, source};
+  glShaderSource(shader, 2, sources, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    glDeleteShader(shader);
+    throw Error(std::string(stage == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                " shader does not compile: " + log);
+  }
+  return shader;
+}
+
+}  // namespace
+
+CurvedShader CurvedShader::build(bool alpha_mask) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, "", kVertexSource);
+  const GLuint fs = compile(GL_FRAGMENT_SHADER,
+                            alpha_mask ? "#version 330 core\n#define ALPHA_MASK 1\n"
+                                       : "#version 330 core\n#define ALPHA_MASK 0\n",
+                            kFragmentSource);
+  CurvedShader s;
+  s.program = glCreateProgram();
+  glAttachShader(s.program, vs);
+  glAttachShader(s.program, fs);
+  glLinkProgram(s.program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(s.program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    glGetProgramInfoLog(s.program, sizeof log, nullptr, log);
+    glDeleteProgram(s.program);
+    throw Error(std::string("shader program does not link: ") + log);
+  }
+  auto at = [&](const char* name) { return glGetUniformLocation(s.program, name); };
+  s.model_view = at("model_view");
+  s.projection = at("projection");
+  s.curvature = at("curvature");
+  s.path_offset = at("path_offset");
+  s.radius = at("radius");
+  s.shading = at("shading");
+  s.depth_scale = at("depth_scale");
+  s.base_color = at("base_color");
+  s.base_texture = at("base_texture");
+  s.has_base_texture = at("has_base_texture");
+  s.base_uv = at("base_uv");
+  s.emissive = at("emissive");
+  s.emissive_texture = at("emissive_texture");
+  s.has_emissive_texture = at("has_emissive_texture");
+  s.emissive_uv = at("emissive_uv");
+  s.metallic = at("metallic");
+  s.roughness = at("roughness");
+  s.alpha_mode = at("alpha_mode");
+  s.alpha_cutoff = at("alpha_cutoff");
+  s.unlit = at("unlit");
+  s.has_normals = at("has_normals");
+  s.light_count = at("light_count");
+  s.light_position = at("light_position");
+  s.light_direction = at("light_direction");
+  s.light_radiance = at("light_radiance");
+  s.light_cone = at("light_cone");
+  s.light_range = at("light_range");
+  s.elliptic = at("elliptic");
+  s.ambient = at("ambient");
+  s.exposure = at("exposure");
+  s.fog_distance = at("fog_distance");
+  s.fog_color = at("fog_color");
+  glUseProgram(s.program);
+  glUniform1i(s.base_texture, 0);
+  glUniform1i(s.emissive_texture, 1);
+  glUseProgram(0);
+  return s;
+}
+
+void CurvedShader::destroy() {
+  if (program) glDeleteProgram(program);
+  program = 0;
+}
+
+}  // namespace curvify

@@ -1,0 +1,54 @@
+// The one shader program of the renderer: the paper's vertex and fragment shaders (Sect. 7),
+// with math.md's corrections. Its uniforms, as GL locations, are the renderer's whole interface
+// to the GPU.
+#pragma once
+
+#include "gl.h"
+
+namespace curvify {
+
+constexpr int kMaxLights = 8;
+
+// Shading values of the `shading` uniform; kDistance writes the eye path length in source units
+// to every channel (the depth AOV pass).
+enum ShaderMode : int { kLit = 0, kUnlit = 1, kNormals = 2, kDepth = 3, kDistance = 4 };
+
+struct CurvedShader {
+  GLuint program = 0;
+
+  // Vertex stage.
+  GLint model_view = -1;  // anti * V * C * F, composed in double on the CPU, sent as float
+  GLint projection = -1;  // the geometry's perspective (Eq. 28 transposed)
+  // Geometry and pass.
+  GLint curvature = -1;    // L: +1 elliptic and spherical, -1 hyperbolic, 0 Euclidean
+  GLint elliptic = -1;     // antipodes identified
+  GLint path_offset = -1;  // pi in the spherical far pass: the light went the long way round
+  GLint radius = -1;       // source units per curved unit
+  GLint shading = -1;      // ShaderMode
+  GLint depth_scale = -1;  // depth shading: grey = 1 - path * depth_scale (curved units)
+  // Material.
+  GLint base_color = -1, base_texture = -1, has_base_texture = -1, base_uv = -1;
+  GLint emissive = -1, emissive_texture = -1, has_emissive_texture = -1, emissive_uv = -1;
+  GLint metallic = -1, roughness = -1;
+  GLint alpha_mode = -1, alpha_cutoff = -1, unlit = -1, has_normals = -1;
+  // Lights, in camera space.
+  GLint light_count = -1, light_position = -1, light_direction = -1, light_radiance = -1,
+        light_cone = -1, light_range = -1;
+  GLint ambient = -1, exposure = -1, fog_distance = -1, fog_color = -1;
+
+  // Compiles and links; throws Error with the GLSL log on failure. Only the alpha_mask variant
+  // can discard fragments (alphaMode MASK): the other keeps the early depth test.
+  static CurvedShader build(bool alpha_mask);
+  void destroy();
+};
+
+// Vertex attribute locations.
+enum Attribute : GLuint {
+  kPosition4 = 0,  // _POSITION4D
+  kNormal4 = 1,    // _NORMAL4D
+  kTexcoord0 = 2,
+  kTexcoord1 = 3,
+  kColor0 = 4,
+};
+
+}  // namespace curvify

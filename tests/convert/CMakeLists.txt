@@ -1,0 +1,11 @@
+# curvify_convert: exact tiny cases and the invariants over the shared sample assets.
+add_library(curvify_convert_checks STATIC convert_checks.cpp)
+target_link_libraries(curvify_convert_checks PUBLIC curvify_convert PRIVATE curvify_warnings)
+
+curvify_add_test(NAME curvify_convert_tests
+  SOURCES convert_exact_test.cpp
+  LIBS curvify_convert_checks)
+
+curvify_add_test(NAME curvify_convert_assets_tests
+  SOURCES convert_assets_test.cpp
+  LIBS curvify_convert_checks curvify_io)

@@ -1,0 +1,229 @@
+// Every model of ../shared/assets converted in each geometry and both placements, each output
+// checked against docs/format.md (the placement rule on every vertex, the manifold and tangent
+// invariants, node isometries, the tolerance on every triangle, closed meshes staying closed),
+// plus byte-identical output on a second run and the Khronos validator over the results.
+// Skips with a message when the assets are absent.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "convert_checks.h"
+#include "curvify/io.h"
+
+namespace curvify::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kAssets = CURVIFY_SHARED_ASSETS;
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// One file per glTF sample model (the first of glTF-Binary, glTF, glTF-Embedded, glTF-Draco,
+// glTF-Quantized that exists), every other glTF variant separately, and every OBJ.
+struct AssetList {
+  std::vector<fs::path> main, variants;
+};
+
+AssetList find_assets() {
+  AssetList list;
+  const fs::path models = kAssets / "glTF-Sample-Assets" / "Models";
+  if (fs::is_directory(models)) {
+    std::vector<fs::path> dirs;
+    for (const auto& e : fs::directory_iterator(models))
+      if (e.is_directory()) dirs.push_back(e.path());
+    std::sort(dirs.begin(), dirs.end());
+    for (const fs::path& dir : dirs) {
+      bool have_main = false;
+      for (const char* variant :
+           {"glTF-Binary", "glTF", "glTF-Embedded", "glTF-Draco", "glTF-Quantized"}) {
+        if (!fs::is_directory(dir / variant)) continue;
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(dir / variant)) {
+          const std::string ext = lower(e.path().extension().string());
+          if (ext == ".gltf" || ext == ".glb") files.push_back(e.path());
+        }
+        std::sort(files.begin(), files.end());
+        for (const fs::path& f : files) (have_main ? list.variants : list.main).push_back(f);
+        if (!files.empty()) have_main = true;
+      }
+    }
+  }
+  const fs::path obj = kAssets / "obj";
+  if (fs::is_directory(obj)) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::recursive_directory_iterator(obj))
+      if (e.is_regular_file() && lower(e.path().extension().string()) == ".obj")
+        files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    list.main.insert(list.main.end(), files.begin(), files.end());
+  }
+  return list;
+}
+
+const AssetList& assets() {
+  static const AssetList list = find_assets();
+  return list;
+}
+
+fs::path output_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("curvify-convert-assets-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string short_name(const fs::path& file) {
+  return file.lexically_relative(kAssets).string();
+}
+
+std::vector<std::size_t> boundaries(const Scene& s) {
+  std::vector<std::size_t> b;
+  for (std::size_t m = 0; m < s.document.meshes.size(); ++m) b.push_back(boundary_edges(s, int(m)));
+  return b;
+}
+
+struct Config {
+  Geometry geometry;
+  Placement placement;
+};
+
+void convert_and_check(const fs::path& file, const Config& config) {
+  SCOPED_TRACE(short_name(file) + " " + std::string(geometry_name(config.geometry)) + " " +
+               std::string(placement_name(config.placement)));
+  Scene scene = read_scene(file);
+  const std::vector<std::size_t> before = boundaries(scene);
+  ConvertOptions o;
+  o.geometry = config.geometry;
+  o.placement = config.placement;
+  const ConvertReport r = convert_scene(scene, o);
+  EXPECT_GE(r.triangles_out, r.triangles_in);
+  const CheckResult c = check_converted(scene, r.tolerance);
+  for (const auto& f : c.failures) ADD_FAILURE() << f;
+  if (r.max_deviation && c.triangles > 0) {
+    EXPECT_LE(*r.max_deviation, r.tolerance * (1 + 1e-9));
+  }
+  const std::vector<std::size_t> after = boundaries(scene);
+  for (std::size_t m = 0; m < before.size(); ++m)
+    if (before[m] == 0) {
+      EXPECT_EQ(after[m], 0u) << "meshes[" << m << "] was closed";
+    }
+}
+
+class ConvertAssets : public ::testing::TestWithParam<Config> {};
+
+TEST_P(ConvertAssets, EveryModelMeetsTheFormat) {
+  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  const Config config = GetParam();
+  for (const fs::path& file : assets().main) {
+    try {
+      convert_and_check(file, config);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << short_name(file) << ": " << e.what();
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllGeometries, ConvertAssets,
+    ::testing::Values(Config{Geometry::hyperbolic, Placement::object},
+                      Config{Geometry::hyperbolic, Placement::world},
+                      Config{Geometry::elliptic, Placement::object},
+                      Config{Geometry::elliptic, Placement::world},
+                      Config{Geometry::spherical, Placement::object},
+                      Config{Geometry::spherical, Placement::world},
+                      Config{Geometry::euclidean, Placement::object},
+                      Config{Geometry::euclidean, Placement::world}),
+    [](const auto& info) {
+      return std::string(geometry_name(info.param.geometry)) + "_" +
+             std::string(placement_name(info.param.placement));
+    });
+
+TEST(ConvertAssetsVariants, EveryVariantConverts) {
+  if (assets().variants.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  for (const fs::path& file : assets().variants) {
+    try {
+      convert_and_check(file, {Geometry::hyperbolic, Placement::object});
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << short_name(file) << ": " << e.what();
+    }
+  }
+}
+
+std::vector<std::uint8_t> bytes_of(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
+  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  const fs::path dir = output_dir() / "determinism";
+  fs::create_directories(dir);
+  std::size_t index = 0;
+  for (const fs::path& file : assets().main) {
+    SCOPED_TRACE(short_name(file));
+    const Placement placement = index++ % 2 ? Placement::world : Placement::object;
+    std::vector<std::uint8_t> runs[2];
+    for (int run = 0; run < 2; ++run) {
+      Scene scene = read_scene(file);
+      ConvertOptions o;
+      o.placement = placement;
+      convert_scene(scene, o);
+      const fs::path out = dir / ("run" + std::to_string(run) + ".glb");
+      write_scene(scene, out);
+      runs[run] = bytes_of(out);
+    }
+    EXPECT_FALSE(runs[0].empty());
+    EXPECT_TRUE(runs[0] == runs[1]);
+  }
+}
+
+TEST(ConvertAssetsValidator, ZeroValidatorErrors) {
+  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  const fs::path script = fs::path(CURVIFY_SOURCE_DIR) / "scripts" / "validate.sh";
+  if (!fs::exists(script)) GTEST_SKIP() << "scripts/validate.sh is missing";
+  const fs::path dir = output_dir() / "validator";
+  fs::create_directories(dir);
+  std::size_t written = 0;
+  for (const fs::path& file : assets().main) {
+    for (const Config config : {Config{Geometry::hyperbolic, Placement::object},
+                                Config{Geometry::elliptic, Placement::world}}) {
+      try {
+        Scene scene = read_scene(file);
+        ConvertOptions o;
+        o.geometry = config.geometry;
+        o.placement = config.placement;
+        convert_scene(scene, o);
+        write_scene(scene, dir / (std::string(geometry_name(config.geometry)) + "_" +
+                                  std::to_string(written) + "_" + file.stem().string() + ".glb"));
+        ++written;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << short_name(file) << ": " << e.what();
+      }
+    }
+  }
+  const fs::path log = output_dir() / "validator.log";
+  const std::string command = "bash '" + script.string() + "' '" + dir.string() + "' > '" +
+                              log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (code == 77) GTEST_SKIP() << "validator unavailable: " << text;
+  EXPECT_EQ(code, 0) << text;
+  EXPECT_NE(text.find(" 0 errors"), std::string::npos) << text;
+}
+
+}  // namespace
+}  // namespace curvify::test

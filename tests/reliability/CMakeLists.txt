@@ -1,0 +1,32 @@
+# Reliability: hostile and broken inputs, resource limits, every fuzzing finding as a
+# regression test (docs/reliability.md), and fault tests of the curvify command line.
+find_package(nlohmann_json REQUIRED)
+
+# The fuzzers' harnesses are compiled in (CURVIFY_FUZZ_IN_TESTS): findings_test.cpp runs every
+# committed input of inputs/<target>/ and fuzz/corpus/<target>/ through them, in every build.
+set(fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
+curvify_add_test(NAME curvify_reliability_tests
+  SOURCES
+    hostile_gltf_test.cpp
+    hostile_obj_test.cpp
+    hostile_convert_test.cpp
+    cli_support_test.cpp
+    findings_test.cpp
+    ${fuzz_dir}/gltf_fuzzer.cpp ${fuzz_dir}/glb_fuzzer.cpp ${fuzz_dir}/obj_fuzzer.cpp
+    ${fuzz_dir}/mtl_fuzzer.cpp ${fuzz_dir}/draco_fuzzer.cpp ${fuzz_dir}/convert_fuzzer.cpp
+  LIBS curvify::io curvify::convert nlohmann_json::nlohmann_json)
+target_compile_definitions(curvify_reliability_tests PRIVATE CURVIFY_FUZZ_IN_TESTS)
+target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJECT_SOURCE_DIR}/lib/io/src)
+
+# The converter's command line under faults, one CTest test a case (cli_faults_test.sh): kill -9
+# mid-write, a read-only output folder, a full disk (1 MiB tmpfs), missing inputs, batch
+# reports, SIGINT and SIGTERM during a batch. Exit code 77 = skipped, with the reason.
+if(TARGET curvify)
+  foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm)
+    add_test(NAME curvify_cli_fault_${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults_test.sh $<TARGET_FILE:curvify>
+                     $<TARGET_FILE:curvify_reliability_tests> ${case})
+    set_tests_properties(curvify_cli_fault_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                         RUN_SERIAL TRUE)
+  endforeach()
+endif()

@@ -1,0 +1,45 @@
+// Helpers for cli_faults_test.sh, not tests of their own (they skip unless it sets their
+// variables): whether a file reads completely, and whether a --report says what it should.
+#include <cstdlib>
+
+#include "reliability_support.h"
+
+namespace curvify::reliability {
+namespace {
+
+TEST(CliSupport, FileReads) {
+  const char* file = std::getenv("CURVIFY_CHECK_FILE");
+  if (file == nullptr) GTEST_SKIP() << "used by cli_faults_test.sh only";
+  EXPECT_EQ(read_error(file), "");
+}
+
+// CURVIFY_CHECK_REPORT: the report; CURVIFY_EXPECT_OK / CURVIFY_EXPECT_FAILED: how many files
+// it must list as converted / failed. Every failure must have a one-line error naming its input.
+TEST(CliSupport, ReportCounts) {
+  const char* file = std::getenv("CURVIFY_CHECK_REPORT");
+  if (file == nullptr) GTEST_SKIP() << "used by cli_faults_test.sh only";
+  const auto bytes = read_bytes(file);
+  json report;
+  ASSERT_NO_THROW(report = json::parse(bytes.begin(), bytes.end())) << file;
+  std::size_t ok = 0, failed = 0;
+  for (const json& f : report.at("files")) {
+    const std::string input = f.at("input");
+    if (f.at("status") == "ok") {
+      ++ok;
+      continue;
+    }
+    ++failed;
+    ASSERT_TRUE(f.at("error").is_string()) << input;
+    const std::string error = f.at("error");
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_NE(error.find(fs::path(input).filename().string()), std::string::npos)
+        << "the error does not name " << input << ": " << error;
+  }
+  if (const char* n = std::getenv("CURVIFY_EXPECT_OK"); n && *n) EXPECT_EQ(ok, std::stoul(n));
+  if (const char* n = std::getenv("CURVIFY_EXPECT_FAILED"); n && *n) EXPECT_EQ(failed, std::stoul(n));
+  if (report.contains("ok")) EXPECT_EQ(report["ok"], ok);
+  if (report.contains("failed")) EXPECT_EQ(report["failed"], failed);
+}
+
+}  // namespace
+}  // namespace curvify::reliability

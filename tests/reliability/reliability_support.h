@@ -1,0 +1,152 @@
+// Helpers for the reliability tests: a temporary folder, files written byte for byte, the
+// one-line-error contract, and a small valid glTF to break.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "curvify/io.h"
+
+namespace curvify::reliability {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path_ = fs::temp_directory_path() /
+            ("curvify-reliability-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+inline void write_bytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream out(file, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+inline void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+}
+inline std::vector<std::uint8_t> read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+template <typename T>
+void append(std::vector<std::uint8_t>& out, std::initializer_list<T> values) {
+  for (T v : values) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    out.insert(out.end(), p, p + sizeof(T));
+  }
+}
+
+inline std::string base64(const std::vector<std::uint8_t>& bytes) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve(bytes.size() / 3 * 4 + 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8 | bytes[i + 2];
+    for (int k = 3; k >= 0; --k) out.push_back(t[(v >> (6 * k)) & 63]);
+  }
+  if (i + 1 == bytes.size()) {
+    const std::uint32_t v = std::uint32_t(bytes[i]) << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == bytes.size()) {
+    const std::uint32_t v = std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8;
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+inline std::string data_uri(const std::vector<std::uint8_t>& bytes) {
+  return "data:application/octet-stream;base64," + base64(bytes);
+}
+
+// Three vertices (POSITION, NORMAL) and one triangle (UNSIGNED_SHORT), as a buffer.
+inline std::vector<std::uint8_t> triangle_buffer(const float normal[3] = nullptr) {
+  static const float up[3] = {0, 0, 1};
+  if (normal == nullptr) normal = up;
+  std::vector<std::uint8_t> b;
+  append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                       // 0: positions, 36 bytes
+  for (int k = 0; k < 3; ++k) append<float>(b, {normal[0], normal[1], normal[2]});  // 36: normals
+  append<std::uint16_t>(b, {0, 1, 2, 0});                              // 72: indices + padding
+  return b;
+}
+
+// A valid one-triangle glTF, buffer in a data URI.
+inline json triangle_gltf(const std::vector<std::uint8_t>& buffer = triangle_buffer()) {
+  json j = json::parse(R"({
+    "asset": {"version": "2.0"},
+    "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+      {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+      {"bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR"}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 72, "byteLength": 6}]
+  })");
+  j["buffers"] = json::array({{{"byteLength", buffer.size()}, {"uri", data_uri(buffer)}}});
+  return j;
+}
+
+// The message of the Error that reading `file` throws; "" when it reads. Any other exception
+// fails the test.
+inline std::string read_error(const fs::path& file, const ReadOptions& options = {}) {
+  try {
+    read_scene(file, options);
+  } catch (const Error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << file << ": an exception that is not curvify::Error: " << e.what();
+    return "(not an Error)";
+  }
+  return "";
+}
+
+// Checks the contract of a refused file: one line that starts with the file's name.
+#define EXPECT_ONE_LINE_ERROR(message, file)                                                \
+  do {                                                                                      \
+    const std::string m_ = (message);                                                       \
+    EXPECT_FALSE(m_.empty()) << (file) << " was read without an error";                     \
+    EXPECT_EQ(m_.find('\n'), std::string::npos) << "not one line: " << m_;                 \
+    EXPECT_EQ(m_.rfind(fs::path(file).string(), 0), 0u) << "does not start with the file: " << m_; \
+  } while (0)
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace curvify::reliability

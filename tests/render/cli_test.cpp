@@ -1,0 +1,219 @@
+// curvify-view as a pipeline sees it: exit codes and one-line messages for bad input, images
+// that OpenImageIO reads back, atomic writes, and the window under xvfb-run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+
+#include "curvify/io.h"
+#include "test_scenes.h"
+
+namespace curvify::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Tests that render skip, with the reason, where no EGL context can be made.
+#define SKIP_WITHOUT_GL()                                                        \
+  do {                                                                           \
+    std::string why;                                                             \
+    if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3: " << why; \
+  } while (0)
+
+struct Result {
+  int code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run_view(const std::string& arguments, const std::string& environment = "") {
+  const std::string command = environment + " '" CURVIFY_VIEW_EXE "' " + arguments + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), int(buffer.size()), pipe)) r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class ViewCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("curvify-view-test-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A hyperbolic sphere in front of the origin, with one camera at the origin.
+  std::string curved_file() {
+    Scene s = curved_scene(Geometry::hyperbolic, 1.0);
+    add_node(s, add_sphere(s, 0.3, add_material(s, 0.8, 0.6, 0.2), 48, 24),
+             move(Geometry::hyperbolic, {0, 0, -1.2}));
+    tinygltf::Camera cam;
+    cam.type = "perspective";
+    cam.name = "front";
+    cam.perspective.yfov = 0.9;
+    cam.perspective.znear = 0.05;
+    s.document.cameras.push_back(cam);
+    const int node = add_node(s, -1, Isometry{});
+    s.document.nodes[std::size_t(node)].camera = 0;
+    const fs::path file = dir_ / "sphere.glb";
+    write_scene(s, file);
+    return file.string();
+  }
+
+  // A plain Euclidean triangle.
+  std::string euclidean_file() {
+    Scene s;
+    s.document.asset.version = "2.0";
+    const float p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, p));
+    s.document.meshes.emplace_back().primitives.push_back(prim);
+    s.document.nodes.emplace_back().mesh = 0;
+    s.document.scenes.emplace_back().nodes.push_back(0);
+    const fs::path file = dir_ / "triangle.gltf";
+    write_scene(s, file);
+    return file.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ViewCli, RendersACurvedFileToPng) {
+  SKIP_WITHOUT_GL();
+  const std::string in = curved_file();
+  const fs::path out = dir_ / "out.png";
+  const Result r = run_view(in + " -o " + out.string() + " --size 96x64 --samples 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto image = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(image) << OIIO::geterror();
+  EXPECT_EQ(image->spec().width, 96);
+  EXPECT_EQ(image->spec().height, 64);
+  // The sphere is drawn: the centre differs from the background corner.
+  std::vector<unsigned char> px(std::size_t(96 * 64 * image->spec().nchannels));
+  ASSERT_TRUE(image->read_image(0, 0, 0, image->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
+  const int nc = image->spec().nchannels;
+  EXPECT_NE(px[std::size_t((32 * 96 + 48) * nc)], px[0]);
+  // Atomic: no temporary left beside the output.
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++files;
+  EXPECT_EQ(files, 2) << "the input and the output only";
+}
+
+TEST_F(ViewCli, DepthAovIsAFloatZChannel) {
+  SKIP_WITHOUT_GL();
+  const std::string in = curved_file();
+  const fs::path out = dir_ / "depth.exr";
+  const Result r = run_view(in + " -o " + out.string() + " --size 65x65 --camera front --aov depth");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto image = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(image) << OIIO::geterror();
+  const OIIO::ImageSpec& spec = image->spec();
+  ASSERT_EQ(spec.nchannels, 5);
+  EXPECT_EQ(spec.channelnames[4], "Z");
+  std::vector<float> px(std::size_t(65 * 65 * 5));
+  ASSERT_TRUE(image->read_image(0, 0, 0, 5, OIIO::TypeDesc::FLOAT, px.data()));
+  EXPECT_NEAR(px[std::size_t((32 * 65 + 32) * 5 + 4)], 1.2 - 0.3, 2e-3);  // R = 1
+  EXPECT_TRUE(std::isinf(px[4]));
+}
+
+TEST_F(ViewCli, NotCurvedWithoutGeometryIsAnInputError) {
+  const Result r = run_view(euclidean_file() + " -o " + (dir_ / "x.png").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a curved-space file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--geometry"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(ViewCli, MissingCameraIsAnInputError) {
+  const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera 5");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no camera 5"), std::string::npos) << r.output;
+  const Result named = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera side");
+  EXPECT_EQ(named.code, 2) << named.output;
+  EXPECT_NE(named.output.find("no camera 'side'"), std::string::npos) << named.output;
+}
+
+TEST_F(ViewCli, UnwritableOutputIsAnOutputError) {
+  const Result r = run_view(curved_file() + " -o " + (dir_ / "missing" / "x.png").string());
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+}
+
+TEST_F(ViewCli, NoOpenGlIsItsOwnError) {
+  // GLVND with no EGL vendor: no display can be created.
+  const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string(),
+                    "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("no OpenGL 3.3"), std::string::npos) << r.output;
+}
+
+TEST_F(ViewCli, BadOptionsAreUsageErrors) {
+  const std::string in = curved_file();
+  for (const char* bad : {"--size 12", "--shading shiny", "--eye 1,2,3", "--aov depth",
+                          "--geometry flat", "--background 1,2", "--orbit"}) {
+    const Result r = run_view(in + " -o " + (dir_ / "x.png").string() + " " + bad);
+    EXPECT_EQ(r.code, 1) << bad << ": " << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+  }
+}
+
+TEST_F(ViewCli, OrbitWritesNumberedFrames) {
+  SKIP_WITHOUT_GL();
+  const Result r = run_view(curved_file() + " -o " + (dir_ / "f.png").string() +
+                    " --size 48x48 --samples 1 --frames 3 --orbit");
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+}
+
+TEST_F(ViewCli, GeometryConvertsInProcessAndCompareMakesAGrid) {
+  SKIP_WITHOUT_GL();
+  const std::string in = euclidean_file();
+  const Result converted = run_view(in + " --geometry hyperbolic --refine none -o " +
+                                    (dir_ / "h.png").string() + " --size 40x30 --samples 1");
+  ASSERT_EQ(converted.code, 0) << converted.output;
+  const Result grid = run_view(in + " --compare euclidean,elliptic,hyperbolic --refine none -o " +
+                               (dir_ / "grid.png").string() + " --size 40x30 --samples 1");
+  ASSERT_EQ(grid.code, 0) << grid.output;
+  auto image = OIIO::ImageInput::open((dir_ / "grid.png").string());
+  ASSERT_TRUE(image) << OIIO::geterror();
+  EXPECT_EQ(image->spec().width, 120);  // three 40x30 panels side by side
+  EXPECT_EQ(image->spec().height, 30);
+}
+
+TEST_F(ViewCli, FramesMakeAnAnimatedGif) {
+  SKIP_WITHOUT_GL();
+  const fs::path out = dir_ / "spin.gif";
+  const Result r = run_view(curved_file() + " -o " + out.string() +
+                            " --size 32x32 --samples 1 --frames 4 --orbit");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto image = OIIO::ImageInput::open(out.string());
+  ASSERT_TRUE(image) << OIIO::geterror();
+  int frames = 0;
+  while (image->seek_subimage(frames, 0)) ++frames;
+  EXPECT_EQ(frames, 4);
+}
+
+TEST_F(ViewCli, WindowRunsUnderXvfb) {
+  SKIP_WITHOUT_GL();
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+  const fs::path shot = dir_ / "shot.png";
+  const Result r = run_view(curved_file() + " --window --exit-after 3 --size 64x64 -o " + shot.string(),
+                    "xvfb-run -a -s '-screen 0 640x480x24'");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(shot));
+}
+
+}  // namespace
+}  // namespace curvify::testing

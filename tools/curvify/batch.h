@@ -1,0 +1,46 @@
+// The curvify tool's batch runner: expands inputs into jobs (folder mirroring, sharding),
+// converts them on a pool of threads, prints progress and messages, writes the report.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "curvify/convert.h"
+#include "curvify/io.h"
+
+namespace curvify::tool {
+
+enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3 };
+
+struct BatchOptions {
+  std::vector<std::filesystem::path> inputs;  // files and folders, as given
+  std::filesystem::path output;
+  std::optional<std::string> format;  // "glb" or "gltf"
+  ConvertOptions convert;
+  ReadOptions read;
+  WriteOptions write;
+  unsigned jobs = 1;
+  unsigned shard_index = 0, shard_count = 1;  // 0-based index
+  std::optional<std::filesystem::path> report;
+  bool quiet = false, verbose = false;
+};
+
+// One input file and where its output goes.
+struct Job {
+  std::filesystem::path input, output;
+  std::string error;  // set when the job is refused before it runs (collision, overwrite)
+};
+
+// Expands folders (recursively: .gltf, .glb, .obj, sorted), maps outputs (one file, or a
+// folder mirroring relative paths), applies the shard. Throws UsageError for bad combinations.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+std::vector<Job> plan_jobs(const BatchOptions& options);
+
+// Runs the jobs and returns the exit code.
+int run_batch(const BatchOptions& options, std::vector<Job> jobs);
+
+}  // namespace curvify::tool

@@ -1,0 +1,155 @@
+// curvify: converts Euclidean glTF/GLB/OBJ scenes into elliptic, spherical or hyperbolic space
+// (docs/cli.md). Options go into BatchOptions, bad combinations are refused with one line,
+// then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "batch.h"
+
+using namespace curvify;
+using namespace curvify::tool;
+
+namespace {
+
+std::vector<std::filesystem::path> read_list(const std::string& from) {
+  std::vector<std::filesystem::path> out;
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (from != "-") {
+    file.open(from);
+    if (!file) throw UsageError("--inputs-from " + from + ": cannot open");
+    in = &file;
+  }
+  for (std::string line; std::getline(*in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty()) out.emplace_back(line);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"curvify " CURVIFY_VERSION
+               ": puts Euclidean glTF/GLB/OBJ scenes into curved space (docs/cli.md).\n"
+               "Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all inputs failed or I/O "
+               "error.",
+               "curvify"};
+  app.set_version_flag("--version", "curvify " CURVIFY_VERSION);
+  app.get_formatter()->column_width(34);
+
+  std::vector<std::string> inputs;
+  std::string output, geometry = "hyperbolic", placement = "object", refine = "adaptive";
+  std::optional<double> radius, fit, tolerance, max_edge;
+  std::string format, inputs_from, shard, report;
+  double light_distance = 0;
+  std::size_t max_triangles = ConvertOptions{}.max_triangles;
+  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  bool draco = false, quiet = false, verbose = false, external = false;
+
+  app.add_option("inputs", inputs, "Input .gltf, .glb, .obj files or folders (searched "
+                                   "recursively)");
+  app.add_option("-o,--output", output,
+                 "Output file (.glb or .gltf) for one input; a folder for several inputs or a "
+                 "folder, mirroring their relative paths")
+      ->required();
+  app.add_option("-g,--geometry", geometry, "euclidean, elliptic, spherical or hyperbolic")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"euclidean", "elliptic", "spherical", "hyperbolic"}));
+  auto* radius_opt = app.add_option("-r,--radius", radius,
+                                    "Curvature radius R in source units (default: see --fit)");
+  app.add_option("--fit", fit,
+                 "Choose R so that the farthest vertex lies at this curved distance (default 1)")
+      ->excludes(radius_opt);
+  app.add_option("--placement", placement,
+                 "object (nodes become isometries, scale baked) or world (world transforms "
+                 "baked, hierarchy flattened)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"object", "world"}));
+  app.add_option("--refine", refine, "adaptive, uniform or none")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"adaptive", "uniform", "none"}));
+  app.add_option("--tolerance", tolerance,
+                 "Largest deviation of a drawn triangle, source units (default 0.001 x the "
+                 "scene's bounding-box diagonal)");
+  app.add_option("--max-edge", max_edge, "Largest geodesic edge length, source units");
+  app.add_option("--max-triangles", max_triangles,
+                 "Stop with an error when a scene would need more triangles")
+      ->capture_default_str();
+  app.add_option("--light-distance", light_distance,
+                 "Distance (source units) of the point light that replaces a directional light "
+                 "(default 0: twice the scene's radius)")
+      ->capture_default_str();
+  app.add_option("--format", format, "Output format for folders: glb or gltf (default glb)")
+      ->check(CLI::IsMember({"glb", "gltf"}));
+  app.add_flag("--draco", draco, "Compress meshes with KHR_draco_mesh_compression");
+  app.add_option("-j,--jobs", jobs, "Files converted in parallel")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--inputs-from", inputs_from, "Read more inputs from FILE, one a line ('-': stdin)");
+  app.add_option("--shard", shard, "Convert only share K of N (K/N, 1 <= K <= N) of the inputs");
+  app.add_option("--report", report, "Write a JSON report, one record a file");
+  app.add_flag("--allow-external-uris", external,
+               "Let glTF files reference files outside their folder (absolute paths, '..')");
+  auto* quiet_opt = app.add_flag("-q,--quiet", quiet, "Print errors only");
+  app.add_flag("-v,--verbose", verbose, "Print a line per converted file")->excludes(quiet_opt);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+
+  BatchOptions o;
+  try {
+    for (const auto& i : inputs) o.inputs.emplace_back(i);
+    if (!inputs_from.empty())
+      for (auto& p : read_list(inputs_from)) o.inputs.push_back(std::move(p));
+    o.output = output;
+    if (!format.empty()) o.format = format;
+    o.convert.geometry = *parse_geometry(geometry);
+    o.convert.placement = *parse_placement(placement);
+    o.convert.refine = *parse_refine(refine);
+    o.convert.radius = radius;
+    o.convert.fit_distance = fit;
+    o.convert.tolerance = tolerance;
+    o.convert.max_edge = max_edge;
+    o.convert.max_triangles = max_triangles;
+    o.convert.directional_light_distance = light_distance;
+    auto positive = [](const std::optional<double>& v, const char* name) {
+      if (v && !(*v > 0 && std::isfinite(*v)))
+        throw UsageError(std::string(name) + " must be a positive number");
+    };
+    positive(radius, "--radius");
+    positive(fit, "--fit");
+    positive(tolerance, "--tolerance");
+    positive(max_edge, "--max-edge");
+    if (!(light_distance >= 0)) throw UsageError("--light-distance must be 0 or positive");
+    if (max_triangles == 0) throw UsageError("--max-triangles must be positive");
+    if (o.convert.refine == Refine::none && (tolerance || max_edge))
+      throw UsageError("--tolerance and --max-edge have no effect with --refine none");
+    o.read.allow_external_uris = external;
+    o.write.draco.enabled = draco;
+    o.jobs = jobs;
+    if (!shard.empty()) {
+      unsigned k = 0, n = 0;
+      char extra = 0;
+      if (std::sscanf(shard.c_str(), "%u/%u%c", &k, &n, &extra) != 2 || n == 0 || k == 0 || k > n)
+        throw UsageError("--shard " + shard + ": expected K/N with 1 <= K <= N, e.g. 2/8");
+      o.shard_index = k - 1, o.shard_count = n;
+    }
+    if (!report.empty()) o.report = report;
+    o.quiet = quiet;
+    o.verbose = verbose;
+    std::vector<Job> jobs_list = plan_jobs(o);
+    return run_batch(o, std::move(jobs_list));
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "curvify: %s (see --help)\n", e.what());
+    return kUsage;
+  }
+}
