@@ -168,7 +168,9 @@ class Console {
     draw();
   }
   void finish() {
+    std::lock_guard lock(mutex_);
     if (bar_) std::fputs("\r\033[K", stderr);
+    bar_ = false;  // messages after the batch are plain lines
   }
 
  private:
