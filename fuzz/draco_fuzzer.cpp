@@ -2,6 +2,8 @@
 // ids of the sample assets' Draco meshes, and the indices' component type); the rest is the
 // bytes of the KHR_draco_mesh_compression buffer view of a .glb built around it. What reads
 // is written again, plain and Draco-compressed, and must read back.
+#include <algorithm>
+#include <cstring>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -45,8 +47,8 @@ int draco_one(const std::uint8_t* data, std::size_t size) {
   const unsigned selector = data[0];
   const auto& layout = kLayouts[selector % kLayouts.size()];
   const int index_type = kIndexTypes[(selector / kLayouts.size()) % 3];
-  std::vector<std::uint8_t> payload(data + 1, data + size);
-  if (payload.empty()) payload.push_back(0);  // a buffer holds at least one byte
+  std::vector<std::uint8_t> payload(std::max<std::size_t>(size - 1, 1), 0);  // a buffer holds >= 1 byte
+  if (size > 1) std::memcpy(payload.data(), data + 1, size - 1);
 
   json attributes = json::object(), draco_attributes = json::object();
   json accessors = json::array();

@@ -35,10 +35,18 @@ TEST(CliSupport, ReportCounts) {
     EXPECT_NE(error.find(fs::path(input).filename().string()), std::string::npos)
         << "the error does not name " << input << ": " << error;
   }
-  if (const char* n = std::getenv("CURVIFY_EXPECT_OK"); n && *n) EXPECT_EQ(ok, std::stoul(n));
-  if (const char* n = std::getenv("CURVIFY_EXPECT_FAILED"); n && *n) EXPECT_EQ(failed, std::stoul(n));
-  if (report.contains("ok")) EXPECT_EQ(report["ok"], ok);
-  if (report.contains("failed")) EXPECT_EQ(report["failed"], failed);
+  if (const char* n = std::getenv("CURVIFY_EXPECT_OK"); n && *n) {
+    EXPECT_EQ(ok, std::stoul(n));
+  }
+  if (const char* n = std::getenv("CURVIFY_EXPECT_FAILED"); n && *n) {
+    EXPECT_EQ(failed, std::stoul(n));
+  }
+  if (report.contains("ok")) {
+    EXPECT_EQ(report["ok"], ok);
+  }
+  if (report.contains("failed")) {
+    EXPECT_EQ(report["failed"], failed);
+  }
 }
 
 }  // namespace

@@ -185,7 +185,9 @@ TEST_F(HostileObj, OddBytesAndLineEndings) {
     const std::string e = read_error(file);
     EXPECT_LT(time.seconds(), 20) << k;
     EXPECT_EQ(e.find('\n'), std::string::npos) << k << ": " << e;
-    if (!e.empty()) EXPECT_EQ(e.rfind(file.filename().string(), 0), 0u) << k << ": " << e;
+    if (!e.empty()) {
+      EXPECT_EQ(e.rfind(file.filename().string(), 0), 0u) << k << ": " << e;
+    }
   }
 }
 
