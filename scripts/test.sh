@@ -24,6 +24,10 @@ jobs=${CURVIFY_JOBS:-2}
 if command -v ccache >/dev/null 2>&1; then
   cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
+# Explicit, because scripts/demo.sh configures the same build/ folder without tests. The
+# sanitizer build leaves the benchmarks out (sanitize-args.sh): timing them there means nothing.
+cmake_args+=(-DCURVIFY_BUILD_TESTS=ON -DCURVIFY_BUILD_VIEWER=ON)
+[ "$build_dir" = build ] && cmake_args+=(-DCURVIFY_BUILD_BENCH=ON)
 cmake -S . -B "$build_dir" -G Ninja "${cmake_args[@]}"
 cmake --build "$build_dir" -j "$jobs"
 

@@ -5,8 +5,8 @@ endif()
 find_package(OpenImageIO REQUIRED)
 
 curvify_add_test(NAME render_tests
-  SOURCES render_test.cpp test_scenes.cpp
-  LIBS curvify_render)
+  SOURCES render_test.cpp material_test.cpp test_scenes.cpp
+  LIBS curvify_render curvify_samples)
 
 if(TARGET curvify-view AND TARGET curvify_io)
   curvify_add_test(NAME view_cli_tests

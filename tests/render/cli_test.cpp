@@ -6,10 +6,12 @@
 #include <OpenImageIO/imageio.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
 #include "curvify/io.h"
 #include "test_scenes.h"
@@ -56,8 +58,11 @@ class ViewCli : public ::testing::Test {
   // A hyperbolic sphere in front of the origin, with one camera at the origin.
   std::string curved_file() {
     Scene s = curved_scene(Geometry::hyperbolic, 1.0);
-    add_node(s, add_sphere(s, 0.3, add_material(s, 0.8, 0.6, 0.2), 48, 24),
-             move(Geometry::hyperbolic, {0, 0, -1.2}));
+    const int sphere = add_node(s, add_sphere(s, 0.3, add_material(s, 0.8, 0.6, 0.2), 48, 24),
+                                move(Geometry::hyperbolic, {0, 0, -1.2}));
+    // The Euclidean fallback that the format ties to the matrix (R = 1): conversions in the
+    // viewer (--window's geometry keys) start from it.
+    s.document.nodes[std::size_t(sphere)].translation = {0, 0, -1.2};
     tinygltf::Camera cam;
     cam.type = "perspective";
     cam.name = "front";
@@ -213,6 +218,93 @@ TEST_F(ViewCli, WindowRunsUnderXvfb) {
                     "xvfb-run -a -s '-screen 0 640x480x24'");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot));
+}
+
+// The window's controls, driven by --keys (one scripted key a frame, fixed time step): flying
+// forward and back returns to the same picture, switching to Euclidean shows the sphere at its
+// Euclidean angular size and switching back restores it, '+' flattens the space, 'p' writes a
+// screenshot. Sizes are measured as the covered area of the unlit sphere on black.
+class ViewWindow : public ViewCli {
+ protected:
+  void SetUp() override {
+    ViewCli::SetUp();
+    std::string why;
+    if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3: " << why;
+    if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
+    file_ = curved_file();
+  }
+  // Runs the window with the key script and returns the covered pixels of the final frame.
+  double coverage(const std::string& keys, int frames, const std::string& name) {
+    const fs::path out = dir_ / (name + ".png");
+    const Result r = run_view(file_ + " --window --camera front --size 96x96 --samples 1 --shading unlit --background 0,0,0" +
+                                  (keys.empty() ? "" : " --keys '" + keys + "'") +
+                                  " --exit-after " + std::to_string(frames) + " -o " + out.string(),
+                              "xvfb-run -a -s '-screen 0 640x480x24'");
+    EXPECT_EQ(r.code, 0) << r.output;
+    auto in = OIIO::ImageInput::open(out.string());
+    if (!in) {
+      ADD_FAILURE() << "no image " << out << ": " << OIIO::geterror() << "\n" << r.output;
+      return 0;
+    }
+    const int w = in->spec().width, h = in->spec().height, c = in->spec().nchannels;
+    std::vector<float> px(std::size_t(w) * std::size_t(h) * std::size_t(c));
+    in->read_image(0, 0, 0, c, OIIO::TypeDesc::FLOAT, px.data());
+    double covered = 0;
+    for (std::size_t i = 0; i < std::size_t(w) * std::size_t(h); ++i)
+      covered += px[i * std::size_t(c)] > 0.1f ? 1 : 0;
+    if (covered == 0) ADD_FAILURE() << name << ": nothing drawn\n" << r.output;
+    return covered;
+  }
+  std::string file_;
+};
+
+TEST_F(ViewWindow, FlyingForwardAndBackReturns) {
+  const double base = coverage("", 2, "base");
+  ASSERT_GT(base, 50);
+  const double forward = coverage("w*15", 16, "forward");
+  EXPECT_GT(forward, base * 1.2) << "flying forward should bring the sphere closer";
+  const double back = coverage("w*15,s*15", 31, "back");
+  EXPECT_NEAR(back, base, base * 0.02) << "forward then back by the same steps";
+}
+
+TEST_F(ViewWindow, GeometryAndRadiusKeys) {
+  const double base = coverage("", 2, "base");
+  ASSERT_GT(base, 50);
+  // Radius 0.3 at distance 1.2: angular radius asin(0.3 / 1.2) in Euclidean space against
+  // asin(sinh 0.3 / sinh 1.2) in hyperbolic space; on the image plane the radii go as the
+  // tangents: about 1.57 times the area.
+  const double euclidean = coverage("1", 3, "euclidean");
+  const double ratio = std::tan(std::asin(0.25)) / std::tan(std::asin(std::sinh(0.3) / std::sinh(1.2)));
+  EXPECT_NEAR(euclidean / base, ratio * ratio, 0.1);
+  const double round_trip = coverage("1,4", 3, "round-trip");
+  EXPECT_NEAR(round_trip, base, base * 0.05);
+  // A larger radius makes the same source scene less curved: the sphere grows toward its
+  // Euclidean size.
+  const double flatter = coverage("+,+,+", 4, "flatter");
+  EXPECT_GT(flatter, base * 1.05);
+  EXPECT_LT(flatter, euclidean);
+}
+
+TEST_F(ViewWindow, ScreenshotKeyWritesTheOutput) {
+  const fs::path shot = dir_ / "shot.png";
+  const std::string run = file_ + " --window --size 64x64 -o " + shot.string();
+  const std::string xvfb = "xvfb-run -a -s '-screen 0 640x480x24'";
+  Result r = run_view(run + " --keys '.,esc'", xvfb);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(shot)) << "nothing asked for a screenshot";
+  r = run_view(run + " --keys '.,p,esc'", xvfb);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(shot)) << r.output;
+  EXPECT_NE(r.output.find("screenshot written to"), std::string::npos) << r.output;
+}
+
+TEST_F(ViewCli, KeysNeedTheWindowAndKnownKeys) {
+  Result r = run_view("x.glb -o y.png --keys w");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("--keys needs --window"), std::string::npos) << r.output;
+  r = run_view("x.glb --window --keys 'w,zz'");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("unknown key 'zz'"), std::string::npos) << r.output;
 }
 
 }  // namespace

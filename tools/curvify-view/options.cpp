@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 #include "view.h"
@@ -40,6 +41,31 @@ Geometry geometry(const std::string& name, const char* option) {
 }
 
 }  // namespace
+
+std::vector<std::string> parse_key_script(const std::string& script) {
+  static const std::set<std::string> known = {"w", "a", "s", "d", "q", "e", "1", "2", "3",
+                                              "4", "+", "-", "p", "esc", "."};
+  std::vector<std::string> frames;
+  std::stringstream items(script);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    std::string key = item;
+    long repeat = 1;
+    if (const auto star = item.find('*'); star != std::string::npos) {
+      key = item.substr(0, star);
+      const std::string count = item.substr(star + 1);
+      char* end = nullptr;
+      repeat = std::strtol(count.c_str(), &end, 10);
+      if (count.empty() || *end || repeat < 1 || repeat > 100000)
+        throw Failure{kUsage, "--keys: '" + item + "': the count after * must be 1 to 100000"};
+    }
+    for (char& c : key) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (!known.count(key))
+      throw Failure{kUsage, "--keys: unknown key '" + key + "' (w a s d q e 1-4 + - p esc .)"};
+    frames.insert(frames.end(), std::size_t(repeat), key == "." ? std::string() : key);
+  }
+  return frames;
+}
 
 Options parse_options(int argc, char** argv) {
   Options o;
@@ -88,6 +114,11 @@ Options parse_options(int argc, char** argv) {
                "Open a window: WASD/QE fly, drag to look, 1-4 geometry, +/- radius, "
                "P screenshot (to -o), Esc quits");
   app.add_option("--exit-after", o.exit_after, "With --window: close after N frames");
+  std::string keys;
+  app.add_option("--keys", keys,
+                 "With --window: scripted key presses, one a frame, e.g. 'w*10,2,p': "
+                 "w a s d q e (held for the frame), 1-4, +, -, p, esc, '.' (no key); "
+                 "KEY*N repeats it N frames; moves then use a fixed 1/30 s step");
   app.add_flag("-q,--quiet", o.quiet, "No warnings");
   try {
     app.parse(argc, argv);
@@ -150,6 +181,10 @@ Options parse_options(int argc, char** argv) {
   if (!(o.fps > 0)) throw Failure{kUsage, "--fps must be positive"};
   if (o.exit_after < 0) throw Failure{kUsage, "--exit-after must be positive"};
   if (o.exit_after && !o.window) throw Failure{kUsage, "--exit-after needs --window"};
+  if (!keys.empty()) {
+    if (!o.window) throw Failure{kUsage, "--keys needs --window"};
+    o.keys = parse_key_script(keys);
+  }
   if (!o.window && o.output.empty()) throw Failure{kUsage, "an output is required: -o OUT.png|.jpg|.exr"};
 
   std::string ext = o.output.extension().string();

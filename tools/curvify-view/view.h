@@ -54,8 +54,14 @@ struct Options {
   double time = 0;
   bool window = false;
   int exit_after = 0;                  // --window: close after this many frames (0: never)
+  // --keys: scripted key presses for --window, one entry a frame ("w", "1", "+", "p", "esc";
+  // "" for a frame without a key), for demos and tests.
+  std::vector<std::string> keys;
   bool quiet = false;
 };
+
+// "w*3,.,2" -> {"w", "w", "w", "", "2"}; throws Failure{kUsage} naming an unknown key.
+std::vector<std::string> parse_key_script(const std::string& script);
 
 // Parses argv; throws Failure{kUsage} with a one-line reason (help and version print and exit 0).
 Options parse_options(int argc, char** argv);

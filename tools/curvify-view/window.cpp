@@ -38,6 +38,16 @@ struct State {
   int screenshots = 0;
 };
 
+// A --keys name as a GLFW key; GLFW_KEY_UNKNOWN for "" (a frame without a key).
+int glfw_key(const std::string& name) {
+  if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z') return GLFW_KEY_A + (name[0] - 'a');
+  if (name.size() == 1 && name[0] >= '1' && name[0] <= '4') return GLFW_KEY_1 + (name[0] - '1');
+  if (name == "+") return GLFW_KEY_EQUAL;
+  if (name == "-") return GLFW_KEY_MINUS;
+  if (name == "esc") return GLFW_KEY_ESCAPE;
+  return GLFW_KEY_UNKNOWN;
+}
+
 Quat axis_angle(double x, double y, double z, double angle) {
   const double s = std::sin(angle / 2);
   return {x * s, y * s, z * s, std::cos(angle / 2)};
@@ -128,29 +138,38 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn) {
     double title_timer = 0;
     int frames = 0;
     bool was_down[GLFW_KEY_LAST + 1] = {};
+    // --keys: this frame's scripted key, as if held during the frame (and pressed, for the
+    // keys that act once).
+    int scripted = GLFW_KEY_UNKNOWN;
+    auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS || scripted == key; };
     auto pressed = [&](int key) {  // edge-triggered
       const bool down = glfwGetKey(window, key) == GLFW_PRESS;
       const bool edge = down && !was_down[key];
       was_down[key] = down;
-      return edge;
+      return edge || scripted == key;
     };
     while (!glfwWindowShouldClose(window)) {
       glfwPollEvents();
       const auto now = std::chrono::steady_clock::now();
-      const double dt = std::min(std::chrono::duration<double>(now - last).count(), 0.1);
+      double dt = std::min(std::chrono::duration<double>(now - last).count(), 0.1);
       last = now;
+      scripted = GLFW_KEY_UNKNOWN;
+      if (!o.keys.empty()) {
+        dt = 1.0 / 30;  // scripted runs are reproducible: no wall-clock step
+        if (std::size_t(frames) < o.keys.size()) scripted = glfw_key(o.keys[std::size_t(frames)]);
+      }
       const Geometry g = st.posed.geometry;
 
       // Fly: a translation in the camera's frame; look: a rotation there.
       double speed = std::max(st.bounds.radius, 0.05) * 0.6 * dt;
       if (glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) speed *= 4;
       Vec3 move;
-      if (glfwGetKey(window, GLFW_KEY_W) == GLFW_PRESS) move.z -= speed;
-      if (glfwGetKey(window, GLFW_KEY_S) == GLFW_PRESS) move.z += speed;
-      if (glfwGetKey(window, GLFW_KEY_A) == GLFW_PRESS) move.x -= speed;
-      if (glfwGetKey(window, GLFW_KEY_D) == GLFW_PRESS) move.x += speed;
-      if (glfwGetKey(window, GLFW_KEY_Q) == GLFW_PRESS) move.y -= speed;
-      if (glfwGetKey(window, GLFW_KEY_E) == GLFW_PRESS) move.y += speed;
+      if (held(GLFW_KEY_W)) move.z -= speed;
+      if (held(GLFW_KEY_S)) move.z += speed;
+      if (held(GLFW_KEY_A)) move.x -= speed;
+      if (held(GLFW_KEY_D)) move.x += speed;
+      if (held(GLFW_KEY_Q)) move.y -= speed;
+      if (held(GLFW_KEY_E)) move.y += speed;
       if (length(move) > 0)
         st.view.world_from_camera = st.view.world_from_camera * translation(g, exp_map(g, move));
       double mx = 0, my = 0;

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -124,6 +125,35 @@ std::optional<Pixels> decode(const tinygltf::Image& image, std::string& why) {
   return px;
 }
 
+}  // namespace
+
+TextureTransform texture_transform(const tinygltf::Value& extension) {
+  TextureTransform out;
+  auto number = [](const tinygltf::Value& v, double fallback) {
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+  };
+  double offset[2] = {0, 0}, scale[2] = {1, 1}, rotation = 0;
+  if (extension.Has("offset") && extension.Get("offset").IsArray())
+    for (int i = 0; i < 2 && i < int(extension.Get("offset").ArrayLen()); ++i)
+      offset[i] = number(extension.Get("offset").Get(i), 0);
+  if (extension.Has("scale") && extension.Get("scale").IsArray())
+    for (int i = 0; i < 2 && i < int(extension.Get("scale").ArrayLen()); ++i)
+      scale[i] = number(extension.Get("scale").Get(i), 1);
+  if (extension.Has("rotation")) rotation = number(extension.Get("rotation"), 0);
+  if (extension.Has("texCoord") && extension.Get("texCoord").IsInt())
+    out.tex_coord = extension.Get("texCoord").GetNumberAsInt();
+  // uv' = T(offset) R(rotation) S(scale) uv, with R turning the UVs counter-clockwise in the
+  // image's (u right, v down) frame: u' = c u + s v, v' = -s u + c v (the spec's example: offset
+  // (0, 1), rotation pi/2, scale 0.5 samples the lower left quadrant).
+  const double c = std::cos(rotation), s = std::sin(rotation);
+  out.matrix = {float(c * scale[0]),  float(-s * scale[0]), 0,
+                float(s * scale[1]),  float(c * scale[1]),  0,
+                float(offset[0]),     float(offset[1]),     1};
+  return out;
+}
+
+namespace {
+
 GLint gl_wrap(int wrap) {
   if (wrap == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return GL_CLAMP_TO_EDGE;
   if (wrap == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return GL_MIRRORED_REPEAT;
@@ -154,63 +184,94 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
   for (const tinygltf::Sampler& s : doc.samplers) samplers_.push_back(make_sampler(&s));
   samplers_.push_back(make_sampler(nullptr));
 
-  // Images that materials use as base colour or emission (both sRGB), decoded once each.
-  textures_.assign(doc.images.size(), 0);
-  std::vector<bool> wanted(doc.images.size(), false);
-  auto want = [&](const tinygltf::TextureInfo& info) {
+  // The images materials use, each decoded once per colour space it is used in: base colour
+  // and emission are sRGB, metallic-roughness, occlusion and normal maps are linear data.
+  std::map<std::pair<int, bool>, bool> wanted;
+  auto want = [&](const tinygltf::TextureInfo& info, bool srgb) {
     if (info.index >= 0 && info.index < int(doc.textures.size())) {
       const int source = doc.textures[std::size_t(info.index)].source;
-      if (source >= 0 && source < int(wanted.size())) wanted[std::size_t(source)] = true;
+      if (source >= 0 && source < int(doc.images.size())) wanted[{source, srgb}] = true;
     }
   };
+  auto as_info = [](int index, int tex_coord) {
+    tinygltf::TextureInfo info;
+    info.index = index;
+    info.texCoord = tex_coord;
+    return info;
+  };
   for (const tinygltf::Material& m : doc.materials) {
-    want(m.pbrMetallicRoughness.baseColorTexture);
-    want(m.emissiveTexture);
+    want(m.pbrMetallicRoughness.baseColorTexture, true);
+    want(m.emissiveTexture, true);
+    want(m.pbrMetallicRoughness.metallicRoughnessTexture, false);
+    want(as_info(m.occlusionTexture.index, m.occlusionTexture.texCoord), false);
+    want(as_info(m.normalTexture.index, m.normalTexture.texCoord), false);
   }
-  for (std::size_t i = 0; i < doc.images.size(); ++i) {
-    if (!wanted[i]) continue;
-    std::string why;
-    const std::optional<Pixels> px = decode(doc.images[i], why);
-    if (!px) {
-      warning("images[" + std::to_string(i) + "] cannot be decoded (" + why + "); drawn untextured");
-      continue;
+  std::map<int, std::optional<Pixels>> decoded;
+  for (const auto& [key, unused] : wanted) {
+    const auto [image, srgb] = key;
+    auto it = decoded.find(image);
+    if (it == decoded.end()) {
+      std::string why;
+      it = decoded.emplace(image, decode(doc.images[std::size_t(image)], why)).first;
+      if (!it->second)
+        warning("images[" + std::to_string(image) + "] cannot be decoded (" + why + "); drawn untextured");
     }
+    if (!it->second) continue;
+    const Pixels& px = *it->second;
     GLuint id = 0;
     glGenTextures(1, &id);
     glBindTexture(GL_TEXTURE_2D, id);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, px->width, px->height, 0, GL_RGBA,
-                 GL_UNSIGNED_BYTE, px->rgba.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, px.width, px.height, 0,
+                 GL_RGBA, GL_UNSIGNED_BYTE, px.rgba.data());
     glGenerateMipmap(GL_TEXTURE_2D);
     glBindTexture(GL_TEXTURE_2D, 0);
-    textures_[i] = id;
+    textures_[key] = id;
   }
   gl::check("uploading textures");
 
-  auto texture = [&](const tinygltf::TextureInfo& info, GLuint& tex, GLuint& sampler, int& uv) {
+  auto texture = [&](const tinygltf::TextureInfo& info, const tinygltf::ExtensionMap& extensions,
+                     bool srgb, GpuTexture& out) {
     if (info.index < 0 || info.index >= int(doc.textures.size())) return;
     const tinygltf::Texture& t = doc.textures[std::size_t(info.index)];
-    if (t.source < 0 || t.source >= int(textures_.size())) return;
-    tex = textures_[std::size_t(t.source)];
-    sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())
-                  ? samplers_[std::size_t(t.sampler)]
-                  : samplers_.back();
-    uv = std::clamp(info.texCoord, 0, 1);
-    if (info.texCoord > 1) warning("TEXCOORD_" + std::to_string(info.texCoord) + " not supported; using TEXCOORD_1");
+    const auto tex = textures_.find({t.source, srgb});
+    if (tex == textures_.end()) return;
+    out.texture = tex->second;
+    out.sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())
+                      ? samplers_[std::size_t(t.sampler)]
+                      : samplers_.back();
+    int tex_coord = info.texCoord;
+    const auto transform = extensions.find("KHR_texture_transform");
+    if (transform != extensions.end()) {
+      const TextureTransform tt = texture_transform(transform->second);
+      out.transform = tt.matrix;
+      if (tt.tex_coord >= 0) tex_coord = tt.tex_coord;
+    }
+    out.uv = std::clamp(tex_coord, 0, 1);
+    if (tex_coord > 1)
+      warning("TEXCOORD_" + std::to_string(tex_coord) + " not supported; using TEXCOORD_1");
   };
   for (const tinygltf::Material& m : doc.materials) {
     GpuMaterial g;
     const auto& pbr = m.pbrMetallicRoughness;
     for (std::size_t c = 0; c < 4 && c < pbr.baseColorFactor.size(); ++c)
       g.base_color[c] = float(pbr.baseColorFactor[c]);
-    texture(pbr.baseColorTexture, g.base_texture, g.base_sampler, g.base_uv);
+    texture(pbr.baseColorTexture, pbr.baseColorTexture.extensions, true, g.maps[kBaseSlot]);
+    texture(pbr.metallicRoughnessTexture, pbr.metallicRoughnessTexture.extensions, false,
+            g.maps[kMetallicRoughnessSlot]);
+    texture(as_info(m.occlusionTexture.index, m.occlusionTexture.texCoord),
+            m.occlusionTexture.extensions, false, g.maps[kOcclusionSlot]);
+    g.occlusion_strength = float(m.occlusionTexture.strength);
+    texture(as_info(m.normalTexture.index, m.normalTexture.texCoord), m.normalTexture.extensions,
+            false, g.maps[kNormalSlot]);
+    g.normal_scale = float(m.normalTexture.scale);
     double strength = 1;
     const auto es = m.extensions.find("KHR_materials_emissive_strength");
     if (es != m.extensions.end() && es->second.Has("emissiveStrength"))
       strength = es->second.Get("emissiveStrength").GetNumberAsDouble();
     for (std::size_t c = 0; c < 3 && c < m.emissiveFactor.size(); ++c)
       g.emissive[c] = float(m.emissiveFactor[c] * strength);
-    texture(m.emissiveTexture, g.emissive_texture, g.emissive_sampler, g.emissive_uv);
+    texture(m.emissiveTexture, m.emissiveTexture.extensions, true, g.maps[kEmissiveSlot]);
     g.metallic = float(pbr.metallicFactor);
     g.roughness = float(pbr.roughnessFactor);
     g.alpha_mode = m.alphaMode == "MASK" ? 1 : m.alphaMode == "BLEND" ? 2 : 0;
@@ -270,6 +331,17 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
         return true;
       };
       g.has_normals = optional_attribute("_NORMAL4D", kNormal4, 4);
+      // Normal maps need the handedness too; a _TANGENT4D without TANGENT is not drawn with it.
+      if (g.has_normals && prim.attributes.count("_TANGENT4D") && prim.attributes.count("TANGENT")) {
+        const AccessorData& handed = scene.accessor(prim.attributes.at("TANGENT"));
+        if (handed.components() == 4 && handed.count == positions.count &&
+            optional_attribute("_TANGENT4D", kTangent4, 4)) {
+          std::vector<float> w(handed.count);
+          for (std::size_t i = 0; i < handed.count; ++i) w[i] = float(handed.get(i, 3));
+          upload(kHandedness, w, 1);
+          g.has_tangents = true;
+        }
+      }
       optional_attribute("TEXCOORD_0", kTexcoord0, 2);
       optional_attribute("TEXCOORD_1", kTexcoord1, 2);
       g.has_colors = optional_attribute("COLOR_0", kColor0, 4);
@@ -312,7 +384,7 @@ GpuScene::~GpuScene() {
     glDeleteBuffers(GLsizei(p.buffers.size()), p.buffers.data());
     glDeleteVertexArrays(1, &p.vertex_array);
   }
-  for (GLuint t : textures_)
+  for (const auto& [key, t] : textures_)
     if (t) glDeleteTextures(1, &t);
   glDeleteSamplers(GLsizei(samplers_.size()), samplers_.data());
 }

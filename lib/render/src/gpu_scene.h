@@ -9,6 +9,7 @@
 
 #include "curvify/render.h"
 #include "gl.h"
+#include "shaders.h"
 
 namespace curvify {
 
@@ -19,21 +20,28 @@ struct GpuPrimitive {
   GLsizei count = 0;  // indices, or vertices when not indexed
   bool indexed = false;
   bool has_normals = false;
+  bool has_tangents = false;  // _TANGENT4D (with TANGENT's handedness)
   bool has_colors = false;
   int material = -1;
   Vec4 center;  // mean stored position, for sorting blended primitives
   std::size_t triangles = 0;
 };
 
+// One texture of a material: the GL texture (0: none), its sampler, the coordinate set, and
+// the KHR_texture_transform matrix (column-major mat3 acting on (u, v, 1)).
+struct GpuTexture {
+  GLuint texture = 0;
+  GLuint sampler = 0;
+  int uv = 0;
+  std::array<float, 9> transform{1, 0, 0, 0, 1, 0, 0, 0, 1};
+};
+
 struct GpuMaterial {
   std::array<float, 4> base_color{1, 1, 1, 1};
-  GLuint base_texture = 0;  // 0: none
-  GLuint base_sampler = 0;
-  int base_uv = 0;
   std::array<float, 3> emissive{0, 0, 0};
-  GLuint emissive_texture = 0;
-  GLuint emissive_sampler = 0;
-  int emissive_uv = 0;
+  std::array<GpuTexture, kTextureSlots> maps;  // indexed by TextureSlot
+  float normal_scale = 1;
+  float occlusion_strength = 1;
   float metallic = 1;
   float roughness = 1;
   int alpha_mode = 0;  // 0 opaque, 1 mask, 2 blend
@@ -41,6 +49,14 @@ struct GpuMaterial {
   bool double_sided = false;
   bool unlit = false;  // KHR_materials_unlit
 };
+
+// KHR_texture_transform of a textureInfo: the matrix the shader applies to (u, v, 1), and the
+// texCoord override (-1: none). Missing or malformed fields take the extension's defaults.
+struct TextureTransform {
+  std::array<float, 9> matrix{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  int tex_coord = -1;
+};
+TextureTransform texture_transform(const tinygltf::Value& extension);
 
 class GpuScene {
  public:
@@ -59,7 +75,8 @@ class GpuScene {
   std::map<std::pair<int, int>, GpuPrimitive> primitives_;
   std::vector<GpuMaterial> materials_;
   GpuMaterial default_material_;
-  std::vector<GLuint> textures_;  // per image, 0 where it could not be decoded
+  // Per image and colour space (sRGB for colour, linear for data), 0 where it could not be decoded.
+  std::map<std::pair<int, bool>, GLuint> textures_;
   std::vector<GLuint> samplers_;  // per glTF sampler, then one default at the end
 };
 

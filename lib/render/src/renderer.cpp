@@ -217,23 +217,31 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
     glUniform1f(s.path_offset, float(pass.path_offset));
     glUniform4fv(s.base_color, 1, m.base_color.data());
-    glUniform1i(s.has_base_texture, m.base_texture != 0);
-    glUniform1i(s.base_uv, m.base_uv);
     glUniform3fv(s.emissive, 1, m.emissive.data());
-    glUniform1i(s.has_emissive_texture, m.emissive_texture != 0);
-    glUniform1i(s.emissive_uv, m.emissive_uv);
+    GLint has_map[kTextureSlots], map_uv[kTextureSlots];
+    float transforms[kTextureSlots * 9];
+    for (int i = 0; i < kTextureSlots; ++i) {
+      const GpuTexture& t = m.maps[std::size_t(i)];
+      // A normal map needs normals to perturb; without them the face normal is used as is.
+      has_map[i] = t.texture != 0 && (i != kNormalSlot || prim.has_normals);
+      map_uv[i] = t.uv;
+      std::copy(t.transform.begin(), t.transform.end(), transforms + i * 9);
+      glActiveTexture(GLenum(GL_TEXTURE0 + i));
+      glBindTexture(GL_TEXTURE_2D, t.texture);
+      glBindSampler(GLuint(i), t.sampler);
+    }
+    glUniform1iv(s.has_map, kTextureSlots, has_map);
+    glUniform1iv(s.map_uv, kTextureSlots, map_uv);
+    glUniformMatrix3fv(s.map_transform, kTextureSlots, GL_FALSE, transforms);
+    glUniform1f(s.normal_scale, m.normal_scale);
+    glUniform1f(s.occlusion_strength, m.occlusion_strength);
+    glUniform1i(s.has_tangents, prim.has_tangents);
     glUniform1f(s.metallic, m.metallic);
     glUniform1f(s.roughness, m.roughness);
     glUniform1i(s.alpha_mode, m.alpha_mode);
     glUniform1f(s.alpha_cutoff, m.alpha_cutoff);
     glUniform1i(s.unlit, m.unlit);
     glUniform1i(s.has_normals, prim.has_normals);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, m.base_texture);
-    glBindSampler(0, m.base_sampler);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, m.emissive_texture);
-    glBindSampler(1, m.emissive_sampler);
     if (m.double_sided) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
     glDepthRange(pass.depth_near, pass.depth_far);
@@ -242,6 +250,8 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glVertexAttrib2f(kTexcoord0, 0, 0);
     glVertexAttrib2f(kTexcoord1, 0, 0);
     glVertexAttrib4f(kColor0, 1, 1, 1, 1);
+    glVertexAttrib4f(kTangent4, 0, 0, 0, 0);
+    glVertexAttrib1f(kHandedness, 1);
     glBindVertexArray(prim.vertex_array);
     if (prim.indexed) glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
     else glDrawArrays(prim.mode, 0, prim.count);

@@ -27,9 +27,13 @@ layout(location = 1) in vec4 normal4;
 layout(location = 2) in vec2 texcoord0;
 layout(location = 3) in vec2 texcoord1;
 layout(location = 4) in vec4 color0;
+layout(location = 5) in vec4 tangent4;    // _TANGENT4D
+layout(location = 6) in float handedness;  // TANGENT.w
 
 out vec4 v_position;  // camera space, drawn representative
 out vec4 v_normal;
+out vec4 v_tangent;
+out float v_handedness;
 out vec2 v_uv0;
 out vec2 v_uv1;
 out vec4 v_color;
@@ -37,6 +41,8 @@ out vec4 v_color;
 void main() {
   v_position = model_view * position4;
   v_normal = model_view * normal4;  // an isometry carries tangent vectors like points
+  v_tangent = model_view * tangent4;
+  v_handedness = handedness;
   v_uv0 = texcoord0;
   v_uv1 = texcoord1;
   v_color = color0;
@@ -54,20 +60,26 @@ uniform float radius;       // source units per curved unit
 uniform int shading;        // 0 lit, 1 unlit, 2 normals, 3 depth, 4 distance (AOV)
 uniform float depth_scale;
 
+// The material's textures, one slot each (shaders.h, TextureSlot): base colour and emission
+// (sRGB), metallic-roughness, occlusion and normal (linear). Each has its texture coordinate set
+// and its KHR_texture_transform matrix (identity without one).
+const int BASE = 0, EMISSIVE = 1, METALLIC_ROUGHNESS = 2, OCCLUSION = 3, NORMAL = 4;
+uniform sampler2D maps[5];
+uniform bool has_map[5];
+uniform int map_uv[5];
+uniform mat3 map_transform[5];
+uniform float normal_scale;
+uniform float occlusion_strength;
+
 uniform vec4 base_color;
-uniform bool has_base_texture;
-uniform sampler2D base_texture;
-uniform int base_uv;
 uniform vec3 emissive;
-uniform bool has_emissive_texture;
-uniform sampler2D emissive_texture;
-uniform int emissive_uv;
 uniform float metallic;
 uniform float roughness;
 uniform int alpha_mode;     // 0 opaque, 1 mask, 2 blend
 uniform float alpha_cutoff;
 uniform bool unlit;
 uniform bool has_normals;
+uniform bool has_tangents;
 
 uniform int light_count;
 uniform vec4 light_position[MAX_LIGHTS];   // camera space
@@ -82,6 +94,8 @@ uniform vec4 fog_color;
 
 in vec4 v_position;
 in vec4 v_normal;
+in vec4 v_tangent;
+in float v_handedness;
 in vec2 v_uv0;
 in vec2 v_uv1;
 in vec4 v_color;
@@ -124,8 +138,46 @@ vec4 cross4(vec4 a, vec4 b, vec4 c) {
   return vec4(dot(a.yzw, cross(b.yzw, c.yzw)), -dot(a.xzw, cross(b.xzw, c.xzw)),
               dot(a.xyw, cross(b.xyw, c.xyw)), -dot(a.xyz, cross(b.xyz, c.xyz)));
 }
+// The metric-orthogonal complement of p, n and t in 4D (the bitangent direction): cross4 is
+// orthogonal in the plain dot product, and J^-1 = J for L = +-1 makes it so in the metric.
+// At the eye it is cross(n, t), glTF's bitangent before the handedness.
+vec4 metric_cross(vec4 p, vec4 n, vec4 t) {
+  vec4 c = cross4(p, n, t);
+  return vec4(c.xyz, curvature * c.w);
+}
 
-vec4 texel(sampler2D s, int set) { return texture(s, set == 0 ? v_uv0 : v_uv1); }
+// The texture coordinates of a slot, after its KHR_texture_transform.
+vec2 map_coords(int slot) {
+  vec2 uv = map_uv[slot] == 0 ? v_uv0 : v_uv1;
+  return (map_transform[slot] * vec3(uv, 1.0)).xy;
+}
+// Sampler arrays take constant indices only in GLSL 3.30: a macro, not a function.
+#define MAP(slot) texture(maps[slot], map_coords(slot))
+
+// glTF normal mapping in the tangent space at p: the frame is the transported TANGENT where
+// the file has one (handedness in TANGENT.w), else built from the screen-space derivatives of
+// the drawn point and the normal map's coordinates, as glTF viewers do for untangented meshes.
+vec4 mapped_normal(vec4 p, vec4 n) {
+  vec3 m = MAP(NORMAL).xyz * 2.0 - 1.0;
+  m.xy *= normal_scale;
+  vec4 t;
+  float w = 1.0;
+  if (has_tangents) {
+    t = to_tangent(p, v_tangent);
+    w = v_handedness < 0.0 ? -1.0 : 1.0;
+  } else {
+    vec2 uv = map_coords(NORMAL);
+    vec2 du = dFdx(uv), dv = dFdy(uv);
+    float det = du.x * dv.y - dv.x * du.y;
+    if (det == 0.0) return n;
+    t = to_tangent(p, (dv.y * dFdx(v_position) - du.y * dFdy(v_position)) / det);
+  }
+  t = unit(t - mdot(t, n) * n);
+  if (mdot(t, t) <= 0.0) return n;
+  vec4 b = unit(metric_cross(p, n, t)) * w;
+  vec4 mapped = unit(m.x * t + m.y * b + m.z * n);
+  return mdot(mapped, mapped) > 0.0 ? mapped : n;
+}
 
 // Corrected Blinn-Phong (docs/math.md), evaluated at the drawn point p with its normal n and
 // the unit direction V back along the viewing ray, all tangent at p. As in the paper's shaders
@@ -133,12 +185,14 @@ vec4 texel(sampler2D s, int set) { return texture(s, set == 0 ? v_uv0 : v_uv1); 
 // the far copy of a spherical scene is lit by the light that went the long way round, like the
 // view ray. Elliptic lights use the representative nearer p (points are diameters), so both
 // images of a point look the same.
-vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo) {
-  vec3 kd = albedo * (1.0 - metallic);
-  vec3 ks = mix(vec3(0.04), albedo, metallic);
-  float a = max(roughness * roughness, 1e-3);
+// `metal`, `rough`: the material's factors times its metallic-roughness texture; `ao` scales the
+// ambient term only (glTF: occlusion applies to indirect light).
+vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo, float metal, float rough, float ao) {
+  vec3 kd = albedo * (1.0 - metal);
+  vec3 ks = mix(vec3(0.04), albedo, metal);
+  float a = max(rough * rough, 1e-3);
   float s = max(2.0 / (a * a) - 2.0, 0.0);
-  vec3 color = ambient * albedo;
+  vec3 color = ambient * albedo * ao;
   for (int i = 0; i < light_count; ++i) {
     vec4 l = light_position[i];
     vec4 axis = light_direction[i];
@@ -175,7 +229,7 @@ vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo) {
 
 void main() {
   vec4 base = base_color * v_color;
-  if (has_base_texture) base *= texel(base_texture, base_uv);
+  if (has_map[BASE]) base *= MAP(BASE);
 #if ALPHA_MASK  // only here: a shader that can discard loses the early depth test
   if (alpha_mode == 1 && base.a < alpha_cutoff) discard;
 #endif
@@ -200,6 +254,7 @@ void main() {
     n = unit(to_tangent(p, vec4(m.xyz, curvature * m.w)));
     if (mdot(n, view) < 0.0) n = -n;
   }
+  if (has_map[NORMAL] && shading != 3) n = mapped_normal(p, n);
 
   vec3 color;
   if (shading == 2) {
@@ -210,8 +265,15 @@ void main() {
     color = base.rgb;
   } else {
     vec3 glow = emissive;
-    if (has_emissive_texture) glow *= texel(emissive_texture, emissive_uv).rgb;
-    color = (shade(p, n, view, base.rgb) + glow) * exposure;
+    if (has_map[EMISSIVE]) glow *= MAP(EMISSIVE).rgb;
+    float metal = metallic, rough = roughness, ao = 1.0;
+    if (has_map[METALLIC_ROUGHNESS]) {
+      vec4 mr = MAP(METALLIC_ROUGHNESS);
+      rough *= mr.g;
+      metal *= mr.b;
+    }
+    if (has_map[OCCLUSION]) ao = 1.0 + occlusion_strength * (MAP(OCCLUSION).r - 1.0);
+    color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
   }
   if (fog_distance > 0.0) color = mix(fog_color.rgb, color, exp(-path / fog_distance));
   frag_color = vec4(color, base.a);
@@ -267,13 +329,14 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   s.shading = at("shading");
   s.depth_scale = at("depth_scale");
   s.base_color = at("base_color");
-  s.base_texture = at("base_texture");
-  s.has_base_texture = at("has_base_texture");
-  s.base_uv = at("base_uv");
   s.emissive = at("emissive");
-  s.emissive_texture = at("emissive_texture");
-  s.has_emissive_texture = at("has_emissive_texture");
-  s.emissive_uv = at("emissive_uv");
+  s.maps = at("maps");
+  s.has_map = at("has_map");
+  s.map_uv = at("map_uv");
+  s.map_transform = at("map_transform");
+  s.normal_scale = at("normal_scale");
+  s.occlusion_strength = at("occlusion_strength");
+  s.has_tangents = at("has_tangents");
   s.metallic = at("metallic");
   s.roughness = at("roughness");
   s.alpha_mode = at("alpha_mode");
@@ -292,8 +355,8 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   s.fog_distance = at("fog_distance");
   s.fog_color = at("fog_color");
   glUseProgram(s.program);
-  glUniform1i(s.base_texture, 0);
-  glUniform1i(s.emissive_texture, 1);
+  const GLint units[kTextureSlots] = {0, 1, 2, 3, 4};  // slot i samples texture unit i
+  glUniform1iv(s.maps, kTextureSlots, units);
   glUseProgram(0);
   return s;
 }

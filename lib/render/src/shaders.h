@@ -9,6 +9,16 @@ namespace curvify {
 
 constexpr int kMaxLights = 8;
 
+// A material's textures, in the order of the shader's `maps` array; slot i uses texture unit i.
+enum TextureSlot : int {
+  kBaseSlot = 0,        // baseColorTexture (sRGB)
+  kEmissiveSlot,        // emissiveTexture (sRGB)
+  kMetallicRoughnessSlot,  // metallicRoughnessTexture: roughness in G, metallic in B
+  kOcclusionSlot,       // occlusionTexture: R
+  kNormalSlot,          // normalTexture, tangent space
+  kTextureSlots
+};
+
 // Shading values of the `shading` uniform; kDistance writes the eye path length in source units
 // to every channel (the depth AOV pass).
 enum ShaderMode : int { kLit = 0, kUnlit = 1, kNormals = 2, kDepth = 3, kDistance = 4 };
@@ -27,10 +37,12 @@ struct CurvedShader {
   GLint shading = -1;      // ShaderMode
   GLint depth_scale = -1;  // depth shading: grey = 1 - path * depth_scale (curved units)
   // Material.
-  GLint base_color = -1, base_texture = -1, has_base_texture = -1, base_uv = -1;
-  GLint emissive = -1, emissive_texture = -1, has_emissive_texture = -1, emissive_uv = -1;
-  GLint metallic = -1, roughness = -1;
-  GLint alpha_mode = -1, alpha_cutoff = -1, unlit = -1, has_normals = -1;
+  GLint base_color = -1, emissive = -1, metallic = -1, roughness = -1;
+  // Texture slots (arrays of kTextureSlots): sampler units, flags, coordinate sets, and the
+  // KHR_texture_transform matrices (mat3, column-major).
+  GLint maps = -1, has_map = -1, map_uv = -1, map_transform = -1;
+  GLint normal_scale = -1, occlusion_strength = -1;
+  GLint alpha_mode = -1, alpha_cutoff = -1, unlit = -1, has_normals = -1, has_tangents = -1;
   // Lights, in camera space.
   GLint light_count = -1, light_position = -1, light_direction = -1, light_radiance = -1,
         light_cone = -1, light_range = -1;
@@ -49,6 +61,8 @@ enum Attribute : GLuint {
   kTexcoord0 = 2,
   kTexcoord1 = 3,
   kColor0 = 4,
+  kTangent4 = 5,    // _TANGENT4D
+  kHandedness = 6,  // TANGENT.w
 };
 
 }  // namespace curvify

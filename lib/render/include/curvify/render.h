@@ -69,6 +69,8 @@ struct SceneCamera {
   double zfar = 0;    // source units; 0: infinite
 };
 
+// The output of pose_scene: what to draw and with which lights and cameras, in curved world
+// coordinates (double), for one time of the scene's animations.
 struct PosedScene {
   Geometry geometry = Geometry::euclidean;
   double radius = 1;  // curvature radius in source units
@@ -106,6 +108,7 @@ struct Bounds {
   Point4 center;
   double radius = 0;  // curved units
 };
+// The bounds of the posed scene's draws (`scene` is the scene it was posed from).
 Bounds scene_bounds(const Scene& scene, const PosedScene& posed);
 
 // A camera looking at the bounds' center from slightly above, at the distance where the ball
@@ -156,10 +159,14 @@ class HeadlessContext {
 // ---------------------------------------------------------------------------------------------
 // 3-4. The renderer
 
+// What a fragment shows: lit (Blinn-Phong with curved attenuation), unlit (base colour),
+// normals (camera-space normal as colour) or depth (grey from 1 at the eye to 0 at the far plane).
 enum class Shading { lit, unlit, normals, depth };
+// "lit", "unlit", "normals", "depth" <-> Shading; nullopt for any other name.
 std::optional<Shading> parse_shading(std::string_view name);
 std::string_view shading_name(Shading s);
 
+// Per-frame options of Renderer::render and Renderer::draw.
 struct RenderSettings {
   int width = 512;
   int height = 512;
@@ -190,7 +197,7 @@ struct Image {
 // The GPU copy of a scene. Needs a current OpenGL 3.3 core context for its whole life.
 class Renderer {
  public:
-  // Uploads every primitive with _POSITION4D (as float vec4; _NORMAL4D, TEXCOORD_0/1 and COLOR_0
+  // Uploads every primitive with _POSITION4D (as float vec4; _NORMAL4D, _TANGENT4D, TEXCOORD_0/1 and COLOR_0
   // where present), the materials and the textures they use (images decoded from their bytes
   // with OpenImageIO). `scene` must outlive the Renderer. Warnings go to `warn`.
   explicit Renderer(const Scene& scene, const WarningSink& warn = {});
