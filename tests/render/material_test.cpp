@@ -97,13 +97,7 @@ int add_textured_plane(Scene& s, int material, const PlaneOptions& o = {}) {
     for (double c : {t4[i].x, t4[i].y, t4[i].z, t4[i].w}) ft4.push_back(float(c));
     ft.insert(ft.end(), {1.0f, 0.0f, 0.0f, float(o.handedness)});
   }
-  std::vector<std::uint32_t> indices;
-  const auto at = [&](int i, int j) { return std::uint32_t(i * (n + 1) + j); };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {  // counter-clockwise seen from +z (rows go down in y)
-      indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      indices.insert(indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
+  const std::vector<std::uint32_t> indices = grid_indices(n, n);  // counter-clockwise from +z
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.material = material;

@@ -85,12 +85,7 @@ int add_sphere(Scene& s, double r, int material, int slices, int stacks) {
       normals.push_back(u);
     }
   }
-  const auto at = [&](int i, int j) { return std::uint32_t(i * (slices + 1) + j); };
-  for (int i = 0; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {  // counter-clockwise seen from outside
-      indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
-      indices.insert(indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
-    }
+  indices = grid_indices(stacks, slices);  // counter-clockwise seen from outside
   return add_mesh(s, positions, normals, indices, material);
 }
 
@@ -131,6 +126,17 @@ int add_point_light(Scene& s, const Isometry& M, double intensity) {
   s.document.nodes[std::size_t(node)].extensions["KHR_lights_punctual"] =
       object({{"light", tinygltf::Value(int(s.document.lights.size() - 1))}});
   return node;
+}
+
+std::vector<std::uint32_t> grid_indices(int rows, int cols) {
+  std::vector<std::uint32_t> indices;
+  const auto at = [&](int i, int j) { return std::uint32_t(i * (cols + 1) + j); };
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      indices.insert(indices.end(), {at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      indices.insert(indices.end(), {at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return indices;
 }
 
 Isometry move(Geometry g, const Vec3& X) { return translation(g, exp_map(g, X)); }

@@ -3,7 +3,9 @@
 // that measure rendered images.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "curvify/kernel.h"
 #include "curvify/render.h"
@@ -28,6 +30,10 @@ int add_plane(Scene& s, double a, int material, int n = 16);
 
 // A root node drawing `mesh` at the curved isometry M. Returns the node index.
 int add_node(Scene& s, int mesh, const Isometry& M);
+
+// Two triangles a cell of a (rows + 1) x (cols + 1) vertex grid stored row by row, wound
+// (i, j), (i + 1, j), (i + 1, j + 1) and (i, j), (i + 1, j + 1), (i, j + 1).
+std::vector<std::uint32_t> grid_indices(int rows, int cols);
 
 // A KHR_lights_punctual point light at the origin of the isometry M. Returns the node index.
 int add_point_light(Scene& s, const Isometry& M, double intensity);
