@@ -14,15 +14,16 @@ curvify_add_test(NAME curvify_reliability_tests
     findings_test.cpp
     ${fuzz_dir}/gltf_fuzzer.cpp ${fuzz_dir}/glb_fuzzer.cpp ${fuzz_dir}/obj_fuzzer.cpp
     ${fuzz_dir}/mtl_fuzzer.cpp ${fuzz_dir}/draco_fuzzer.cpp ${fuzz_dir}/convert_fuzzer.cpp
-  LIBS curvify::io curvify::convert nlohmann_json::nlohmann_json)
+  LIBS curvify::io curvify::convert curvify::inspect nlohmann_json::nlohmann_json)
 target_compile_definitions(curvify_reliability_tests PRIVATE CURVIFY_FUZZ_IN_TESTS)
 target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJECT_SOURCE_DIR}/lib/io/src)
 
 # The converter's command line under faults, one CTest test a case (cli_faults_test.sh): kill -9
 # mid-write, a read-only output folder, a full disk (1 MiB tmpfs), missing inputs, batch
-# reports, SIGINT and SIGTERM during a batch. Exit code 77 = skipped, with the reason.
+# reports, SIGINT and SIGTERM during a batch (and a second one). Exit code 77 = skipped, with
+# the reason.
 if(TARGET curvify)
-  foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm)
+  foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm signal_twice)
     add_test(NAME curvify_cli_fault_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults_test.sh $<TARGET_FILE:curvify>
                      $<TARGET_FILE:curvify_reliability_tests> ${case})

@@ -4,7 +4,9 @@
 # CASE: kill9 (kill -9 mid-write leaves the old file or the whole new one), unwritable (a
 # read-only output folder), full_disk (a 1 MiB tmpfs), missing_input, batch_report (failures
 # are recorded and the batch goes on), sigint and sigterm (a batch stops after the current
-# file, removes temporary files, writes the report so far, exits non-zero).
+# file, removes temporary files, writes the report so far, exits 130/143), signal_twice (a
+# second signal stops at once, keeps the old output of the file in progress, leaves no
+# temporary file, also mid-write).
 # RELIABILITY_TESTS is the curvify_reliability_tests binary: its CliSupport.FileReads test
 # tells whether a file reads completely. Exit 0 pass, 1 fail, 77 skipped (reason printed).
 set -uo pipefail
@@ -27,6 +29,7 @@ note() { echo "$*" >&2; }
 # Whether FILE reads completely (a whole glTF/GLB).
 reads() { CURVIFY_CHECK_FILE=$1 "$checker" --gtest_filter=CliSupport.FileReads >/dev/null 2>&1; }
 # Whether the report FILE lists OK converted and FAILED failed files (one-line errors).
+# CURVIFY_EXPECT_CANCELLED (environment) also checks the cancelled records.
 report_has() {
   CURVIFY_CHECK_REPORT=$1 CURVIFY_EXPECT_OK=$2 CURVIFY_EXPECT_FAILED=$3 \
     "$checker" --gtest_filter=CliSupport.ReportCounts >"$work/report-check.log" 2>&1 ||
@@ -190,23 +193,29 @@ batch_report)
   ;;
 
 sigint | sigterm)
+  # A 6-file batch, one file at a time; CURVIFY_TEST_DELAY_MS (a hook for these tests) makes
+  # each file pause 1.5 s between converting and writing, so the signal finds one in progress.
   signal=${case_name#sig}
   signal=${signal^^}
+  expected_code=$((128 + $(kill -l "$signal")))
   mkdir -p "$work/in"
-  for k in 1 2 3 4 5 6; do grid_obj 120 "$work/in/scene$k.obj"; done
+  for k in 1 2 3 4 5 6; do grid_obj 40 "$work/in/scene$k.obj"; done
   # Job control on: a background job of a non-interactive shell would ignore SIGINT.
   set -m
-  "$curvify" -q -j 1 --refine none "$work/in" -o "$work/out" --report "$work/report.json" 2>"$work/stderr" &
+  CURVIFY_TEST_DELAY_MS=1500 "$curvify" -q -j 1 --refine none "$work/in" -o "$work/out" \
+    --report "$work/report.json" 2>"$work/stderr" &
   pid=$!
   set +m
-  # Signal once the first file is converted.
+  outputs() { find "$work/out" -name '*.glb' 2>/dev/null | wc -l; }
+  # Signal once the first file is written (the second is then in progress).
   for _ in $(seq 1 6000); do
-    [ -n "$(find "$work/out" -name '*.glb' 2>/dev/null)" ] && break
+    [ "$(outputs)" -ge 1 ] && break
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.01
   done
-  kill -0 "$pid" 2>/dev/null || skip "the batch ended before it could be interrupted (inputs too small?)"
+  kill -0 "$pid" 2>/dev/null || fail "the batch ended before it could be interrupted: $(cat "$work/stderr")"
   kill -s "$signal" "$pid"
+  done_at_signal=$(outputs)  # counted after the signal: every file finished before it
   waited=0
   while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt 600 ]; do sleep 0.1; waited=$((waited + 1)); done
   if kill -0 "$pid" 2>/dev/null; then
@@ -215,17 +224,94 @@ sigint | sigterm)
   fi
   wait "$pid"
   code=$?
-  converted=$(find "$work/out" -name '*.glb' | wc -l)
-  if [ "$code" -ge 128 ] && [ ! -f "$work/report.json" ]; then
-    skip "curvify does not handle SIG$signal: it was killed by the signal (exit $code) without writing the report so far; wanted: finish the current file, remove temporary files, write the report, exit non-zero"
-  fi
+  converted=$(outputs)
   [ "$code" -ne 0 ] || fail "an interrupted batch exited 0"
+  [ "$code" -eq "$expected_code" ] || fail "SIG$signal gave exit code $code, not $expected_code: $(cat "$work/stderr")"
+  [ "$converted" -le $((done_at_signal + 1)) ] ||
+    fail "the batch did not stop after the file in progress: $done_at_signal files were written when SIG$signal came, $converted in the end"
   [ "$converted" -lt 6 ] || fail "the batch did not stop: all 6 files were converted"
   [ -f "$work/report.json" ] || fail "no report after SIG$signal"
-  [ -z "$(temporaries "$work/out")" ] || fail "temporary files were left: $(temporaries "$work/out")"
+  [ -z "$(temporaries "$work")" ] || fail "temporary files were left: $(temporaries "$work")"
   for f in $(find "$work/out" -name '*.glb'); do reads "$f" || fail "$f is not whole"; done
-  report_has "$work/report.json" "$converted" "" || fail "the report does not list the converted files"
-  echo "sig$signal: stopped with exit $code after $converted of 6 files"
+  CURVIFY_EXPECT_CANCELLED=$((6 - converted)) report_has "$work/report.json" "$converted" 0 ||
+    fail "the report does not list the converted files and the cancelled ones"
+  # In input order: the converted files, then the cancelled ones.
+  statuses=$(grep -o '"status": "[a-z]*"' "$work/report.json" | cut -d'"' -f4 | tr '\n' ' ')
+  wanted=$(for k in 1 2 3 4 5 6; do [ "$k" -le "$converted" ] && printf 'ok ' || printf 'cancelled '; done)
+  [ "$statuses" = "$wanted" ] || fail "report statuses '$statuses', wanted '$wanted'"
+  grep -q "\"interrupted\": \"SIG$signal\"" "$work/report.json" || fail "the report does not say it was interrupted"
+  grep -q "interrupted by SIG$signal: $converted of 6 files converted" "$work/stderr" ||
+    fail "no line saying the batch was interrupted: $(cat "$work/stderr")"
+  echo "sig$signal: stopped with exit $code after $converted of 6 files ($done_at_signal written when the signal came)"
+  ;;
+
+signal_twice)
+  # A second signal stops at once: the file in progress is not written (its old output stays),
+  # the report says so, no temporary file is left. First while a file pauses before writing
+  # (CURVIFY_TEST_DELAY_MS, as above), then while a big file is being written.
+  mkdir -p "$work/in" "$work/out"
+  for k in 1 2 3; do grid_obj 40 "$work/in/scene$k.obj"; done
+  triangle_obj "$work/small.obj"
+  "$curvify" -q --refine none "$work/small.obj" -o "$work/out/scene2.glb" || fail "the first conversion failed"
+  old_sum=$(sha256sum <"$work/out/scene2.glb")
+  set -m
+  CURVIFY_TEST_DELAY_MS=3000 "$curvify" -q -j 1 --refine none "$work/in" -o "$work/out" \
+    --report "$work/report.json" 2>"$work/stderr" &
+  pid=$!
+  set +m
+  for _ in $(seq 1 6000); do
+    [ -e "$work/out/scene1.glb" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.01
+  done
+  kill -0 "$pid" 2>/dev/null || fail "the batch ended before it could be interrupted: $(cat "$work/stderr")"
+  kill -s INT "$pid"
+  sleep 0.3
+  kill -s INT "$pid"
+  waited=0
+  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt 100 ]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -9 "$pid"
+    fail "the batch did not stop at once on a second SIGINT"
+  fi
+  wait "$pid"
+  code=$?
+  [ "$code" -eq 130 ] || fail "two SIGINTs gave exit code $code, not 130: $(cat "$work/stderr")"
+  [ "$(sha256sum <"$work/out/scene2.glb")" = "$old_sum" ] || fail "the output of the file in progress was replaced"
+  [ ! -e "$work/out/scene3.glb" ] || fail "a file was converted after the signals"
+  [ -z "$(temporaries "$work")" ] || fail "temporary files were left: $(temporaries "$work")"
+  CURVIFY_EXPECT_CANCELLED=2 report_has "$work/report.json" 1 0 || fail "the report is wrong"
+  grep -q "scene2.obj: interrupted while converting (SIGINT)" "$work/report.json" ||
+    fail "the report does not say that scene2 was interrupted"
+  grep -q "SIGINT again: stopped at once" "$work/stderr" || fail "no line saying it stopped at once: $(cat "$work/stderr")"
+  # While a big file is being written: SIGTERM twice once its temporary file exists. The
+  # target must be the old file or the whole new one, and no temporary file may remain.
+  grid_obj 350 "$work/big.obj"
+  "$curvify" -q --refine none "$work/big.obj" -o "$work/full.glb" || fail "the big conversion failed"
+  aborted=0 finished=0
+  for round in 1 2 3; do
+    "$curvify" -q --refine none "$work/small.obj" -o "$work/out/big.glb" || fail "restoring the old output failed"
+    old_sum=$(sha256sum <"$work/out/big.glb")
+    "$curvify" -q --refine none "$work/big.obj" -o "$work/out/big.glb" 2>"$work/stderr" &
+    pid=$!
+    while kill -0 "$pid" 2>/dev/null && [ -z "$(temporaries "$work/out")" ]; do :; done
+    kill -s TERM "$pid" 2>/dev/null
+    sleep 0.01
+    kill -s TERM "$pid" 2>/dev/null
+    wait "$pid"
+    code=$?
+    [ "$code" -eq 143 ] || [ "$code" -eq 0 ] || fail "round $round: exit code $code, not 143: $(cat "$work/stderr")"
+    [ -z "$(temporaries "$work/out")" ] || fail "round $round: temporary files were left: $(temporaries "$work/out")"
+    if [ "$(sha256sum <"$work/out/big.glb")" = "$old_sum" ]; then
+      aborted=$((aborted + 1))  # stopped mid-write: its temporary file was removed
+    elif cmp -s "$work/out/big.glb" "$work/full.glb"; then
+      finished=$((finished + 1))
+    else
+      fail "round $round: the output is a partial or foreign file ($(stat -c %s "$work/out/big.glb") bytes)"
+    fi
+  done
+  [ "$aborted" -ge 1 ] || note "warning: no second signal landed while the temporary file existed"
+  echo "signal_twice: exit 130 with the old output kept; mid-write: $aborted stopped at once, $finished finished the file"
   ;;
 
 *)

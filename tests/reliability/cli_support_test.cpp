@@ -13,22 +13,23 @@ TEST(CliSupport, FileReads) {
   EXPECT_EQ(read_error(file), "");
 }
 
-// CURVIFY_CHECK_REPORT: the report; CURVIFY_EXPECT_OK / CURVIFY_EXPECT_FAILED: how many files
-// it must list as converted / failed. Every failure must have a one-line error naming its input.
+// CURVIFY_CHECK_REPORT: the report; CURVIFY_EXPECT_OK / _FAILED / _CANCELLED: how many files
+// it must list as converted / failed / cancelled (by a signal). Every record that is not "ok"
+// must have a one-line error naming its input.
 TEST(CliSupport, ReportCounts) {
   const char* file = std::getenv("CURVIFY_CHECK_REPORT");
   if (file == nullptr) GTEST_SKIP() << "used by cli_faults_test.sh only";
   const auto bytes = read_bytes(file);
   json report;
   ASSERT_NO_THROW(report = json::parse(bytes.begin(), bytes.end())) << file;
-  std::size_t ok = 0, failed = 0;
+  std::size_t ok = 0, failed = 0, cancelled = 0;
   for (const json& f : report.at("files")) {
     const std::string input = f.at("input");
     if (f.at("status") == "ok") {
       ++ok;
       continue;
     }
-    ++failed;
+    ++(f.at("status") == "cancelled" ? cancelled : failed);
     ASSERT_TRUE(f.at("error").is_string()) << input;
     const std::string error = f.at("error");
     EXPECT_EQ(error.find('\n'), std::string::npos) << error;
@@ -40,6 +41,12 @@ TEST(CliSupport, ReportCounts) {
   }
   if (const char* n = std::getenv("CURVIFY_EXPECT_FAILED"); n && *n) {
     EXPECT_EQ(failed, std::stoul(n));
+  }
+  if (const char* n = std::getenv("CURVIFY_EXPECT_CANCELLED"); n && *n) {
+    EXPECT_EQ(cancelled, std::stoul(n));
+  }
+  if (report.contains("cancelled")) {
+    EXPECT_EQ(report["cancelled"], cancelled);
   }
   if (report.contains("ok")) {
     EXPECT_EQ(report["ok"], ok);

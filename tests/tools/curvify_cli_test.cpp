@@ -81,7 +81,8 @@ TEST_F(Cli, VersionAndHelp) {
   EXPECT_EQ(r.code, 0);
   for (const char* s : {"--geometry", "hyperbolic", "--placement", "object", "--refine",
                         "adaptive", "--tolerance", "--max-edge", "--jobs", "--shard",
-                        "--inputs-from", "--report", "--draco", "--format", "50000000"})
+                        "--inputs-from", "--report", "--draco", "--format", "50000000",
+                        "--max-memory", "4G", "130/143", "SIGINT"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
 }
 
@@ -213,6 +214,57 @@ TEST_F(Cli, QuietPrintsOnlyErrors) {
   const ToolRun bad = run("in/bad.glb -o out2.glb -q", dir_);
   EXPECT_EQ(bad.code, 3);
   EXPECT_NE(bad.output.find("error"), std::string::npos);
+}
+
+TEST_F(Cli, MaxMemoryStopsAFileWithAClearErrorAndTheBatchGoesOn) {
+  fs::create_directories(dir_ / "mem");
+  std::ofstream(dir_ / "mem" / "a-small.obj") << "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nf 1 2 3\n";
+  // A 60 x 60 grid: 7200 triangles, more than the ~6355 that 1 MiB allows (165 bytes each).
+  {
+    std::ofstream big(dir_ / "mem" / "b-big.obj");
+    const int n = 60;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) big << "v " << i << " 0 " << j << "\n";
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 1, d = c + 1;
+        big << "f " << a << " " << b << " " << d << "\nf " << a << " " << d << " " << c << "\n";
+      }
+  }
+  const std::string common = "mem -o out -j 1 --refine none --report report.json";
+  const ToolRun r = run(common + " --max-memory 1M", dir_);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "a-small.glb"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "b-big.glb"));
+  const auto report = nlohmann::json::parse(bytes(dir_ / "report.json"));
+  ASSERT_EQ(report["files"].size(), 2u);
+  EXPECT_EQ(report["files"][0]["status"], "ok");
+  EXPECT_EQ(report["files"][1]["status"], "failed");
+  const std::string error = report["files"][1]["error"];
+  EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+  for (const char* part : {"b-big.obj", "7200 triangles", "memory budget of 1048576 bytes",
+                           "raise --max-memory"})
+    EXPECT_NE(error.find(part), std::string::npos) << part << " not in: " << error;
+  EXPECT_NE(r.output.find(error), std::string::npos) << r.output;
+  // The default budget (4 GiB) converts it.
+  EXPECT_EQ(run(common + " -q", dir_).code, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "b-big.glb"));
+}
+
+TEST_F(Cli, MaxMemoryBoundsReading) {
+  // in/a.glb is a few KiB: a 1 KiB budget refuses the file itself, and says how to raise it.
+  const ToolRun r = run("in/a.glb -o out.glb --max-memory 1K", dir_);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("a.glb"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the --max-memory budget, 1 KiB; raise --max-memory"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out.glb"));
+  for (const char* size : {"0", "1x", "-5M", "M", "99999999999T"}) {
+    const ToolRun bad = run(std::string("in/a.glb -o out.glb --max-memory ") + size, dir_);
+    EXPECT_EQ(bad.code, 1) << size << "\n" << bad.output;
+    EXPECT_NE(bad.output.find("--max-memory"), std::string::npos) << bad.output;
+  }
+  EXPECT_EQ(run("in/a.glb -o out.glb -q --max-memory 1.5g", dir_).code, 0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -13,7 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "byte_size.h"
 #include "memory.h"
+#include "stop_signals.h"
 
 namespace curvify::tool {
 
@@ -187,7 +190,30 @@ class Console {
   std::size_t total_, done_ = 0, failed_ = 0;
 };
 
-Record convert_one(const BatchOptions& o, const Job& job, Console& console) {
+// A read that stopped at the memory budget says how to raise it.
+Scene read_within_budget(const BatchOptions& o, const Job& job, const WarningSink& warn) {
+  ReadOptions read = o.read;
+  read.warn = warn;
+  try {
+    return read_scene(job.input, read);
+  } catch (const Error& e) {
+    const std::string what = e.what(), limit = std::to_string(read.max_bytes);
+    if (what.find("limit of " + limit) == std::string::npos &&
+        what.find("from the " + limit + "-byte limit") == std::string::npos)
+      throw;
+    throw Error(what + " (the --max-memory budget, " + format_byte_size(read.max_bytes) +
+                "; raise --max-memory to convert this file)");
+  }
+}
+
+// CURVIFY_TEST_DELAY_MS: for the signal tests only (cli_faults_test.sh), each file waits this
+// long between converting and writing, so that a signal certainly finds a file in progress.
+unsigned test_delay_ms() {
+  const char* text = std::getenv("CURVIFY_TEST_DELAY_MS");
+  return text ? unsigned(std::strtoul(text, nullptr, 10)) : 0;
+}
+
+Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsigned delay_ms) {
   Record r;
   const auto start = std::chrono::steady_clock::now();
   const long long baseline = thread_current();
@@ -198,12 +224,11 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console) {
   };
   try {
     if (!job.error.empty()) throw Error(job.error);
-    ReadOptions read = o.read;
-    read.warn = warn;
-    Scene scene = read_scene(job.input, read);
+    Scene scene = read_within_budget(o, job, warn);
     ConvertOptions convert = o.convert;
     convert.warn = warn;
     const ConvertReport report = convert_scene(scene, convert);
+    if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     std::filesystem::create_directories(job.output.parent_path().empty()
                                             ? fs::path(".")
                                             : job.output.parent_path());
@@ -258,16 +283,129 @@ nlohmann::ordered_json to_json(const Job& job, const Record& r) {
   return j;
 }
 
+enum class JobState { waiting, running, done };
+
+// What the workers, the main thread and the signal watcher share.
+struct Batch {
+  Batch(const BatchOptions& options, const std::vector<Job>& job_list)
+      : o(options), jobs(job_list), console(options, job_list.size()),
+        records(job_list.size()), state(job_list.size(), JobState::waiting) {}
+
+  const BatchOptions& o;
+  const std::vector<Job>& jobs;
+  Console console;
+  std::atomic<int> stop_signal{0};  // the first SIGINT/SIGTERM; no job starts after it
+  std::mutex mutex;                 // guards the rest
+  std::vector<Record> records;
+  std::vector<JobState> state;
+  bool report_written = false;
+
+  // Records of the jobs that did not finish say why (with the lock held).
+  void mark_unfinished(int signo) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (state[i] == JobState::done) continue;
+      records[i] = Record{};
+      records[i].status = "cancelled";
+      const char* why = state[i] == JobState::running ? ": interrupted while converting ("
+                                                      : ": not started (the batch was stopped by ";
+      records[i].error = jobs[i].input.string() + why + stop_signal_name(signo) + ")";
+    }
+  }
+
+  // Writes --report (with the lock held); false when it could not be written.
+  bool write_report() {
+    report_written = true;
+    if (!o.report) return true;
+    std::size_t ok = 0, failed = 0, cancelled = 0;
+    nlohmann::ordered_json files = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      files.push_back(to_json(jobs[i], records[i]));
+      const std::string& s = records[i].status;
+      (s == "ok" ? ok : s == "cancelled" ? cancelled : failed) += 1;
+    }
+    nlohmann::ordered_json doc;
+    doc["files"] = std::move(files);
+    doc["ok"] = ok;
+    doc["failed"] = failed;
+    doc["cancelled"] = cancelled;
+    const int signo = stop_signal;
+    doc["interrupted"] = signo ? nlohmann::ordered_json(stop_signal_name(signo))
+                               : nlohmann::ordered_json();
+    const std::string text = doc.dump(2) + "\n";
+    try {
+      write_file_atomically(*o.report, std::span(reinterpret_cast<const std::uint8_t*>(text.data()),
+                                                 text.size()));
+      return true;
+    } catch (const std::exception& e) {
+      console.message(std::string("error: cannot write the report: ") + e.what(), true);
+      return false;
+    }
+  }
+
+  std::size_t count(JobState s) const {
+    return std::size_t(std::count(state.begin(), state.end(), s));
+  }
+};
+
+// The first signal: no new file starts, the running ones finish.
+void stop_after_running(Batch& b, int signo) {
+  b.stop_signal = signo;
+  std::size_t running;
+  {
+    std::lock_guard lock(b.mutex);
+    running = b.count(JobState::running);
+  }
+  const std::string name = stop_signal_name(signo);
+  b.console.message(name + ": stopping after the " + std::to_string(running) + " file" +
+                        (running == 1 ? "" : "s") + " in progress (" + name +
+                        " again stops at once, without them)",
+                    true);
+}
+
+// A later signal: the report now, the files in progress are dropped (their targets keep the
+// old contents), the temporary files of their writes removed, the process ends.
+[[noreturn]] void stop_now(Batch& b, int signo) {
+  const int first = b.stop_signal ? int(b.stop_signal) : signo;
+  std::lock_guard lock(b.mutex);  // workers wait here; nothing is recorded after this
+  std::size_t running = 0;
+  if (!b.report_written) {
+    running = b.count(JobState::running);
+    b.mark_unfinished(first);
+    b.write_report();
+  }
+  b.console.finish();
+  b.console.message(std::string(stop_signal_name(signo)) + " again: stopped at once, " +
+                        std::to_string(running) + " file" + (running == 1 ? "" : "s") +
+                        " in progress not written",
+                    true);
+  exit_removing_temporary_files(kSignalBase + first);
+}
+
 }  // namespace
 
 int run_batch(const BatchOptions& o, std::vector<Job> jobs) {
-  Console console(o, jobs.size());
-  std::vector<Record> records(jobs.size());
+  Batch b(o, jobs);
+  StopWatcher watcher([&b](int signo) { stop_after_running(b, signo); },
+                      [&b](int signo) { stop_now(b, signo); });
+  const unsigned delay_ms = test_delay_ms();
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    for (std::size_t i; (i = next++) < jobs.size();) {
-      records[i] = convert_one(o, jobs[i], console);
-      console.done(records[i].status != "ok");
+    while (!b.stop_signal) {
+      const std::size_t i = next++;
+      if (i >= jobs.size()) break;
+      {
+        std::lock_guard lock(b.mutex);
+        if (b.stop_signal) break;  // set while this worker took the index
+        b.state[i] = JobState::running;
+      }
+      Record r = convert_one(o, jobs[i], b.console, delay_ms);
+      const bool failed = r.status != "ok";
+      {
+        std::lock_guard lock(b.mutex);
+        b.records[i] = std::move(r);
+        b.state[i] = JobState::done;
+      }
+      b.console.done(failed);
     }
   };
   const unsigned threads = std::max(1u, std::min<unsigned>(o.jobs, unsigned(jobs.size())));
@@ -275,30 +413,27 @@ int run_batch(const BatchOptions& o, std::vector<Job> jobs) {
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  console.finish();
+  b.console.finish();
 
-  std::size_t failed = 0;
-  for (const Record& r : records) failed += r.status != "ok";
-  int code = failed == 0 ? kOk : failed == records.size() ? kAllFailed : kSomeFailed;
-  if (!jobs.empty() && jobs.size() > 1 && !o.quiet)
-    console.message(std::to_string(records.size() - failed) + " of " +
-                    std::to_string(records.size()) + " files converted");
-  if (o.report) {
-    nlohmann::ordered_json files = nlohmann::ordered_json::array();
-    for (std::size_t i = 0; i < jobs.size(); ++i) files.push_back(to_json(jobs[i], records[i]));
-    nlohmann::ordered_json doc;
-    doc["files"] = std::move(files);
-    doc["ok"] = records.size() - failed;
-    doc["failed"] = failed;
-    const std::string text = doc.dump(2) + "\n";
-    try {
-      write_file_atomically(*o.report, std::span(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                                 text.size()));
-    } catch (const std::exception& e) {
-      console.message(std::string("error: cannot write the report: ") + e.what(), true);
-      code = kAllFailed;
-    }
+  std::lock_guard lock(b.mutex);
+  const int signo = b.stop_signal;
+  std::size_t ok = 0, failed = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    if (b.state[i] == JobState::done) (b.records[i].status == "ok" ? ok : failed) += 1;
+  int code = failed == 0 ? kOk : ok == 0 ? kAllFailed : kSomeFailed;
+  if (signo) {
+    b.mark_unfinished(signo);
+    code = kSignalBase + signo;
+    b.console.message(std::string("interrupted by ") + stop_signal_name(signo) + ": " +
+                          std::to_string(ok) + " of " + std::to_string(jobs.size()) +
+                          " files converted, " + std::to_string(failed) + " failed, " +
+                          std::to_string(jobs.size() - ok - failed) + " not started",
+                      true);
+  } else if (jobs.size() > 1 && !o.quiet) {
+    b.console.message(std::to_string(ok) + " of " + std::to_string(jobs.size()) +
+                      " files converted");
   }
+  if (!b.write_report() && !signo) code = kAllFailed;
   return code;
 }
 

@@ -12,13 +12,15 @@
 
 namespace curvify::tool {
 
-enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3 };
+// After SIGINT or SIGTERM the tool exits with 128 + the signal's number (130, 143), as shells
+// report a process that a signal ended.
+enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3, kSignalBase = 128 };
 
 struct BatchOptions {
   std::vector<std::filesystem::path> inputs;  // files and folders, as given
   std::filesystem::path output;
   std::optional<std::string> format;  // "glb" or "gltf"
-  ConvertOptions convert;
+  ConvertOptions convert;  // convert.max_memory and read.max_bytes: the --max-memory budget
   ReadOptions read;
   WriteOptions write;
   unsigned jobs = 1;
@@ -40,7 +42,10 @@ struct UsageError : std::runtime_error {
 };
 std::vector<Job> plan_jobs(const BatchOptions& options);
 
-// Runs the jobs and returns the exit code.
+// Runs the jobs and returns the exit code. SIGINT/SIGTERM (block_stop_signals() must have run
+// before any thread was created): the first starts no new job, lets the running ones finish,
+// writes the report (the rest "cancelled") and returns 128 + the signal; the second writes the
+// report, removes the temporary files of the writes in progress and ends the process at once.
 int run_batch(const BatchOptions& options, std::vector<Job> jobs);
 
 }  // namespace curvify::tool

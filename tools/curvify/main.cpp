@@ -1,6 +1,7 @@
 // curvify: converts Euclidean glTF/GLB/OBJ scenes into elliptic, spherical or hyperbolic space
 // (docs/cli.md). Options go into BatchOptions, bad combinations are refused with one line,
-// then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O.
+// then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O,
+// 130/143 stopped by SIGINT/SIGTERM.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -9,6 +10,8 @@
 #include <CLI/CLI.hpp>
 
 #include "batch.h"
+#include "byte_size.h"
+#include "stop_signals.h"
 
 using namespace curvify;
 using namespace curvify::tool;
@@ -34,10 +37,14 @@ std::vector<std::filesystem::path> read_list(const std::string& from) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  block_stop_signals();  // before any thread: the batch's watcher thread takes them
   CLI::App app{"curvify " CURVIFY_VERSION
                ": puts Euclidean glTF/GLB/OBJ scenes into curved space (docs/cli.md).\n"
                "Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all inputs failed or I/O "
-               "error.",
+               "error, 130/143 stopped by SIGINT/SIGTERM.\n"
+               "SIGINT or SIGTERM: the files in progress finish, no new one starts, the report "
+               "lists the rest as cancelled; a second signal stops at once (the files in "
+               "progress are not written, temporary files are removed).",
                "curvify"};
   app.set_version_flag("--version", "curvify " CURVIFY_VERSION);
   app.get_formatter()->column_width(34);
@@ -48,6 +55,7 @@ int main(int argc, char** argv) {
   std::string format, inputs_from, shard, report;
   double light_distance = 0;
   std::size_t max_triangles = ConvertOptions{}.max_triangles;
+  std::string max_memory = "4G";
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool draco = false, quiet = false, verbose = false, external = false;
 
@@ -79,6 +87,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-edge", max_edge, "Largest geodesic edge length, source units");
   app.add_option("--max-triangles", max_triangles,
                  "Stop with an error when a scene would need more triangles")
+      ->capture_default_str();
+  app.add_option("--max-memory", max_memory,
+                 "Memory budget of one file (512M, 4G; K/M/G/T = 2^10..2^40 bytes): bounds the "
+                 "data read and, at " + std::to_string(kBytesPerOutputTriangle) +
+                     " bytes an output triangle, refinement; with --jobs N up to N times this")
       ->capture_default_str();
   app.add_option("--light-distance", light_distance,
                  "Distance (source units) of the point light that replaces a directional light "
@@ -131,6 +144,12 @@ int main(int argc, char** argv) {
     positive(max_edge, "--max-edge");
     if (!(light_distance >= 0)) throw UsageError("--light-distance must be 0 or positive");
     if (max_triangles == 0) throw UsageError("--max-triangles must be positive");
+    const std::optional<std::uint64_t> budget = parse_byte_size(max_memory);
+    if (!budget)
+      throw UsageError("--max-memory " + max_memory +
+                       ": expected a positive size such as 512M, 4G or 1073741824");
+    o.read.max_bytes = *budget;
+    o.convert.max_memory = *budget;
     if (o.convert.refine == Refine::none && (tolerance || max_edge))
       throw UsageError("--tolerance and --max-edge have no effect with --refine none");
     o.read.allow_external_uris = external;

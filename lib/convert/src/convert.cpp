@@ -1,6 +1,7 @@
 // convert_scene: runs the stages of converter.h in order and reports.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <string>
@@ -266,8 +267,40 @@ void remove_unused_accessors(Converter& c) {
 
 }  // namespace convert_detail
 
-ConvertReport convert_scene(Scene& scene, const ConvertOptions& options) {
+std::size_t memory_triangle_cap(std::uint64_t max_memory) {
+  if (max_memory == 0) return std::numeric_limits<std::size_t>::max();
+  return std::size_t(std::max<std::uint64_t>(1, max_memory / kBytesPerOutputTriangle));
+}
+
+namespace {
+
+// What the memory budget allows, for messages: "about 6355 triangles, what the memory budget
+// of 1048576 bytes (--max-memory) allows at 165 bytes a triangle".
+std::string memory_limit_text(std::uint64_t max_memory) {
+  return "about " + std::to_string(memory_triangle_cap(max_memory)) +
+         " triangles, what the memory budget of " + std::to_string(max_memory) +
+         " bytes (--max-memory) allows at " + std::to_string(kBytesPerOutputTriangle) +
+         " bytes a triangle";
+}
+
+// Refinement's errors at the triangle cap end in "(the --max-triangles limit)..." (refine.cpp,
+// uniform.cpp, lines.cpp); when the cap came from the memory budget, say so instead.
+[[noreturn]] void rethrow_for_memory(const Error& e, std::uint64_t max_memory) {
+  const std::string what = e.what();
+  const std::size_t at = what.find(" (the --max-triangles limit)");
+  if (at == std::string::npos) throw e;
+  throw Error(what.substr(0, at) + " (" + memory_limit_text(max_memory) +
+              "); raise --max-memory or the tolerance");
+}
+
+}  // namespace
+
+ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
   using namespace convert_detail;
+  // The memory budget acts through the triangle cap that refinement checks as it grows.
+  ConvertOptions options = requested;
+  const bool memory_bound = memory_triangle_cap(requested.max_memory) < requested.max_triangles;
+  if (memory_bound) options.max_triangles = memory_triangle_cap(requested.max_memory);
   Converter c(scene, options);
   check_options(c);
   check_scene(scene, c.file.empty() ? std::string("scene") : c.file);
@@ -288,9 +321,16 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& options) {
       c.pending_triangles += triangles_of(p, element_count(scene, p));
   if (c.pending_triangles > options.max_triangles)
     c.fail("the scene has " + std::to_string(c.pending_triangles) +
-           " triangles (meshes duplicated by placement counted once per copy), more than the "
-           "limit of " + std::to_string(options.max_triangles));
-  convert_meshes(c);
+           " triangles (meshes duplicated by placement counted once per copy), more than " +
+           (memory_bound ? memory_limit_text(requested.max_memory) + "; raise --max-memory"
+                         : "the limit of " + std::to_string(options.max_triangles) +
+                               " (--max-triangles)"));
+  try {
+    convert_meshes(c);
+  } catch (const Error& e) {
+    if (!memory_bound) throw;
+    rethrow_for_memory(e, requested.max_memory);
+  }
   convert_skins(c);
   convert_animations(c);
   convert_cameras_and_lights(c);

@@ -9,6 +9,8 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <mutex>
+#include <set>
 
 #include "io_internal.h"
 
@@ -120,6 +122,15 @@ namespace {
 constexpr std::size_t kBufferSize = std::size_t(1) << 20;
 std::atomic<unsigned> temp_counter{0};
 
+// The temporary files that exist now. Creating, renaming and removing one happens under the
+// lock, so exit_removing_temporary_files (which keeps the lock until the process is gone) sees
+// every one and no new one can appear after it has looked.
+std::mutex temporaries_mutex;
+std::set<std::string>& temporaries() {
+  static auto* names = new std::set<std::string>;  // never destroyed: usable during exit
+  return *names;
+}
+
 void write_all(int fd, const std::uint8_t* p, std::size_t n, const fs::path& file) {
   while (n > 0) {
     const ssize_t w = ::write(fd, p, std::min<std::size_t>(n, std::size_t(1) << 30));
@@ -142,17 +153,27 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   // A hidden name in the same folder, unique per process and call.
   temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) +
                     "." + std::to_string(temp_counter++));
-  fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  int open_errno = 0;
+  {
+    std::lock_guard lock(temporaries_mutex);
+    fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ >= 0)
+      temporaries().insert(temp_.string());
+    else
+      open_errno = errno;
+  }
   if (fd_ < 0)
     throw Error(target_.string() + ": cannot create a temporary file in " + folder.string() + ": " +
-                errno_text());
+                std::strerror(open_errno));
   buffer_.reserve(kBufferSize);
 }
 
 AtomicFile::~AtomicFile() {
   if (fd_ >= 0) {
     ::close(fd_);
+    std::lock_guard lock(temporaries_mutex);
     ::unlink(temp_.c_str());
+    temporaries().erase(temp_.string());
   }
 }
 
@@ -183,17 +204,20 @@ void AtomicFile::write_zeros(std::size_t n) {
 void AtomicFile::commit() {
   flush();
   if (::fsync(fd_) != 0) throw Error(target_.string() + ": cannot sync: " + errno_text());
-  if (::close(fd_) != 0) {
-    fd_ = -1;
-    ::unlink(temp_.c_str());
-    throw Error(target_.string() + ": cannot close: " + errno_text());
-  }
+  const bool closed = ::close(fd_) == 0;
+  const std::string close_error = closed ? "" : errno_text();
   fd_ = -1;
-  if (::rename(temp_.c_str(), target_.c_str()) != 0) {
-    const std::string why = errno_text();
-    ::unlink(temp_.c_str());
-    throw Error(target_.string() + ": cannot replace: " + why);
+  std::string rename_error;
+  {
+    std::lock_guard lock(temporaries_mutex);
+    if (!closed || ::rename(temp_.c_str(), target_.c_str()) != 0) {
+      if (closed) rename_error = errno_text();
+      ::unlink(temp_.c_str());
+    }
+    temporaries().erase(temp_.string());
   }
+  if (!closed) throw Error(target_.string() + ": cannot close: " + close_error);
+  if (!rename_error.empty()) throw Error(target_.string() + ": cannot replace: " + rename_error);
   // Make the rename itself durable.
   const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   Fd dir(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
@@ -201,6 +225,12 @@ void AtomicFile::commit() {
 }
 
 }  // namespace io
+
+void exit_removing_temporary_files(int code) {
+  io::temporaries_mutex.lock();  // never unlocked: no write may create or rename a file now
+  for (const std::string& name : io::temporaries()) ::unlink(name.c_str());
+  ::_exit(code);
+}
 
 void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes) {
   io::AtomicFile out(file);

@@ -60,6 +60,11 @@ struct ConvertOptions {
   std::optional<double> max_edge;
   // Refinement stops with an Error once the scene would exceed this many triangles.
   std::size_t max_triangles = 50'000'000;
+  // A memory budget in bytes (0 = none). Refinement stops with an Error once the scene would
+  // exceed max_memory / kBytesPerOutputTriangle triangles (when that is below max_triangles):
+  // the converter's memory grows with its output, and an estimate stops it before the
+  // allocations do. The reader's budget is ReadOptions::max_bytes (the command line sets both).
+  std::uint64_t max_memory = 0;
   // A directional light becomes a point light this far (source units) from the world origin,
   // in the direction the light comes from. 0 = automatic: twice the distance of the scene's
   // farthest vertex from the origin (R when the scene has no extent), kept below 0.9 times
@@ -69,6 +74,14 @@ struct ConvertOptions {
 };
 
 inline constexpr double kDefaultRelativeTolerance = 1e-3;
+
+// Peak memory of a conversion per output triangle, for ConvertOptions::max_memory: measured
+// 327 bytes of resident memory per output vertex at 1.99 triangles per vertex when refining
+// floor_far to 1.9 M triangles (docs/benchmarks.md), reading and writing included.
+inline constexpr std::uint64_t kBytesPerOutputTriangle = 165;
+
+// The triangle cap that ConvertOptions::max_memory implies (SIZE_MAX for no budget).
+std::size_t memory_triangle_cap(std::uint64_t max_memory);
 
 struct ConvertReport {
   // Triangles and line segments of all meshes of the document, before and after (meshes
@@ -89,7 +102,8 @@ struct ConvertReport {
 // Converts `scene` in place: afterwards it carries the CURVIFY_curved_space extension and
 // still is a valid Euclidean glTF scene (docs/format.md). Throws curvify::Error, naming the
 // file (scene.source) and the element, for an invalid scene or options, or when refinement
-// would pass options.max_triangles.
+// would pass options.max_triangles or the triangles that options.max_memory allows (the
+// message then names that limit).
 ConvertReport convert_scene(Scene& scene, const ConvertOptions& options);
 
 // ---------------------------------------------------------------------------------------------

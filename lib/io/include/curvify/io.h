@@ -50,4 +50,10 @@ void write_scene(const Scene& scene, const std::filesystem::path& file,
 // Writes `bytes` to `file` atomically (temporary file in the same folder, fsync, rename).
 void write_file_atomically(const std::filesystem::path& file, std::span<const std::uint8_t> bytes);
 
+// Ends the process at once with _exit(code) after removing the temporary files of the atomic
+// writes in progress on any thread (their targets keep their old contents; none is created or
+// renamed after the call began). For a program that is told to stop now (a second SIGINT):
+// call it from a normal thread, not from a signal handler (it takes a lock).
+[[noreturn]] void exit_removing_temporary_files(int code);
+
 }  // namespace curvify
