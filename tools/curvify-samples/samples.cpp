@@ -61,7 +61,7 @@ Scene make_lattice() {
                      "_" + std::to_string(k),
                  meshes[a], t);
         }
-  b.camera("view", {0.5, 0.35, 2.6}, {0, 0, 0}, 60);
+  b.camera("view", {0.5, 0.35, 2.6}, {0, 0, 0}, 60, 20);
   b.point_light("lamp", {0.5, 0.5, 0.5}, {1, 1, 1}, 4);
   return std::move(b.scene());
 }
@@ -88,7 +88,7 @@ Scene make_lego() {
       b.node("brick_" + std::to_string(tower) + "_" + std::to_string(level), bricks[rng.below(5)],
              {level % 2 ? 0.5 : 0.0, 0.6 + 1.2 * level, 0}, yaw(level % 2 ? std::numbers::pi / 2 : 0), {1, 1, 1}, parent);
   }
-  b.camera("overview", {0, 6, 22}, {0, 0, 0}, 55);
+  b.camera("overview", {0, 6, 22}, {0, 0, 0}, 55, 100);
   b.point_light("sun_lamp", {0, 12, 0}, {1, 0.95, 0.9}, 300);
   return std::move(b.scene());
 }
@@ -132,7 +132,7 @@ Scene make_museum() {
     }
     b.point_light("ceiling_lamp_" + std::to_string(r), {x, height - 0.3, 0}, {1, 0.92, 0.8}, 40);
   }
-  b.camera("entrance", {-11, 1.6, 1.5}, {0, 1.2, 0}, 60);
+  b.camera("entrance", {-11, 1.6, 1.5}, {0, 1.2, 0}, 60, 60);
   return std::move(b.scene());
 }
 
@@ -172,7 +172,7 @@ Scene make_space() {
     b.node("engine_" + id + "_l", engine, {-0.3, 0, 1.1}, {0, 0, 0, 1}, {1, 1, 1}, ship);
     b.node("engine_" + id + "_r", engine, {0.3, 0, 1.1}, {0, 0, 0, 1}, {1, 1, 1}, ship);
   }
-  const int cam = b.camera("flyby", {0, 4, 40}, {0, 0, 0}, 60);
+  const int cam = b.camera("flyby", {0, 4, 40}, {0, 0, 0}, 60, 400);
   b.translation_path("camera_path", cam, {{0, 4, 40}, {30, 6, 20}, {40, 4, -10}, {10, 2, -40}, {-30, 4, -20}, {0, 4, 40}}, 20.0);
   return std::move(b.scene());
 }

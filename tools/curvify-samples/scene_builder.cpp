@@ -1,5 +1,6 @@
 #include "scene_builder.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -107,7 +108,18 @@ int SceneBuilder::material(const std::string& name, Rgba base_color, double meta
   m.pbrMetallicRoughness.metallicFactor = metallic;
   m.pbrMetallicRoughness.roughnessFactor = roughness;
   m.pbrMetallicRoughness.baseColorTexture.index = base_texture;
-  m.emissiveFactor = {emissive[0], emissive[1], emissive[2]};
+  const double strength = std::max({emissive[0], emissive[1], emissive[2]});
+  if (strength > 1.0) {
+    m.emissiveFactor = {emissive[0] / strength, emissive[1] / strength, emissive[2] / strength};
+    tinygltf::Value::Object o;
+    o["emissiveStrength"] = tinygltf::Value(strength);
+    m.extensions["KHR_materials_emissive_strength"] = tinygltf::Value(o);
+    auto& used = scene_.document.extensionsUsed;
+    if (std::find(used.begin(), used.end(), "KHR_materials_emissive_strength") == used.end())
+      used.push_back("KHR_materials_emissive_strength");
+  } else {
+    m.emissiveFactor = {emissive[0], emissive[1], emissive[2]};
+  }
   if (base_color[3] < 1.0) m.alphaMode = "BLEND";
   scene_.document.materials.push_back(m);
   return int(scene_.document.materials.size()) - 1;
@@ -199,13 +211,15 @@ int SceneBuilder::node(const std::string& name, int mesh, Vec3d translation,
   return index;
 }
 
-int SceneBuilder::camera(const std::string& name, Vec3d eye, Vec3d target, double yfov_degrees) {
+int SceneBuilder::camera(const std::string& name, Vec3d eye, Vec3d target, double yfov_degrees,
+                         double zfar) {
   auto& doc = scene_.document;
   tinygltf::Camera cam;
   cam.name = name;
   cam.type = "perspective";
   cam.perspective.yfov = yfov_degrees * std::numbers::pi / 180.0;
   cam.perspective.znear = 0.05;
+  cam.perspective.zfar = zfar;
   cam.perspective.aspectRatio = 16.0 / 9.0;
   doc.cameras.push_back(cam);
   const Vec3d back = normalize({eye[0] - target[0], eye[1] - target[1], eye[2] - target[2]});

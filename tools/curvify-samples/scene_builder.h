@@ -18,7 +18,8 @@ class SceneBuilder {
 
   // A checkerboard texture of `cells` x `cells` squares in colours a and b (sRGB 0..255).
   int checker_texture(const std::string& name, int cells, std::array<int, 3> a, std::array<int, 3> b);
-  // A metallic-roughness material; texture -1 for none.
+  // A metallic-roughness material; texture -1 for none. Emissive components above 1 are
+  // written as a factor in [0, 1] times KHR_materials_emissive_strength (glTF limits the factor).
   int material(const std::string& name, Rgba base_color, double metallic, double roughness,
                int base_texture = -1, Vec3d emissive = {0, 0, 0});
 
@@ -31,8 +32,9 @@ class SceneBuilder {
   // A node; parent -1 puts it at the scene root. Rotation is a unit quaternion (x,y,z,w).
   int node(const std::string& name, int mesh, Vec3d translation,
            std::array<double, 4> rotation = {0, 0, 0, 1}, Vec3d scale = {1, 1, 1}, int parent = -1);
-  // A perspective camera node at `eye` looking at `target` (y up).
-  int camera(const std::string& name, Vec3d eye, Vec3d target, double yfov_degrees);
+  // A perspective camera node at `eye` looking at `target` (y up). zfar is finite: the glTF
+  // writer always writes it, and the validator rejects zfar 0.
+  int camera(const std::string& name, Vec3d eye, Vec3d target, double yfov_degrees, double zfar);
   // A KHR_lights_punctual point light node.
   int point_light(const std::string& name, Vec3d position, Vec3d color, double intensity);
   // A linear translation animation of `node_index` through `points` over `seconds`.

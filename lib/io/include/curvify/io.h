@@ -11,6 +11,7 @@
 
 namespace curvify {
 
+// How a reader treats external files, sizes and warnings.
 struct ReadOptions {
   // External URIs are resolved inside the asset's own folder only; `..` escapes, absolute
   // paths and schemes other than data: are refused unless this is set.
@@ -20,11 +21,16 @@ struct ReadOptions {
   WarningSink warn;  // may be empty
 };
 
-// Reads .gltf, .glb or .obj, chosen by the extension (case-insensitive).
+// Reads .gltf, .glb or .obj, chosen by the extension (case-insensitive). The result satisfies
+// check_scene and the after-a-read rules of Scene (curvify/scene.h); Scene::source is `file`.
+// Throws Error naming the file and the element for anything unreadable or inconsistent.
 Scene read_scene(const std::filesystem::path& file, const ReadOptions& options = {});
+// read_scene for glTF 2.0 (.gltf with its .bin and images, or .glb), whatever the extension.
 Scene read_gltf(const std::filesystem::path& file, const ReadOptions& options = {});
+// read_scene for OBJ + MTL: one mesh and node per `o`/`g` group, one primitive per material.
 Scene read_obj(const std::filesystem::path& file, const ReadOptions& options = {});
 
+// KHR_draco_mesh_compression on write (off by default; lossy for the quantized attributes).
 struct DracoOptions {
   bool enabled = false;
   int position_bits = 14;   // quantization bits, 0 = lossless float where Draco allows
@@ -35,6 +41,7 @@ struct DracoOptions {
   int speed = 5;            // Draco encoder speed 0 (slow, small) .. 10 (fast)
 };
 
+// How write_scene lays out its output.
 struct WriteOptions {
   DracoOptions draco;
   bool pretty_json = true;  // .gltf only; .glb JSON is compact

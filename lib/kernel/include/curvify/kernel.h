@@ -23,6 +23,8 @@
 
 namespace curvify {
 
+// The space a scene lives in. Elliptic is S^3 with antipodes identified, spherical all of S^3,
+// hyperbolic the sheet w > 0 of the hyperboloid <p, p> = -1, Euclidean the flat case.
 enum class Geometry { euclidean, elliptic, spherical, hyperbolic };
 
 // Returns the curvature sign L: +1 for elliptic and spherical, -1 for hyperbolic, 0 for
@@ -104,10 +106,11 @@ struct Mat4 {
   std::array<double, 16> m{};  // all zero; see identity()
 
   static Mat4 identity();
+  // Element access by (row, col), both in 0..3 (unchecked).
   double& operator()(int row, int col) { return m[col * 4 + row]; }
   double operator()(int row, int col) const { return m[col * 4 + row]; }
-  Vec4 operator*(const Vec4& v) const;
-  Mat4 operator*(const Mat4& b) const;
+  Vec4 operator*(const Vec4& v) const;  // M v
+  Mat4 operator*(const Mat4& b) const;  // M B: applies B first
   Mat4 transposed() const;
 };
 
@@ -282,6 +285,8 @@ Tangent4 field_direction(Geometry g, const Point4& at, const Point4& source);
 // (1 / sin^2 d, 1 / sinh^2 d, 1 / d^2). Infinite when the points coincide.
 double field_strength(Geometry g, const Point4& at, const Point4& source, double charge);
 
+// A point mass for integrate_step: its position on the geometry and its velocity (curved units
+// per unit time).
 struct Particle {
   Point4 position;
   Tangent4 velocity;  // tangent at position
