@@ -286,3 +286,28 @@ TEST(UriHelpers, ResolveInsideTheFolderOnly) {
 
 }  // namespace
 }  // namespace curvify::gltf_test
+
+namespace curvify::gltf_test {
+namespace {
+
+// A perspective camera without zfar is an infinite projection; tinygltf holds it as zfar 0,
+// which glTF forbids in a file (zfar > znear): the writer must leave it out, and keep a real one.
+TEST(GltfWriter, InfiniteCameraKeepsNoZfar) {
+  TempDir dir;
+  write_text(dir / "in.gltf", R"({"asset": {"version": "2.0"},
+    "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}},
+                {"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 50}}],
+    "nodes": [{"camera": 0}, {"camera": 1}], "scenes": [{"nodes": [0, 1]}], "scene": 0})");
+  const Scene s = read_gltf(dir / "in.gltf");
+  for (const char* name : {"out.gltf", "out.glb"}) {
+    write_scene(s, dir / name);
+    const json j = json_of(dir / name);
+    EXPECT_FALSE(j["cameras"][0]["perspective"].contains("zfar")) << name << ": " << j["cameras"][0];
+    EXPECT_EQ(j["cameras"][1]["perspective"]["zfar"], 50) << name;
+    const Scene back = read_gltf(dir / name);
+    EXPECT_TRUE(back.document.cameras == s.document.cameras) << name;
+  }
+}
+
+}  // namespace
+}  // namespace curvify::gltf_test

@@ -498,7 +498,12 @@ json GltfWriter::serialize() {
   if (!m.asset.minVersion.empty()) j["asset"]["minVersion"] = m.asset.minVersion;
   each("cameras", m.cameras, [&](json& o, const tinygltf::Camera& c) {
     put(o, c);
-    if (o.contains("perspective")) put(o["perspective"], c.perspective);
+    if (o.contains("perspective")) {
+      put(o["perspective"], c.perspective);
+      // tinygltf reads a missing zfar (an infinite projection) as 0 and writes it back as 0,
+      // which glTF forbids (zfar > znear): leave it out again.
+      if (!(c.perspective.zfar > 0)) o["perspective"].erase("zfar");
+    }
     if (o.contains("orthographic")) put(o["orthographic"], c.orthographic);
   });
   each("images", m.images, [&](json& o, const tinygltf::Image& x) { put(o, x); });
