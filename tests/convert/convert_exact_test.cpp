@@ -350,6 +350,70 @@ TEST(ConvertExact, NonManifoldAndDegenerateFacesAreKept) {
   EXPECT_GE(degenerate_out, degenerate_in);
 }
 
+// The same mesh through the shared-edge path, copies included (follow_duplicates off): every
+// edge is then shared by several faces. This ran away (millions of triangles: faces cut again and
+// again at a short edge by their neighbours' choices, slivers converging onto a long edge) until
+// a face across a split edge was first cut at its own longest failing edge.
+TEST(ConvertExact, SharedEdgePathWithCopiesStaysBounded) {
+  const std::vector<Vec3> positions = {{30, 0, -10}, {30, 0, 10}, {45, 0, 0},
+                                       {20, 10, 0},  {20, -10, 0}, {40, 5, 5}};
+  const std::vector<std::uint32_t> indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1, 2,
+                                              1, 0, 2, 0, 0, 5, 2, 5, 5};
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic})
+    for (const double tolerance : {0.05, 0.01}) {
+      RefineParams p;
+      p.geometry = g;
+      p.radius = 10;
+      p.tolerance = tolerance;
+      p.max_triangles = 200'000;  // the runaway stops here with an error
+      p.follow_duplicates = false;
+      const Patch patch{positions, indices};
+      const RefineResult r = refine_triangles({&patch, 1}, p, Refine::adaptive);
+      EXPECT_EQ(r.duplicate_faces, 2u);
+      const RefinedPatch& out = r.patches[0];
+      auto at = [&](std::uint32_t i) {
+        return i < positions.size() ? positions[i] : out.new_positions[i - positions.size()];
+      };
+      double worst = 0;
+      for (std::size_t t = 0; t < out.indices.size(); t += 3)
+        worst = std::max(worst, triangle_deviation(g, p.radius, at(out.indices[t]),
+                                                   at(out.indices[t + 1]), at(out.indices[t + 2])));
+      EXPECT_LE(worst * p.radius, tolerance * (1 + 1e-6)) << tolerance;
+      EXPECT_GT(out.indices.size() / 3, 7u * 10);
+    }
+}
+
+// Double-sided geometry (every triangle also reversed) and duplicated triangles refine through
+// the shared-edge path: bounded (close to twice the single-sided count), within the tolerance,
+// at several tolerances and in both curved geometries.
+TEST(ConvertExact, DoubleSidedAndDuplicatedTrianglesRefineBounded) {
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic})
+    for (const double tolerance : {0.05, 0.01, 0.002}) {
+      ConvertOptions o;
+      o.geometry = g;
+      o.radius = 10;
+      o.tolerance = tolerance;
+      Scene single = empty_scene();
+      add_node(single, add_mesh(single, grid({30, 0, 5}, 20, 3)));
+      const std::size_t single_out = convert_scene(single, o).triangles_out;
+      for (const bool reversed : {true, false}) {
+        MeshSpec m = grid({30, 0, 5}, 20, 3);
+        const std::size_t n = m.indices.size();
+        for (std::size_t t = 0; t < n; t += 3)
+          m.indices.insert(m.indices.end(), {m.indices[t], m.indices[t + (reversed ? 2 : 1)],
+                                             m.indices[t + (reversed ? 1 : 2)]});
+        Scene s = empty_scene();
+        add_node(s, add_mesh(s, m));
+        o.max_triangles = 20 * single_out;  // a runaway stops here with an error
+        const ConvertReport r = convert_scene(s, o);
+        EXPECT_LE(r.triangles_out, 3 * single_out) << tolerance << " reversed " << reversed;
+        EXPECT_GE(r.triangles_out, 2 * single_out / 3) << tolerance << " reversed " << reversed;
+        const CheckResult c = check_converted(s, tolerance);
+        for (const auto& f : c.failures) ADD_FAILURE() << f;
+      }
+    }
+}
+
 TEST(ConvertExact, LinesAreRefinedAndKeepTheirMode) {
   for (const int mode : {TINYGLTF_MODE_LINE, TINYGLTF_MODE_LINE_STRIP, TINYGLTF_MODE_LINE_LOOP}) {
     MeshSpec m;

@@ -1,9 +1,10 @@
 // Adaptive refinement of triangle patches (math.md, "Adaptive refinement").
 //
-// Connectivity is by welded position, so UV and normal seams do not open. Every split bisects
+// Connectivity is by welded position, so UV and normal seams do not open. Every split cuts
 // one welded edge in every face that shares it, so there are never T-junctions; a new vertex
-// takes the Euclidean midpoint (it lies on the ideal surface) and one attribute vertex (a
-// "wedge") per distinct pair of corner wedges, so seams stay seams.
+// takes a point of the Euclidean edge (it lies on the ideal surface; the midpoint or, where the
+// edge needs an odd number of pieces, the point that leaves whole pieces, see split_fraction)
+// and one attribute vertex (a "wedge") per distinct pair of corner wedges, so seams stay seams.
 //
 // The surface is kept as a face array with neighbour links across each edge (a face-based
 // half-edge structure, all in flat arrays: a bisection touches the two faces of the edge and
@@ -17,10 +18,12 @@
 //
 // A face is split at its most deviating failing edge (midpoint deviation from the geodesic
 // segment, or geodesic length over max_edge); when every edge passes but the centroid is too
-// far from the geodesic plane, at its longest edge. Faces are measured in rounds (breadth first: a
-// depth-first order can spiral into ever smaller similar triangles around a fixed point), and
-// faces a split touches are measured again, so every output face was measured after its last
-// change.
+// far from the geodesic plane, at its longest edge. Before a split, a face across the edge whose
+// longer edge fails is split there first (split_across_first), and an edge between two faces
+// of one input triangle may be flipped instead (flip). Faces are measured in rounds (breadth
+// first: a depth-first order can spiral into ever smaller similar triangles around a fixed
+// point), and faces a split or flip touches are measured again, so every output face was
+// measured after its last change.
 #include <algorithm>
 #include <array>
 #include <map>
@@ -39,6 +42,12 @@ using convert_detail::edge_key;
 constexpr std::uint32_t kBoundary = UINT32_MAX;      // no face across the edge
 constexpr std::uint32_t kShared = UINT32_MAX - 1;    // see Refiner::shared_
 constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repeated vertex)
+
+// split_across_first: "longer" means longer by this factor, squared (1: strictly longer; 4, i.e.
+// twice as long, still let the duplicated-triangle test mesh run away).
+constexpr double kLongestEdgeRatio2 = 1;
+// flip: the least share of their quad's area that each new triangle must hold.
+constexpr double kMinFlipShare = 0.05;
 
 enum EdgeState : std::uint8_t { kUnknown = 0, kPass = 1, kFail = 2, kStuck = 3 };
 
@@ -62,6 +71,7 @@ class Refiner {
   struct NewWedge {
     std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint
     std::uint32_t vertex;
+    float t;  // the new vertex is parent_u + t (parent_v - parent_u)
   };
   struct WedgePair {
     std::uint32_t w_u, w_v, id;
@@ -94,9 +104,14 @@ class Refiner {
     return -1;
   }
   std::uint32_t wedge_between(std::uint32_t w_at_u, std::uint32_t w_at_v, std::uint32_t m);
+  float split_fraction(const Face& x, int i, std::uint32_t u, std::uint32_t v) const;
   void link_shared(std::uint32_t f);
   void unlink_shared(std::uint32_t f);
   bool split(std::uint32_t f, int i);
+  bool flip(std::uint32_t f, int i);
+  bool split_across_first(std::uint32_t f, int i);
+  void relink(std::uint32_t across, std::uint32_t a, std::uint32_t b, std::uint32_t from,
+              std::uint32_t to);
   void bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m);
   void queue(std::uint32_t f) {
     Face& x = faces_[f];
@@ -124,6 +139,7 @@ class Refiner {
   convert_detail::ChunkedArray<Face> faces_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> shared_;  // edge -> faces
   std::vector<WedgePair> wedges_seen_;  // scratch of one split
+  float split_t_ = 0.5f;                // the fraction of the current split, from its lower end
   // A triangle whose three welded vertices another face already has (a duplicate, or the
   // reversed copy of double-sided geometry) follows that face: it is not refined itself but
   // receives the same sub-triangles, with its own corner attributes and orientation.
@@ -132,7 +148,7 @@ class Refiner {
     std::uint32_t w[3];
   };
   std::vector<Follower> followers_;
-  std::size_t nonmanifold_edges_ = 0, degenerate_faces_ = 0;
+  std::size_t nonmanifold_edges_ = 0, degenerate_faces_ = 0, duplicate_faces_ = 0;
   convert_detail::HugeVector<std::uint32_t> next_;
   std::size_t precision_limited_ = 0;
 };
@@ -178,7 +194,8 @@ Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params)
         std::array<std::uint32_t, 3> key = {f.v[0], f.v[1], f.v[2]};
         std::sort(key.begin(), key.end());
         const auto [it, fresh] = triples.emplace(key, origin);
-        if (!fresh) {
+        duplicate_faces_ += !fresh;
+        if (!fresh && params.follow_duplicates) {
           followers_.push_back({origin, it->second, {f.w[0], f.w[1], f.w[2]}});
           continue;
         }
@@ -239,7 +256,7 @@ std::uint32_t Refiner::wedge_between(std::uint32_t w_u, std::uint32_t w_v, std::
   for (const WedgePair& s : wedges_seen_)
     if (s.w_u == w_u && s.w_v == w_v) return s.id;
   const std::uint32_t id = original_wedges_ + std::uint32_t(new_wedges_.size());
-  new_wedges_.push_back({w_u, w_v, m});
+  new_wedges_.push_back({w_u, w_v, m, split_t_});
   wedge_vertex_.push_back(m);
   wedges_seen_.push_back({w_u, w_v, id});
   return id;
@@ -264,12 +281,36 @@ void Refiner::unlink_shared(std::uint32_t f) {
   }
 }
 
+// Where to cut edge i (u < v) of face x, as a fraction from u. The midpoint deviation of a
+// piece of an edge falls with the square of its length, so an edge that deviates s needs
+// k = ceil(sqrt(s / tolerance)) equal pieces; cutting at floor(k / 2) / k leaves pieces that
+// need floor(k / 2) and ceil(k / 2), and the edge ends in k pieces instead of the next power
+// of two (k = 3 by bisection takes 4 pieces, 16/9 the triangles of a 3 x 3 split). The same
+// for the length over max_edge. An estimate only: every piece is measured again.
+float Refiner::split_fraction(const Face& x, int i, std::uint32_t u, std::uint32_t v) const {
+  int k = 2;
+  if (x.edge_state[i] == kFail) {
+    const double ratio = double(x.edge_s2[i]) / ctx_.tolerance_s2;  // ~ (s / tolerance)^2
+    if (ratio > 1) k = std::max(k, int(std::ceil(std::sqrt(std::sqrt(ratio)) * (1 - 1e-6))));
+    if (ctx_.too_long(p4_[u], p4_[v]))
+      k = std::max(k, int(std::ceil(distance(ctx_.g, p4_[u], p4_[v]) / ctx_.max_edge *
+                                    (1 - 1e-6))));
+  }
+  if (k % 2 == 0 || k > 64) return 0.5f;
+  return float(double(k / 2) / k);
+}
+
 // Bisects face f at its edge i and the neighbour across it (if plain), or every face of a
 // shared edge. Returns false when float32 has no point between the ends.
 bool Refiner::split(std::uint32_t f, int i) {
   std::uint32_t u = faces_[f].v[i], v = faces_[f].v[(i + 1) % 3];
   if (u > v) std::swap(u, v);
-  const Vec3 pm = blend_position(pos_[u], pos_[v], pos_[u], 0.5, 0.0);
+  split_t_ = split_fraction(faces_[f], i, u, v);
+  Vec3 pm = blend_position(pos_[u], pos_[v], pos_[u], split_t_, 0.0);
+  if ((pm == pos_[u] || pm == pos_[v]) && split_t_ != 0.5f) {
+    split_t_ = 0.5f;
+    pm = blend_position(pos_[u], pos_[v], pos_[u], 0.5, 0.0);
+  }
   if (pm == pos_[u] || pm == pos_[v]) return false;
   const std::uint32_t m = std::uint32_t(pos_.size());
   pos_.push_back(pm);
@@ -341,6 +382,104 @@ bool Refiner::split(std::uint32_t f, int i) {
     }
   }
   check_budget();
+  return true;
+}
+
+// Before edge i of face f is split, a face across it whose longest edge is longer and fails
+// too is split there first (longest-edge propagation, as in Rivara's bisection).
+// Otherwise a face can be cut again and again at a short edge by its neighbours' choices: each
+// cut halves its height over its long edge, and such a sliver sequence never meets the
+// tolerance (the runaway on duplicated and reversed triangles, whose every edge is shared).
+bool Refiner::split_across_first(std::uint32_t f, int i) {
+  const std::uint32_t u = faces_[f].v[i], v = faces_[f].v[(i + 1) % 3];
+  const double len2 = length2(u, v);
+  auto try_face = [&](std::uint32_t g) {
+    Face& y = faces_[g];
+    if (y.v[0] == y.v[1] || y.v[1] == y.v[2] || y.v[0] == y.v[2]) return false;
+    int longest = -1;
+    double best = kLongestEdgeRatio2 * len2;
+    for (int k = 0; k < 3; ++k) {
+      const double l = length2(y.v[k], y.v[(k + 1) % 3]);
+      if (l > best) best = l, longest = k;
+    }
+    if (longest < 0 || y.edge_state[longest] == kStuck) return false;
+    if (y.edge_state[longest] == kUnknown) {
+      double s2 = 0;
+      const bool fails = edge_fails(y.v[longest], y.v[(longest + 1) % 3], s2);
+      y.edge_state[longest] = fails ? kFail : kPass;
+      y.edge_s2[longest] = float(s2);
+    }
+    return y.edge_state[longest] == kFail && split(g, longest);
+  };
+  const std::uint32_t g = faces_[f].nb[i];
+  if (g < kZero) return try_face(g);
+  if (g != kShared) return false;
+  const auto it = shared_.find(edge_key(u, v));
+  if (it == shared_.end()) return false;
+  const std::vector<std::uint32_t> list = it->second;
+  for (const std::uint32_t e : list)
+    if (e != f && try_face(e)) return true;
+  return false;
+}
+
+// The face across edge (a, b) of a face that was `from` now sees `to` there.
+void Refiner::relink(std::uint32_t across, std::uint32_t a, std::uint32_t b, std::uint32_t from,
+                     std::uint32_t to) {
+  if (across < kZero) {
+    Face& n = faces_[across];
+    n.nb[slot_of(n, a, b)] = to;
+  } else if (across == kShared) {
+    auto& list = shared_[edge_key(a, b)];
+    std::replace(list.begin(), list.end(), from, to);
+  }
+}
+
+// Replaces the failing edge i = (a, b) of face f = (a, b, c) and its neighbour g = (b, a, d) by
+// the other diagonal (c, d) of their quad, when that deviates strictly less. Bisections leave
+// long edges from each new vertex to the opposite corner; three bisections of a triangle and
+// one flip are the 1-to-4 split, whose inner edges join edge midpoints. Only inside one input
+// triangle (the two faces are coplanar, so the Euclidean surface and its attributes stay
+// exactly as they were) and only for a strictly convex quad. Flips strictly decrease the sum of
+// the edges' (fixed) deviations, so they cannot cycle.
+bool Refiner::flip(std::uint32_t f, int i) {
+  const std::uint32_t g = faces_[f].nb[i];
+  if (g >= kZero || faces_[g].origin != faces_[f].origin) return false;
+  const Face x = faces_[f], y = faces_[g];
+  const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+  const std::uint32_t a = x.v[i], b = x.v[i1], c = x.v[i2];
+  const int j = slot_of(y, a, b);
+  const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+  if (y.v[j] != b || y.w[j] != x.w[i1] || y.w[j1] != x.w[i]) return false;
+  const std::uint32_t d = y.v[j2];
+  if (d == c) return false;
+  // Both new triangles hold at least kMinFlipShare of the quad's area: a corner close to the
+  // new diagonal would make a sliver whose later split points fall on that corner in float32.
+  const Vec3 n = cross(pos_[b] - pos_[a], pos_[c] - pos_[a]);
+  const double area_f = dot(n, n), area_g = dot(cross(pos_[a] - pos_[b], pos_[d] - pos_[b]), n);
+  const double min_area = kMinFlipShare * (area_f + area_g);
+  if (!(dot(cross(pos_[d] - pos_[a], pos_[c] - pos_[a]), n) > min_area) ||
+      !(dot(cross(pos_[b] - pos_[d], pos_[c] - pos_[d]), n) > min_area))
+    return false;
+  double s2 = 0;
+  const bool fails = edge_fails(c, d, s2);
+  if (!(float(s2) < x.edge_s2[i])) return false;
+  // f becomes (a, d, c): edge 0 = g's (a, d), edge 1 = the new (d, c), edge 2 = f's (c, a).
+  // g becomes (d, b, c): edge 0 = g's (d, b), edge 1 = f's (b, c), edge 2 = the new (c, d).
+  Face F = x, G = y;
+  F.v[0] = a, F.w[0] = x.w[i], F.v[1] = d, F.w[1] = y.w[j2], F.v[2] = c, F.w[2] = x.w[i2];
+  F.nb[0] = y.nb[j1], F.edge_state[0] = y.edge_state[j1], F.edge_s2[0] = y.edge_s2[j1];
+  F.nb[1] = g, F.edge_state[1] = fails ? kFail : kPass, F.edge_s2[1] = float(s2);
+  F.nb[2] = x.nb[i2], F.edge_state[2] = x.edge_state[i2], F.edge_s2[2] = x.edge_s2[i2];
+  G.v[0] = d, G.w[0] = y.w[j2], G.v[1] = b, G.w[1] = x.w[i1], G.v[2] = c, G.w[2] = x.w[i2];
+  G.nb[0] = y.nb[j2], G.edge_state[0] = y.edge_state[j2], G.edge_s2[0] = y.edge_s2[j2];
+  G.nb[1] = x.nb[i1], G.edge_state[1] = x.edge_state[i1], G.edge_s2[1] = x.edge_s2[i1];
+  G.nb[2] = f, G.edge_state[2] = F.edge_state[1], G.edge_s2[2] = F.edge_s2[1];
+  faces_[f] = F;
+  faces_[g] = G;
+  relink(F.nb[0], a, d, g, f);
+  relink(G.nb[1], b, c, f, g);
+  queue(f);
+  queue(g);
   return true;
 }
 
@@ -455,6 +594,11 @@ void Refiner::process(std::uint32_t f) {
       }
     }
     if (worst >= 0) {
+      if (split_across_first(f, worst)) {
+        queue(f);
+        return;
+      }
+      if (worst_rank == 0 && flip(f, worst)) return;
       if (split(f, worst)) return;
       // float32 cannot split it: accept the edge as it is.
       ++precision_limited_;
@@ -517,7 +661,7 @@ RefineResult Refiner::run() {
   result.precision_limited_edges = precision_limited_;
   result.nonmanifold_edges = nonmanifold_edges_;
   result.degenerate_faces = degenerate_faces_;
-  result.duplicate_faces = followers_.size();
+  result.duplicate_faces = duplicate_faces_;
 
   // Output faces: (origin, corner wedges); followers repeat their leader's faces with their own
   // wedges (new ones where their corners differ) and their own orientation.
@@ -540,7 +684,7 @@ RefineResult Refiner::run() {
       std::uint32_t id = w;
       if (mu != nw.parent_u || mv != nw.parent_v) {
         id = original_wedges_ + std::uint32_t(new_wedges_.size());
-        new_wedges_.push_back({mu, mv, nw.vertex});
+        new_wedges_.push_back({mu, mv, nw.vertex, nw.t});
         wedge_vertex_.push_back(nw.vertex);
       }
       mapped.emplace(w, id);
@@ -615,7 +759,7 @@ RefineResult Refiner::run() {
     VertexRecipe r;
     r.parent[0] = r.parent[2] = to_local(nw.parent_u);
     r.parent[1] = to_local(nw.parent_v);
-    r.w1 = 0.5;
+    r.w1 = double(nw.t);
     out.new_vertices.push_back(r);
     out.new_positions.push_back(pos_[nw.vertex]);
   }

@@ -39,11 +39,13 @@ enum class Placement { object, world };
 // that meets the tolerance (the baseline of bench/convert). None: port only.
 enum class Refine { adaptive, uniform, none };
 
+// Names as on the command line; parse_* return nullopt for any other string.
 std::string_view placement_name(Placement p);  // "object", "world"
 std::optional<Placement> parse_placement(std::string_view name);
 std::string_view refine_name(Refine r);  // "adaptive", "uniform", "none"
 std::optional<Refine> parse_refine(std::string_view name);
 
+// What convert_scene does; the defaults are the curvify tool's.
 struct ConvertOptions {
   Geometry geometry = Geometry::hyperbolic;
   // The curvature radius R in source units. When unset, R is chosen so that the scene's
@@ -83,6 +85,7 @@ inline constexpr std::uint64_t kBytesPerOutputTriangle = 165;
 // The triangle cap that ConvertOptions::max_memory implies (SIZE_MAX for no budget).
 std::size_t memory_triangle_cap(std::uint64_t max_memory);
 
+// What convert_scene did, for reports and tests.
 struct ConvertReport {
   // Triangles and line segments of all meshes of the document, before and after (meshes
   // duplicated by scale baking or world placement count once per copy).
@@ -130,12 +133,17 @@ struct VertexRecipe {
 // Blends positions by a recipe (the one formula refinement and attribute output share).
 Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, double w2);
 
+// The limits refine_triangles and refine_lines work to.
 struct RefineParams {
   Geometry geometry = Geometry::hyperbolic;
   double radius = 1;                                              // source units
   double tolerance = 1e-3;                                        // source units, > 0
   double max_edge = std::numeric_limits<double>::infinity();      // source units
   std::size_t max_triangles = std::numeric_limits<std::size_t>::max();  // for all patches
+  // Adaptive mode: a triangle with the vertices of an earlier one (a copy, a reversed copy)
+  // takes that triangle's refinement. False refines it like any face, through the shared-edge
+  // path (for tests of that path).
+  bool follow_duplicates = true;
 };
 
 // One triangle list to refine: `positions` (float values held in double, source units) and
@@ -145,12 +153,14 @@ struct Patch {
   std::span<const std::uint32_t> indices;
 };
 
+// The refinement of one Patch.
 struct RefinedPatch {
   std::vector<std::uint32_t> indices;      // 3 a triangle, into original + new vertices
   std::vector<VertexRecipe> new_vertices;  // vertex positions.size() + k is new_vertices[k]
   std::vector<Vec3> new_positions;         // their positions (blend_position, float values)
 };
 
+// The output of refine_triangles: one RefinedPatch per input patch, in order.
 struct RefineResult {
   std::vector<RefinedPatch> patches;
   double max_deviation = 0;  // source units, over every output triangle
