@@ -32,10 +32,8 @@ int convert_one(const std::uint8_t* data, std::size_t size) {
   options.refine = refines[(size / 8) % 3];
   options.max_triangles = 20'000;
   if (!fuzz::run_checked([&] { convert_scene(scene, options); })) return 0;
-  // Known and reported (docs/reliability.md, open items): convert_scene can turn huge finite
-  // values (positions, morph targets near float's limit) into infinities, which the reader
-  // then refuses. Tolerated until lib/convert refuses or handles them.
-  fuzz::check_round_trip(scene, "out.glb", {}, {"is not finite"});
+  // What converts must be finite (the converter refuses what it cannot port) and read back.
+  fuzz::check_round_trip(scene, "out.glb");
   return 0;
 }
 

@@ -145,15 +145,9 @@ bool run_checked(F&& f) {
   }
 }
 
-// Read-back errors that check_round_trip lets pass (when not empty: a known, reported issue
-// that would otherwise stop the fuzzer at the first input that shows it).
-struct Tolerated {
-  std::string_view message_part;
-};
-
 // The writers' output must read back: write `scene` as out/NAME, read it again.
 inline void check_round_trip(const Scene& scene, const std::string& name,
-                             const WriteOptions& options = {}, Tolerated tolerated = {}) {
+                             const WriteOptions& options = {}) {
   const fs::path file = Workspace::get().out() / name;
   try {
     write_scene(scene, file, options);
@@ -165,9 +159,7 @@ inline void check_round_trip(const Scene& scene, const std::string& name,
   try {
     read_scene(file);  // default limits: what was written may be larger than the input
   } catch (const std::exception& e) {
-    const std::string_view what = e.what();
-    if (!tolerated.message_part.empty() && what.find(tolerated.message_part) != std::string_view::npos) return;
-    finding("what write_scene wrote does not read back: " + std::string(what));
+    finding(std::string("what write_scene wrote does not read back: ") + e.what());
   }
 }
 

@@ -34,5 +34,11 @@ cmake --build "$build_dir" -j "$jobs"
 if [ "$build_dir" = build-sanitize ]; then
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # The window tests (xvfb-run) preload Mesa's GLX driver so that it stays loaded until the
+  # leak check: libGL unloads it at exit, and what its globals point to would read as leaked
+  # (tests/render/cli_test.cpp). Nothing is suppressed.
+  for driver in /usr/lib/*/dri/swrast_dri.so; do
+    if [ -f "$driver" ]; then export CURVIFY_SANITIZER_PRELOAD=$driver; fi
+  done
 fi
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"

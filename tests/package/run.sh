@@ -11,8 +11,16 @@ trap 'rm -rf "$work"' EXIT
 
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 "$work/prefix/bin/curvify-samples" "$work/assets" lattice museum >/dev/null
+# A sanitizer build's static libraries need the sanitizer runtime: the consumer is built with
+# the same compiler and -fsanitize flags (scripts/test.sh --sanitize).
+consumer_args=()
+if grep -q '^CURVIFY_SANITIZE:BOOL=ON' "$build/CMakeCache.txt"; then
+  compiler=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")
+  consumer_args+=("-DCMAKE_CXX_COMPILER=$compiler" -DCMAKE_CXX_FLAGS=-fsanitize=address,undefined
+                  -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined)
+fi
 cmake -S "$here/consumer" -B "$work/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
-      "-DCONSUMER_ASSETS=$work/assets/lattice.glb;$work/assets/museum.glb" >/dev/null
+      "-DCONSUMER_ASSETS=$work/assets/lattice.glb;$work/assets/museum.glb" "${consumer_args[@]}" >/dev/null
 cmake --build "$work/consumer" -j 2 >/dev/null
 
 "$work/consumer/consumer" "$work/assets/lattice.glb" "$work/api.glb"

@@ -59,7 +59,7 @@ TEST_P(Findings, EveryCommittedInputKeepsTheContract) {
     } catch (const fuzz::Finding& f) {
       ADD_FAILURE() << file << ": " << f.what();
     }
-    EXPECT_LT(time.seconds(), 60) << file;
+    EXPECT_LT(time.seconds(), hang_bound(60)) << file;
   }
 }
 

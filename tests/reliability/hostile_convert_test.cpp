@@ -4,8 +4,10 @@
 // time, without a stack overflow.
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "curvify/convert.h"
+#include "curvify/inspect.h"
 #include "reliability_support.h"
 
 namespace curvify::reliability {
@@ -24,15 +26,6 @@ std::string first_non_finite(const Scene& scene) {
   }
   return "";
 }
-
-// Known and reported (docs/reliability.md, open items): for finite but huge inputs
-// convert_scene can write infinities. Such a test skips, naming the value, until the
-// converter refuses those inputs with an Error or converts them to finite values.
-#define SKIP_IF_KNOWN_NON_FINITE_OUTPUT(scene)                                                   \
-  if (const std::string bad_ = first_non_finite(scene); !bad_.empty())                          \
-  GTEST_SKIP() << "known issue in lib/convert (reported): convert_scene wrote a non-finite "   \
-                  "value for a finite input: "                                                  \
-               << bad_
 
 class HostileConvert : public ::testing::Test {
  protected:
@@ -56,7 +49,8 @@ class HostileConvert : public ::testing::Test {
       return "(not an Error)";
     }
     non_finite_ = first_non_finite(scene);
-    if (!non_finite_.empty()) return "";  // the caller decides (SKIP_IF_KNOWN_NON_FINITE_OUTPUT)
+    EXPECT_EQ(non_finite_, "") << "converted without an error, but not finite";
+    if (!non_finite_.empty()) return "";
     EXPECT_NO_THROW(write_scene(scene, dir_ / "out.glb"));
     EXPECT_EQ(read_error(dir_ / "out.glb"), "");
     output_ok_ = true;
@@ -90,20 +84,35 @@ TEST_F(HostileConvert, HundredThousandDeepNodeChain) {
     Stopwatch time;
     EXPECT_EQ(convert(scene, o), "") << placement_name(placement);
     expect_finite_output();
-    EXPECT_LT(time.seconds(), 120) << placement_name(placement);
+    EXPECT_LT(time.seconds(), hang_bound(120)) << placement_name(placement);
   }
 }
 
+TEST_F(HostileConvert, InspectorWalksAHundredThousandDeepChain) {
+  // curvify-inspect once recursed per node level and overflowed the stack here (SIGSEGV).
+  Scene scene = read(chain(100000));
+  ConvertOptions o;
+  o.placement = Placement::object;
+  ASSERT_EQ(convert(scene, o), "");
+  Stopwatch time;
+  const InspectReport report = inspect_scene(scene);
+  EXPECT_LT(time.seconds(), hang_bound(120));
+  std::map<std::string, std::size_t> checked;
+  for (const InspectCheck& check : report.checks) checked[check.name] = check.checked;
+  EXPECT_EQ(checked["node_isometries"], 100000u);
+  // The triangle hangs below the deepest node: its 3 vertices are checked only if the walk
+  // got there.
+  EXPECT_EQ(checked["placement_rule"], 3u);
+}
+
 TEST_F(HostileConvert, NodeScalesThatOverflowToInfinity) {
-  // 400 nodes of scale 10: the world scale is 1e400, beyond double. Either placement must stop
-  // with one line (today: "cannot fit the radius: the scene has no extent", which is clear
-  // enough about the file, if not about the cause) or convert to finite values.
+  // 400 nodes of scale 10: the world scale is 1e400, beyond double. Both placements stop with
+  // one line naming the first node whose world transform overflows.
   for (const Placement placement : {Placement::object, Placement::world}) {
     Scene scene = read(chain(400, 10));
     ConvertOptions o;
     o.placement = placement;
-    const std::string e = convert(scene, o);
-    if (e.empty()) SKIP_IF_KNOWN_NON_FINITE_OUTPUT(scene);
+    EXPECT_CONTAINS(convert(scene, o), "world transform is not finite") << placement_name(placement);
   }
 }
 
@@ -124,7 +133,7 @@ TEST_F(HostileConvert, NanNormals) {
   const float nan[3] = {std::numeric_limits<float>::quiet_NaN(), 0, 1};
   Scene scene = read(triangle_gltf(triangle_buffer(nan)));
   const std::string e = convert(scene, ConvertOptions{});
-  if (e.empty()) SKIP_IF_KNOWN_NON_FINITE_OUTPUT(scene);
+  if (e.empty()) expect_finite_output();
 }
 
 std::vector<std::uint8_t> scaled_triangle(float s) {
@@ -139,22 +148,56 @@ std::vector<std::uint8_t> scaled_triangle(float s) {
 }
 
 TEST_F(HostileConvert, HugeCoordinates) {
-  // 1e30: finite floats whose squares are not.
+  // 1e30: finite floats whose squares are not. The fitted radius scales them down: finite
+  // output, or an error that says why.
   json j = triangle_gltf(scaled_triangle(1e30f));
   j["accessors"][0]["max"] = {1e30, 1e30, 0};
-  Scene scene = read(j);
-  if (convert(scene, ConvertOptions{}).empty()) SKIP_IF_KNOWN_NON_FINITE_OUTPUT(scene);
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean}) {
+    Scene scene = read(j);
+    ConvertOptions o;
+    o.geometry = g;
+    const std::string e = convert(scene, o);
+    if (e.empty())
+      expect_finite_output();
+    else
+      EXPECT_CONTAINS(e, "too large") << geometry_name(g);
+  }
 }
 
 TEST_F(HostileConvert, FarOutsideAnExplicitRadius) {
-  // Hyperbolic cosh(1000) overflows double.
+  // Hyperbolic cosh(1000) overflows double: the file is refused, naming the primitive and the
+  // reason, not written with infinities that no reader takes back.
   json j = triangle_gltf(scaled_triangle(1000));
   j["accessors"][0]["max"] = {1000, 1000, 0};
   Scene scene = read(j);
   ConvertOptions o;
   o.radius = 1;
   o.refine = Refine::none;
-  if (convert(scene, o).empty()) SKIP_IF_KNOWN_NON_FINITE_OUTPUT(scene);
+  const std::string e = convert(scene, o);
+  EXPECT_CONTAINS(e, "meshes[0].primitives[0]: coordinates too large to port");
+  EXPECT_CONTAINS(e, "radius 1)");
+}
+
+TEST_F(HostileConvert, HugeMorphTargetsAndNodeScales) {
+  // Finite float data that a node scale of 1e10 pushes past float's range once baked (object
+  // placement bakes scale): first POSITION itself, then only a morph target's POSITION deltas.
+  json j = triangle_gltf(scaled_triangle(1e30f));
+  j["accessors"][0]["max"] = {1e30, 1e30, 0};
+  j["nodes"][0]["scale"] = {1e10, 1e10, 1e10};
+  Scene scene = read(j);
+  EXPECT_CONTAINS(convert(scene, ConvertOptions{}), "POSITION 1 exceeds float's range");
+
+  std::vector<std::uint8_t> buffer = triangle_buffer();
+  buffer.resize(80);  // 4-byte alignment for the deltas
+  const auto huge = scaled_triangle(1e30f);
+  buffer.insert(buffer.end(), huge.begin(), huge.begin() + 36);
+  j = triangle_gltf(buffer);
+  j["nodes"][0]["scale"] = {1e10, 1e10, 1e10};
+  j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 36}});
+  j["accessors"].push_back({{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  j["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", 3}}};
+  Scene morphed = read(j);
+  EXPECT_CONTAINS(convert(morphed, ConvertOptions{}), "morph target 0 POSITION 1 exceeds float's range");
 }
 
 TEST_F(HostileConvert, RefinementStopsAtTheTriangleLimit) {
@@ -167,7 +210,7 @@ TEST_F(HostileConvert, RefinementStopsAtTheTriangleLimit) {
   o.max_triangles = 1000;
   Stopwatch time;
   EXPECT_CONTAINS(convert(scene, o), "1000");
-  EXPECT_LT(time.seconds(), 30);
+  EXPECT_LT(time.seconds(), hang_bound(30));
 }
 
 TEST_F(HostileConvert, DegenerateTrianglesAndEmptyScenes) {

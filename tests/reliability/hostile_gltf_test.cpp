@@ -222,7 +222,7 @@ TEST_F(HostileGltf, SparseCountBeyondItsViews) {
                                         {"values", {{"bufferView", 0}}}}}});
   Stopwatch time;
   EXPECT_CONTAINS(error_of(j), "accessors[3].sparse.indices: byteOffset 0 + count 2147483647 x 4 reads past bufferViews[2] (6 bytes)");
-  EXPECT_LT(time.seconds(), 5);
+  EXPECT_LT(time.seconds(), hang_bound(5));
 }
 
 TEST_F(HostileGltf, ZeroAccessorBeyondTheMemoryBudget) {
@@ -310,7 +310,7 @@ TEST_F(HostileGltf, HundredThousandDeepNodeChainReadsAndWrites) {
   EXPECT_EQ(scene.document.nodes.size(), 100000u);
   ASSERT_NO_THROW(write_scene(scene, dir_ / "deep.glb"));
   EXPECT_EQ(read_error(dir_ / "deep.glb"), "");
-  EXPECT_LT(time.seconds(), 60);
+  EXPECT_LT(time.seconds(), hang_bound(60));
 }
 
 TEST_F(HostileGltf, HundredThousandNodeCycleGivesAShortMessage) {
@@ -321,7 +321,7 @@ TEST_F(HostileGltf, HundredThousandNodeCycleGivesAShortMessage) {
   EXPECT_CONTAINS(e, "node hierarchy has a cycle (nodes[0] -> nodes[1] -> ");
   EXPECT_CONTAINS(e, "-> ... (100000 nodes))");
   EXPECT_LT(e.size(), 1000u);
-  EXPECT_LT(time.seconds(), 30);
+  EXPECT_LT(time.seconds(), hang_bound(30));
 }
 
 TEST_F(HostileGltf, DeeplyNestedJsonIsRefusedNotAStackOverflow) {
@@ -426,7 +426,7 @@ TEST_F(HostileGltf, HugeDataUris) {
   json j = triangle_gltf(big);
   Stopwatch time;
   expect_reads(j, "big.gltf");
-  EXPECT_LT(time.seconds(), 60);
+  EXPECT_LT(time.seconds(), hang_bound(60));
   ReadOptions small;
   small.max_bytes = 4 << 20;
   EXPECT_CONTAINS(error_of(j, "big.gltf", small), "more than the limit of 4194304");
@@ -559,7 +559,7 @@ TEST_F(HostileGltf, NotARegularFile) {
   const std::string e = read_error(fifo);
   done = true;
   unblock.join();
-  EXPECT_LT(time.seconds(), 2) << "the reader blocked on a FIFO";
+  EXPECT_LT(time.seconds(), hang_bound(2)) << "the reader blocked on a FIFO";
   EXPECT_ONE_LINE_ERROR(e, fifo);
   EXPECT_CONTAINS(e, "is not a regular file");
   const fs::path obj_fifo = dir_ / "pipe.obj";

@@ -66,7 +66,7 @@ TEST_F(HostileObj, MillionCornerConvexFaceInBoundedTime) {
   Stopwatch time;
   Scene scene;
   ASSERT_NO_THROW(scene = read_scene(file));
-  EXPECT_LT(time.seconds(), 120);
+  EXPECT_LT(time.seconds(), hang_bound(120));
   ASSERT_EQ(scene.document.meshes.size(), 1u);
   EXPECT_EQ(scene.accessor(scene.document.meshes[0].primitives[0].indices).count, 3u * (1000000 - 2));
 }
@@ -80,7 +80,7 @@ TEST_F(HostileObj, MillionCornersOfThreeVerticesInBoundedTime) {
   const auto file = write("same.obj", obj);
   Stopwatch time;
   const std::string e = read_error(file);
-  EXPECT_LT(time.seconds(), 120);
+  EXPECT_LT(time.seconds(), hang_bound(120));
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }
 
@@ -90,7 +90,7 @@ TEST_F(HostileObj, MillionCornerFaceBeyondTheMemoryBudgetIsRefusedAtOnce) {
   o.max_bytes = 64 << 20;  // the file (~30 MB) fits; a million corners at 512 bytes do not
   Stopwatch time;
   EXPECT_CONTAINS(obj_error(file, o), "budget.obj: line 1000001: face with 1000000 vertices exceeds the limit of 131072");
-  EXPECT_LT(time.seconds(), 30);
+  EXPECT_LT(time.seconds(), hang_bound(30));
 }
 
 TEST_F(HostileObj, FoldersAndFifosNamedLikeFiles) {
@@ -183,7 +183,7 @@ TEST_F(HostileObj, OddBytesAndLineEndings) {
     const auto file = write("odd" + std::to_string(k) + ".obj", texts[k]);
     Stopwatch time;
     const std::string e = read_error(file);
-    EXPECT_LT(time.seconds(), 20) << k;
+    EXPECT_LT(time.seconds(), hang_bound(20)) << k;
     EXPECT_EQ(e.find('\n'), std::string::npos) << k << ": " << e;
     if (!e.empty()) {
       EXPECT_EQ(e.rfind(file.filename().string(), 0), 0u) << k << ": " << e;

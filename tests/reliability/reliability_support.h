@@ -139,6 +139,25 @@ inline std::string read_error(const fs::path& file, const ReadOptions& options =
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
+// The time bounds of these tests are hang guards (a quadratic walk or a blocked read takes
+// minutes), not speed goals (those are benchmarks). ASan+UBSan run this code 2 to 4 times
+// slower, so a sanitizer build allows 4 times as long: a hang still fails, a slow build does
+// not.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr double kSanitizerSlowdown = 4;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr double kSanitizerSlowdown = 4;
+#else
+inline constexpr double kSanitizerSlowdown = 1;
+#endif
+#else
+inline constexpr double kSanitizerSlowdown = 1;
+#endif
+
+// A hang guard of `seconds` (in an unsanitized build).
+inline double hang_bound(double seconds) { return seconds * kSanitizerSlowdown; }
+
 class Stopwatch {
  public:
   double seconds() const {

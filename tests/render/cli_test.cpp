@@ -33,6 +33,11 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
+// xvfb-run around the viewer. CURVIFY_SANITIZER_PRELOAD (set by scripts/test.sh --sanitize)
+// keeps Mesa's GLX driver loaded: libGL unloads it at exit, and LeakSanitizer, no longer able
+// to scan the driver's globals, would report the blocks they still point to as leaks.
+const char* const kXvfb = "xvfb-run -a -s '-screen 0 640x480x24' env LD_PRELOAD=\"${CURVIFY_SANITIZER_PRELOAD:-}\"";
+
 Result run_view(const std::string& arguments, const std::string& environment = "") {
   const std::string command = environment + " '" CURVIFY_VIEW_EXE "' " + arguments + " 2>&1";
   Result r;
@@ -215,7 +220,7 @@ TEST_F(ViewCli, WindowRunsUnderXvfb) {
   if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
   const fs::path shot = dir_ / "shot.png";
   const Result r = run_view(curved_file() + " --window --exit-after 3 --size 64x64 -o " + shot.string(),
-                    "xvfb-run -a -s '-screen 0 640x480x24'");
+                    kXvfb);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot));
 }
@@ -239,7 +244,7 @@ class ViewWindow : public ViewCli {
     const Result r = run_view(file_ + " --window --camera front --size 96x96 --samples 1 --shading unlit --background 0,0,0" +
                                   (keys.empty() ? "" : " --keys '" + keys + "'") +
                                   " --exit-after " + std::to_string(frames) + " -o " + out.string(),
-                              "xvfb-run -a -s '-screen 0 640x480x24'");
+                              kXvfb);
     EXPECT_EQ(r.code, 0) << r.output;
     auto in = OIIO::ImageInput::open(out.string());
     if (!in) {
@@ -288,7 +293,7 @@ TEST_F(ViewWindow, GeometryAndRadiusKeys) {
 TEST_F(ViewWindow, ScreenshotKeyWritesTheOutput) {
   const fs::path shot = dir_ / "shot.png";
   const std::string run = file_ + " --window --size 64x64 -o " + shot.string();
-  const std::string xvfb = "xvfb-run -a -s '-screen 0 640x480x24'";
+  const std::string xvfb = kXvfb;
   Result r = run_view(run + " --keys '.,esc'", xvfb);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_FALSE(fs::exists(shot)) << "nothing asked for a screenshot";

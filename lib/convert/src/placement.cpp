@@ -53,6 +53,24 @@ std::array<double, 12> bake_key(const Affine& a) {
           a.a.m[2][0], a.a.m[2][1], a.a.m[2][2], a.t.x,       a.t.y,       a.t.z};
 }
 
+bool is_finite(const Affine& a) {
+  for (const auto& row : a.a.m)
+    for (const double v : row)
+      if (!std::isfinite(v)) return false;
+  return std::isfinite(a.t.x) && std::isfinite(a.t.y) && std::isfinite(a.t.z);
+}
+
+// Float data the converter writes (inverse bind matrices, animation keys): a finite source can
+// exceed float's range once node transforms are baked in; stop rather than write infinities.
+void require_finite(const Converter& c, const std::vector<float>& values, int per_element,
+                    const std::string& where) {
+  for (std::size_t k = 0; k < values.size(); ++k)
+    if (!std::isfinite(values[k]))
+      c.fail(where + " " + std::to_string(k / std::size_t(per_element)) +
+             " exceeds float's range once the node transforms are baked in (values too large "
+             "to convert)");
+}
+
 bool has_light(const tinygltf::Node& n) { return n.extensions.count("KHR_lights_punctual") > 0; }
 
 }  // namespace
@@ -146,6 +164,10 @@ void compute_transforms(Converter& c) {
     stack.pop_back();
     c.order.push_back(i);
     c.world[i] = c.parent[i] >= 0 ? c.world[c.parent[i]] * c.local[i] : c.local[i];
+    // Finite local transforms can multiply past double's range (400 nested scales of 10).
+    if (!is_finite(c.world[i]))
+      c.fail(node_name(doc, i) + ": world transform is not finite (the transforms of its " +
+             "ancestors multiply beyond double's range)");
     const auto& ch = doc.nodes[i].children;
     for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
   }
@@ -413,6 +435,7 @@ void convert_skins(Converter& c) {
           if (values[j * 16 + k] != float(m.m[k])) changed = true;
         }
       }
+      require_finite(c, values, 16, where + ": inverse bind matrix");
       if (changed)
         skin.inverseBindMatrices = c.replace_accessor(
             skin.inverseBindMatrices, AccessorData::from_floats(TINYGLTF_TYPE_MAT4, values),
@@ -480,6 +503,7 @@ void convert_animations(Converter& c) {
             values[k * 3] = float(v.x), values[k * 3 + 1] = float(v.y),
             values[k * 3 + 2] = float(v.z);
           }
+          require_finite(c, values, 3, where + ": " + ch.target_path + " key");
           // A new sampler (the old one may serve other channels; unused ones go below).
           sampler.output = c.replace_accessor(
               sampler.output, AccessorData::from_floats(TINYGLTF_TYPE_VEC3, values));

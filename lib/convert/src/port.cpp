@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <string>
 
 namespace curvify::convert_detail {
@@ -17,6 +19,42 @@ void store(const Isometry* frame_inverse, std::span<const Vec4> in, float* out) 
     out[i * 4] = float(v.x), out[i * 4 + 1] = float(v.y), out[i * 4 + 2] = float(v.z),
     out[i * 4 + 3] = float(v.w);
   }
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The first element of a float accessor with a value that is not finite (-1 when none).
+std::ptrdiff_t first_non_finite(const AccessorData& d) {
+  if (d.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) return -1;
+  const int n = d.components();
+  for (std::size_t i = 0; i < d.count; ++i)
+    for (int k = 0; k < n; ++k)
+      if (!std::isfinite(d.get(i, k))) return std::ptrdiff_t(i);
+  return -1;
+}
+
+// The reader refuses non-finite input, but baking node scales into float data (meshes.cpp)
+// and the exponential map (cosh of a large distance) can overflow float or double for finite
+// huge inputs. Such a file stops here, naming the primitive, instead of being written with
+// infinities that no reader takes back.
+void require_finite_source(const Converter& c, const tinygltf::Primitive& p, const std::string& where) {
+  auto check = [&](const std::map<std::string, int>& attributes, const std::string& what) {
+    for (const auto& [name, acc] : attributes) {
+      if (acc < 0) continue;
+      const std::ptrdiff_t i = first_non_finite(c.scene.accessor(acc));
+      if (i >= 0)
+        c.fail(where + ": " + what + name + " " + std::to_string(i) +
+               " exceeds float's range once the node transforms are baked in (coordinates "
+               "too large to port)");
+    }
+  };
+  check(p.attributes, "");
+  for (std::size_t t = 0; t < p.targets.size(); ++t)
+    check(p.targets[t], "morph target " + std::to_string(t) + " ");
 }
 
 Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::string& where) {
@@ -110,6 +148,19 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
              "; even double precision keeps its frame-relative coordinates only to about " +
              std::to_string(double_error) + " (source units); use a larger radius");
   }
+  if (out.frame)
+    for (const double v : out.frame->m.m)
+      if (!std::isfinite(v))
+        c.fail(where + ": coordinates too large to port (bounding-box centre at |c| = " +
+               number(length((lo + hi) * 0.5)) + ", radius " + number(c.radius) +
+               "): its frame is not finite");
+  const std::pair<const char*, const AccessorData*> ported[] = {
+      {"_POSITION4D", &p4}, {"_NORMAL4D", &n4}, {"_TANGENT4D", &t4}};
+  for (const auto& [name, data] : ported)
+    if (const std::ptrdiff_t i = first_non_finite(*data); i >= 0)
+      c.fail(where + ": coordinates too large to port (|x| up to " +
+             number(std::max(length(lo), length(hi))) + ", radius " + number(c.radius) + "): " +
+             name + " " + std::to_string(i) + " is not finite in float");
   out.position4d = c.scene.add_accessor(std::move(p4));
   if (N) out.normal4d = c.scene.add_accessor(std::move(n4));
   if (T) out.tangent4d = c.scene.add_accessor(std::move(t4));
@@ -126,6 +177,7 @@ void port_primitive(Converter& c, const MeshUnit& u, int prim) {
     const auto it = p.attributes.find(name);
     return it == p.attributes.end() ? -1 : it->second;
   };
+  require_finite_source(c, p, where);
   const auto key = std::make_tuple(find("POSITION"), find("NORMAL"), find("TANGENT"));
   auto it = c.ported.find(key);
   const bool fresh = it == c.ported.end();

@@ -174,26 +174,39 @@ class Inspector {
 
  private:
   // Curved (C) and Euclidean (W) world matrices of every node reached from a scene or root.
+  // An explicit stack, not recursion: node chains 100,000 deep are valid input.
   void walk_nodes() {
-    std::vector<bool> has_parent(doc_.nodes.size(), false);
+    const std::size_t count = doc_.nodes.size();
+    std::vector<bool> has_parent(count, false);
     for (const auto& n : doc_.nodes)
       for (int c : n.children)
-        if (c >= 0 && std::size_t(c) < doc_.nodes.size()) has_parent[std::size_t(c)] = true;
-    std::vector<bool> visited(doc_.nodes.size(), false);
-    std::function<void(int, const Mat4&, const Mat4&)> visit = [&](int n, const Mat4& C, const Mat4& W) {
-      if (visited[std::size_t(n)]) return;  // a node reached twice (invalid glTF) counts once
-      visited[std::size_t(n)] = true;
-      const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-      Mat4 local_c = Mat4::identity();
-      if (const auto* ext = find_extension(node.extensions))
-        if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
-      const Mat4 c = C * local_c, w = W * euclidean_local(node);
-      if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
-      for (int child : node.children)
-        if (child >= 0 && std::size_t(child) < doc_.nodes.size()) visit(child, c, w);
+        if (c >= 0 && std::size_t(c) < count) has_parent[std::size_t(c)] = true;
+    std::vector<bool> visited(count, false);
+    struct Pending {
+      int node;
+      Mat4 parent_c, parent_w;
     };
-    for (int n = 0; n < int(doc_.nodes.size()); ++n)
-      if (!has_parent[std::size_t(n)]) visit(n, Mat4::identity(), Mat4::identity());
+    std::vector<Pending> stack;
+    for (int root = 0; root < int(count); ++root) {
+      if (has_parent[std::size_t(root)]) continue;
+      stack.push_back({root, Mat4::identity(), Mat4::identity()});
+      while (!stack.empty()) {
+        const Pending top = stack.back();
+        stack.pop_back();
+        const int n = top.node;
+        if (visited[std::size_t(n)]) continue;  // a node reached twice (invalid glTF) counts once
+        visited[std::size_t(n)] = true;
+        const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
+        Mat4 local_c = Mat4::identity();
+        if (const auto* ext = find_extension(node.extensions))
+          if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
+        const Mat4 c = top.parent_c * local_c, w = top.parent_w * euclidean_local(node);
+        if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
+        // Reversed, so that children are visited in order, as the recursion did.
+        for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
+          if (*it >= 0 && std::size_t(*it) < count) stack.push_back({*it, c, w});
+      }
+    }
   }
 
   void check_node(int n, bool object) {

@@ -34,6 +34,8 @@ struct Distortion {
   double max_angle_change = 0, mean_angle_change = 0;  // degrees, triangle corners
 };
 
+// Everything inspect_scene found about one file: what the root extension declares, element
+// counts, every check of docs/format.md, and the distortion of the refined meshes.
 struct InspectReport {
   std::string file;
   Geometry geometry = Geometry::euclidean;
@@ -46,9 +48,11 @@ struct InspectReport {
   std::vector<InspectCheck> checks;
   Distortion distortion;
 
+  // True when every check passed (the tool's exit code 0).
   bool passed() const;
 };
 
+// How strict inspect_scene is.
 struct InspectOptions {
   // Float32 allowance for the manifold and placement checks, relative to the magnitude of the
   // stored coordinates (stored data is float32: ~6e-8 relative; the default leaves headroom
