@@ -57,6 +57,29 @@ minus() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
 # Any temporary file the atomic writer may have left in FOLDER (".NAME.tmpPID.N").
 temporaries() { find "$1" -name '.*.tmp*' 2>/dev/null; }
 
+# Waits (up to 60 s) until the command "$2..." succeeds while process $1 runs; fails if the
+# process ends first.
+wait_while_running_until() {
+  local pid=$1
+  shift
+  for _ in $(seq 1 6000); do
+    "$@" && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.01
+  done
+  kill -0 "$pid" 2>/dev/null || fail "the batch ended before it could be interrupted: $(cat "$work/stderr")"
+}
+
+# Waits up to $2 tenths of a second for process $1 to end; kills it and fails with $3 if not.
+wait_for_exit() {
+  local pid=$1 tenths=$2 waited=0
+  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt "$tenths" ]; do sleep 0.1; waited=$((waited + 1)); done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill -9 "$pid"
+    fail "$3"
+  fi
+}
+
 # Mounts a tmpfs with OPTIONS at DIR; false when not permitted (not root, no CAP_SYS_ADMIN).
 mount_tmpfs() {
   mkdir -p "$2"
@@ -208,20 +231,11 @@ sigint | sigterm)
   set +m
   outputs() { find "$work/out" -name '*.glb' 2>/dev/null | wc -l; }
   # Signal once the first file is written (the second is then in progress).
-  for _ in $(seq 1 6000); do
-    [ "$(outputs)" -ge 1 ] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.01
-  done
-  kill -0 "$pid" 2>/dev/null || fail "the batch ended before it could be interrupted: $(cat "$work/stderr")"
+  one_written() { [ "$(outputs)" -ge 1 ]; }
+  wait_while_running_until "$pid" one_written
   kill -s "$signal" "$pid"
   done_at_signal=$(outputs)  # counted after the signal: every file finished before it
-  waited=0
-  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt 600 ]; do sleep 0.1; waited=$((waited + 1)); done
-  if kill -0 "$pid" 2>/dev/null; then
-    kill -9 "$pid"
-    fail "the batch did not stop within 60 s of SIG$signal"
-  fi
+  wait_for_exit "$pid" 600 "the batch did not stop within 60 s of SIG$signal"
   wait "$pid"
   code=$?
   converted=$(outputs)
@@ -259,21 +273,11 @@ signal_twice)
     --report "$work/report.json" 2>"$work/stderr" &
   pid=$!
   set +m
-  for _ in $(seq 1 6000); do
-    [ -e "$work/out/scene1.glb" ] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.01
-  done
-  kill -0 "$pid" 2>/dev/null || fail "the batch ended before it could be interrupted: $(cat "$work/stderr")"
+  wait_while_running_until "$pid" test -e "$work/out/scene1.glb"
   kill -s INT "$pid"
   sleep 0.3
   kill -s INT "$pid"
-  waited=0
-  while kill -0 "$pid" 2>/dev/null && [ "$waited" -lt 100 ]; do sleep 0.1; waited=$((waited + 1)); done
-  if kill -0 "$pid" 2>/dev/null; then
-    kill -9 "$pid"
-    fail "the batch did not stop at once on a second SIGINT"
-  fi
+  wait_for_exit "$pid" 100 "the batch did not stop at once on a second SIGINT"
   wait "$pid"
   code=$?
   [ "$code" -eq 130 ] || fail "two SIGINTs gave exit code $code, not 130: $(cat "$work/stderr")"
