@@ -13,8 +13,8 @@ packages=(
   libopenimageio-dev libopencv-core-dev openimageio-tools
   # headless and windowed OpenGL
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev xvfb xauth
-  # command line, formatting, threads
-  libcli11-dev libfmt-dev libtbb-dev
+  # command line, formatting, threads; man pages from --help
+  libcli11-dev libfmt-dev libtbb-dev help2man
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -4,3 +4,5 @@ foreach(dir curvify-samples curvify curvify-view curvify-inspect)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+include(${PROJECT_SOURCE_DIR}/cmake/man.cmake)
