@@ -24,7 +24,9 @@ foreach(entry IN ITEMS
   add_custom_command(
     OUTPUT ${page}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
-    COMMAND ${CURVIFY_HELP2MAN} --no-info --no-discard-stderr --name ${summary} --output ${page}
+    # In a sanitizer build the tools are instrumented: a leak report at exit must not fail
+    # the build (the test suite checks leaks).
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0 ${CURVIFY_HELP2MAN} --no-info --no-discard-stderr --name ${summary} --output ${page}
             $<TARGET_FILE:${tool}>
     DEPENDS ${tool}
     COMMENT "Man page ${tool}.1 from ${tool} --help"
