@@ -167,8 +167,11 @@ Scene make_space() {
   }
   for (int s = 0; s < 6; ++s) {
     const std::string id = std::to_string(s);
-    const int ship = b.node("ship_" + id, hull, {rng.uniform(-60, 60), rng.uniform(-6, 6), rng.uniform(-60, 60)},
-                            yaw(rng.uniform(0, 2 * std::numbers::pi)));
+    // Drawn in statements of their own: the order in which a call's arguments are evaluated
+    // is unspecified (gcc and clang differ), and the samples must not depend on the compiler.
+    const double heading = rng.uniform(0, 2 * std::numbers::pi);
+    const double x = rng.uniform(-60, 60), y = rng.uniform(-6, 6), z = rng.uniform(-60, 60);
+    const int ship = b.node("ship_" + id, hull, {x, y, z}, yaw(heading));
     b.node("engine_" + id + "_l", engine, {-0.3, 0, 1.1}, {0, 0, 0, 1}, {1, 1, 1}, ship);
     b.node("engine_" + id + "_r", engine, {0.3, 0, 1.1}, {0, 0, 0, 1}, {1, 1, 1}, ship);
   }
