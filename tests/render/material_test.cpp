@@ -222,6 +222,12 @@ TEST_P(MaterialTest, TextureTransformTexCoordOverridesTheSet) {
   const Image image = render(s, Shading::unlit);
   EXPECT_EQ(rgb_at(image, kLeft, kTop), "010");
   EXPECT_EQ(rgb_at(image, kLeft, kBottom), "111");
+  // Control: the same plane without the override samples set 0 (red on top, blue below).
+  Scene plain = curved_scene(g, 2.0);
+  add_textured_plane(plain, add_quadrant_material(plain, nullptr, 0), o);
+  const Image control = render(plain, Shading::unlit);
+  EXPECT_EQ(rgb_at(control, kLeft, kTop), "100");
+  EXPECT_EQ(rgb_at(control, kLeft, kBottom), "001");
 }
 
 // The normal shading writes n * 0.5 + 0.5 of the camera-space normal. The plane faces the eye,
