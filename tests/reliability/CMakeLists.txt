@@ -16,7 +16,8 @@ curvify_add_test(NAME curvify_reliability_tests
     ${fuzz_dir}/mtl_fuzzer.cpp ${fuzz_dir}/draco_fuzzer.cpp ${fuzz_dir}/convert_fuzzer.cpp
   LIBS curvify::io curvify::convert curvify::inspect nlohmann_json::nlohmann_json)
 target_compile_definitions(curvify_reliability_tests PRIVATE CURVIFY_FUZZ_IN_TESTS)
-target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJECT_SOURCE_DIR}/lib/io/src)
+target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJECT_SOURCE_DIR}/lib/io/src
+                                                     ${PROJECT_SOURCE_DIR}/tests/io)
 
 # The converter's command line under faults, one CTest test a case (cli_faults_test.sh): kill -9
 # mid-write, a read-only output folder, a full disk (1 MiB tmpfs), missing inputs, batch

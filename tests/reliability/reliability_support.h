@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "gltf_test_support.h"
+
 #include <nlohmann/json.hpp>
 
 #include "curvify/io.h"
@@ -64,29 +66,9 @@ void append(std::vector<std::uint8_t>& out, std::initializer_list<T> values) {
   }
 }
 
-inline std::string base64(const std::vector<std::uint8_t>& bytes) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve(bytes.size() / 3 * 4 + 4);
-  std::size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const std::uint32_t v = std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8 | bytes[i + 2];
-    for (int k = 3; k >= 0; --k) out.push_back(t[(v >> (6 * k)) & 63]);
-  }
-  if (i + 1 == bytes.size()) {
-    const std::uint32_t v = std::uint32_t(bytes[i]) << 16;
-    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-  } else if (i + 2 == bytes.size()) {
-    const std::uint32_t v = std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8;
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-  }
-  return out;
-}
-inline std::string data_uri(const std::vector<std::uint8_t>& bytes) {
-  return "data:application/octet-stream;base64," + base64(bytes);
-}
+// A base64 data URI of raw bytes: the glTF tests' own.
+using gltf_test::data_uri;
 
-// Three vertices (POSITION, NORMAL) and one triangle (UNSIGNED_SHORT), as a buffer.
 inline std::vector<std::uint8_t> triangle_buffer(const float normal[3] = nullptr) {
   static const float up[3] = {0, 0, 1};
   if (normal == nullptr) normal = up;
