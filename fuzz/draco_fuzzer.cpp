@@ -42,8 +42,8 @@ void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 
 namespace curvify::fuzz {
 
-int draco_one(const std::uint8_t* data, std::size_t size) {
-  if (size == 0) return 0;
+// The .glb around a fuzzer input (size > 0); tests/reliability/draco_header_test.cpp uses it too.
+std::vector<std::uint8_t> draco_glb(const std::uint8_t* data, std::size_t size) {
   const unsigned selector = data[0];
   const auto& layout = kLayouts[selector % kLayouts.size()];
   const int index_type = kIndexTypes[(selector / kLayouts.size()) % 3];
@@ -89,7 +89,12 @@ int draco_one(const std::uint8_t* data, std::size_t size) {
   put_u32(glb, 0x004E4942);
   glb.insert(glb.end(), payload.begin(), payload.end());
   glb.resize(glb.size() + (bin - payload.size()), 0);
+  return glb;
+}
 
+int draco_one(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const std::vector<std::uint8_t> glb = draco_glb(data, size);
   auto& ws = fuzz::Workspace::get();
   const auto file = ws.put("in.glb", glb);
   Scene scene;

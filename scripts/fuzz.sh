@@ -9,7 +9,8 @@
 # Exit code 0 when no target found anything; 1 otherwise, with each crashing input saved in
 # build-sanitize/fuzz-findings/<target>/ and the command that reproduces it printed.
 # Environment: CURVIFY_JOBS (targets run side by side, default 2), CURVIFY_FUZZ_BUILD (build
-# folder, default build-sanitize). docs/reliability.md has the details.
+# folder, default build-sanitize), CURVIFY_FUZZ_SEED (libFuzzer's -seed; unset: a random seed
+# each run. CI sets it, so that a CI finding replays with the same seed). docs/reliability.md has the details.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -62,6 +63,7 @@ run_one() {
   local args=(-max_total_time="$seconds" -max_len="$max_len" -rss_limit_mb=2048 -timeout=25
               -print_final_stats=1 -artifact_prefix="$findings/")
   [ "$dict" != - ] && args+=(-dict="fuzz/$dict.dict")
+  [ -n "${CURVIFY_FUZZ_SEED:-}" ] && args+=(-seed="$CURVIFY_FUZZ_SEED")
   local dirs=("$corpus")
   for d in "$seeds/$target" "fuzz/corpus/$target" "tests/reliability/inputs/$target"; do
     [ -d "$d" ] && dirs+=("$d")
@@ -82,7 +84,7 @@ run_one() {
   echo "$rc" >"$logs/$target.rc"
 }
 
-echo "fuzz.sh: ${#targets[@]} targets, $seconds s each, $jobs at a time"
+echo "fuzz.sh: ${#targets[@]} targets, $seconds s each, $jobs at a time, seed ${CURVIFY_FUZZ_SEED:-random}"
 for entry in "${targets[@]}"; do
   read -r target max_len dict <<<"$entry"
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done

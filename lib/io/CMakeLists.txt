@@ -8,6 +8,7 @@ add_library(curvify_io
   src/gltf_writer.cpp
   src/accessor_layout.cpp
   src/draco_codec.cpp
+  src/draco_header.cpp
   src/json_value.cpp
   src/uri.cpp
   src/obj_reader.cpp

@@ -8,6 +8,7 @@ set(fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
 curvify_add_test(NAME curvify_reliability_tests
   SOURCES
     hostile_gltf_test.cpp
+    draco_header_test.cpp
     hostile_obj_test.cpp
     hostile_convert_test.cpp
     cli_support_test.cpp
@@ -24,7 +25,8 @@ target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJE
 # reports, SIGINT and SIGTERM during a batch (and a second one). Exit code 77 = skipped, with
 # the reason.
 if(TARGET curvify)
-  foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm signal_twice)
+  foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm sighup
+               signal_twice)
     add_test(NAME curvify_cli_fault_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_faults_test.sh $<TARGET_FILE:curvify>
                      $<TARGET_FILE:curvify_reliability_tests> ${case})

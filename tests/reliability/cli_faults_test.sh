@@ -215,7 +215,7 @@ batch_report)
   echo "batch_report: exit 2, 2 ok and 4 failures recorded"
   ;;
 
-sigint | sigterm)
+sigint | sigterm | sighup)
   # A 6-file batch, one file at a time; CURVIFY_TEST_DELAY_MS (a hook for these tests) makes
   # each file pause 1.5 s between converting and writing, so the signal finds one in progress.
   signal=${case_name#sig}

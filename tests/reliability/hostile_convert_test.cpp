@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <tuple>
 
 #include "curvify/convert.h"
 #include "curvify/inspect.h"
@@ -241,6 +242,29 @@ TEST_F(HostileConvert, SceneRootsThatAreChildrenOrListedTwice) {
       if (e.empty()) expect_finite_output();
     }
   }
+}
+
+TEST_F(HostileConvert, InstancingAttributesOfTheWrongType) {
+  // Found by the convert fuzzer (inputs/convert/instancing-scale-vec2.glb): an
+  // EXT_mesh_gpu_instancing SCALE of VEC2 was read as VEC3, past the end of each element.
+  // Accessor 3 is a VEC2 of 4 elements; accessor 1 (the normals) a VEC3.
+  json j = triangle_gltf();
+  j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}});
+  for (const auto& [name, accessor, what] :
+       {std::tuple{"SCALE", 3, "attribute SCALE (accessors[3]) has 2 components, not 3"},
+        std::tuple{"ROTATION", 1, "attribute ROTATION (accessors[1]) has 3 components, not 4"},
+        std::tuple{"TRANSLATION", 3, "attribute TRANSLATION (accessors[3]) has 2 components, not 3"}}) {
+    j["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", {{name, accessor}}}}}};
+    Scene scene = read(j);
+    const std::string e = convert(scene, ConvertOptions{});
+    EXPECT_CONTAINS(e, "EXT_mesh_gpu_instancing: " + std::string(what));
+  }
+  // The right types convert: three instances.
+  j["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", 0}, {"SCALE", 1}}}}}};
+  Scene scene = read(j);
+  EXPECT_EQ(convert(scene, ConvertOptions{}), "");
+  EXPECT_TRUE(output_ok_);
 }
 
 }  // namespace

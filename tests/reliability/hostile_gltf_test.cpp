@@ -525,6 +525,34 @@ TEST_F(HostileGltf, DracoEncoderGetsNonFiniteOrHugeAttributes) {
   }
 }
 
+TEST_F(HostileGltf, AnimationChannelsWithoutTargetOrNode) {
+  // Found by the glb fuzzer (inputs/glb/animation-channel-without-target.glb): a channel
+  // without its required target read, and was written with "node": -1 and "path": "", which
+  // did not read back. A missing target or path is refused; a target without a node (the
+  // spec allows one that an extension defines) is dropped with a warning, not silently.
+  json j = triangle_gltf();
+  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "SCALAR"}});
+  j["animations"] = json::parse(R"([{"samplers": [{"input": 3, "output": 0}],
+                                     "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}])");
+  expect_reads(j);
+  auto& channel = j["animations"][0]["channels"][0];
+  channel = json::parse(R"({"sampler": 0})");
+  EXPECT_CONTAINS(error_of(j), "animations[0].channels[0]: required property 'target' is missing");
+  channel = json::parse(R"({"sampler": 0, "target": {"node": 0}})");
+  EXPECT_CONTAINS(error_of(j), "animations[0].channels[0].target: required property 'path' is missing");
+  channel = json::parse(R"({"sampler": 0, "target": {"path": "translation"}})");
+  write_text(dir_ / "nodeless.gltf", j.dump());
+  std::vector<std::string> warnings;
+  ReadOptions o;
+  o.warn = [&](const std::string& w) { warnings.push_back(w); };
+  const Scene scene = read_scene(dir_ / "nodeless.gltf", o);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_CONTAINS(warnings[0], "animations[0].channels[0].target: no node");
+  EXPECT_CONTAINS(warnings[0], "channel dropped");
+  write_scene(scene, dir_ / "out.gltf");
+  EXPECT_EQ(read_error(dir_ / "out.gltf"), "");
+}
+
 TEST_F(HostileGltf, EmptyAndWhitespaceFilesAndFoldersNamedLikeFiles) {
   write_text(dir_ / "space.gltf", "   \n\t ");
   EXPECT_CONTAINS(error_of_file(dir_ / "space.gltf"), "invalid JSON");

@@ -25,49 +25,13 @@ namespace curvify::reliability {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            ("curvify-reliability-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
-inline void write_bytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream out(file, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
-inline void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-}
-inline std::vector<std::uint8_t> read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-template <typename T>
-void append(std::vector<std::uint8_t>& out, std::initializer_list<T> values) {
-  for (T v : values) {
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-    out.insert(out.end(), p, p + sizeof(T));
-  }
-}
-
-// A base64 data URI of raw bytes: the glTF tests' own.
+// The glTF tests' own: a temporary folder, files byte for byte, little-endian appends, base64.
+using gltf_test::append;
 using gltf_test::data_uri;
+using gltf_test::read_bytes;
+using gltf_test::TempDir;
+using gltf_test::write_bytes;
+using gltf_test::write_text;
 
 inline std::vector<std::uint8_t> triangle_buffer(const float normal[3] = nullptr) {
   static const float up[3] = {0, 0, 1};

@@ -294,7 +294,7 @@ struct Batch {
   const BatchOptions& o;
   const std::vector<Job>& jobs;
   Console console;
-  std::atomic<int> stop_signal{0};  // the first SIGINT/SIGTERM; no job starts after it
+  std::atomic<int> stop_signal{0};  // the first stop signal; no job starts after it
   std::mutex mutex;                 // guards the rest
   std::vector<Record> records;
   std::vector<JobState> state;

@@ -42,7 +42,7 @@ struct UsageError : std::runtime_error {
 };
 std::vector<Job> plan_jobs(const BatchOptions& options);
 
-// Runs the jobs and returns the exit code. SIGINT/SIGTERM (block_stop_signals() must have run
+// Runs the jobs and returns the exit code. SIGINT/SIGTERM/SIGHUP (block_stop_signals() must have run
 // before any thread was created): the first starts no new job, lets the running ones finish,
 // writes the report (the rest "cancelled") and returns 128 + the signal; the second writes the
 // report, removes the temporary files of the writes in progress and ends the process at once.

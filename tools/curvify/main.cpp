@@ -1,7 +1,7 @@
 // curvify: converts Euclidean glTF/GLB/OBJ scenes into elliptic, spherical or hyperbolic space
 // (docs/cli.md). Options go into BatchOptions, bad combinations are refused with one line,
 // then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O,
-// 130/143 stopped by SIGINT/SIGTERM.
+// 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -41,10 +41,10 @@ int main(int argc, char** argv) {
   CLI::App app{"curvify " CURVIFY_VERSION
                ": puts Euclidean glTF/GLB/OBJ scenes into curved space (docs/cli.md).\n"
                "Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all inputs failed or I/O "
-               "error, 130/143 stopped by SIGINT/SIGTERM.\n"
-               "SIGINT or SIGTERM: the files in progress finish, no new one starts, the report "
-               "lists the rest as cancelled; a second signal stops at once (the files in "
-               "progress are not written, temporary files are removed).",
+               "error, 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.\n"
+               "SIGINT, SIGTERM or SIGHUP: the files in progress finish, no new one starts, "
+               "the report lists the rest as cancelled; a second signal stops at once (the "
+               "files in progress are not written, temporary files are removed).",
                "curvify"};
   app.set_version_flag("--version", "curvify " CURVIFY_VERSION);
   app.get_formatter()->column_width(34);

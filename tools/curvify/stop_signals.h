@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM for the curvify tool (docs/cli.md, "Signals"). No code runs in a signal
+// SIGINT, SIGTERM and SIGHUP for the curvify tool (docs/cli.md, "Signals"). No code runs in a signal
 // handler: the signals are blocked in every thread and one watcher thread takes them with
 // sigwait, so what it does on a signal (printing, writing the report) is ordinary code.
 #pragma once
@@ -11,9 +11,10 @@ namespace curvify::tool {
 // Call it first in main, before any thread exists; until a StopWatcher runs, the signals wait.
 void block_stop_signals();
 
-// Takes SIGINT/SIGTERM on its own thread while it lives: the first signal calls on_first(signo),
-// every later one on_again(signo) (which may end the process). Both run on the watcher thread,
-// one at a time; after the destructor neither runs again (later signals are ignored).
+// Takes SIGINT/SIGTERM/SIGHUP on its own thread while it lives: the first signal calls
+// on_first(signo), every later one on_again(signo) (which may end the process). Both run on the
+// watcher thread, one at a time; after the destructor neither runs again (later signals are
+// ignored).
 class StopWatcher {
  public:
   StopWatcher(std::function<void(int)> on_first, std::function<void(int)> on_again);

@@ -87,6 +87,7 @@ void expand_instancing(Converter& c) {
     if (!attrs.IsObject()) c.fail(where + ": no attributes");
     const AccessorData* parts[3] = {nullptr, nullptr, nullptr};
     const char* names[3] = {"TRANSLATION", "ROTATION", "SCALE"};
+    const int components[3] = {3, 4, 3};  // VEC3, VEC4, VEC3 (the extension's spec)
     std::size_t count = 0;
     bool have_count = false;
     for (int k = 0; k < 3; ++k) {
@@ -94,6 +95,9 @@ void expand_instancing(Converter& c) {
       const int acc = attrs.Get(names[k]).GetNumberAsInt();
       parts[k] = &c.scene.accessor(acc);
       c.replaced.insert(acc);
+      if (parts[k]->components() != components[k])
+        c.fail(where + ": attribute " + names[k] + " (accessors[" + std::to_string(acc) + "]) has " +
+               std::to_string(parts[k]->components()) + " components, not " + std::to_string(components[k]));
       if (have_count && parts[k]->count != count)
         c.fail(where + ": attribute " + names[k] + " has " + std::to_string(parts[k]->count) +
                " elements, not " + std::to_string(count));

@@ -17,8 +17,11 @@
 // triangles a second, so OpenMesh now serves the connectivity analysis in connectivity.cpp.)
 //
 // A face is split at its most deviating failing edge (midpoint deviation from the geodesic
-// segment, or geodesic length over max_edge); when every edge passes but the centroid is too
-// far from the geodesic plane, at its longest edge. Before a split, a face across the edge whose
+// segment, or geodesic length over max_edge), edges of its input triangle before inner ones
+// (an inner edge may still be flipped away once the outer ones are cut); when every edge
+// passes but the centroid is too far from the geodesic plane, at its longest edge. Where an
+// edge is cut is chosen by measuring the pieces (choose_cut); their deviations are kept, so
+// the pieces are not measured again. Before a split, a face across the edge whose
 // longer edge fails is split there first (split_across_first), and an edge between two faces
 // of one input triangle may be flipped instead (flip). Faces are measured in rounds (breadth
 // first: a depth-first order can spiral into ever smaller similar triangles around a fixed
@@ -26,6 +29,7 @@
 // measured after its last change.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -48,6 +52,9 @@ constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repe
 constexpr double kLongestEdgeRatio2 = 1;
 // flip: the least share of their quad's area that each new triangle must hold.
 constexpr double kMinFlipShare = 0.05;
+// choose_cut: the cut stays within [kMinCut, 1 - kMinCut] of the edge; bisection steps.
+constexpr double kMinCut = 0.2;
+constexpr int kCutSteps = 5;
 
 enum EdgeState : std::uint8_t { kUnknown = 0, kPass = 1, kFail = 2, kStuck = 3 };
 
@@ -105,6 +112,18 @@ class Refiner {
   }
   std::uint32_t wedge_between(std::uint32_t w_at_u, std::uint32_t w_at_v, std::uint32_t m);
   float split_fraction(const Face& x, int i, std::uint32_t u, std::uint32_t v) const;
+  // A cut of edge (u, v), u < v, at fraction t from u: the new point and, when `known`, the
+  // deviations of the pieces (u, m) [0] and (v, m) [1] as edge_fails gives them.
+  struct Cut {
+    float t = 0.5f;
+    Vec3 pm;
+    Point4 p4;
+    double s2[2] = {0, 0};
+    bool fails[2] = {false, false};
+    bool known = false;
+  };
+  bool cut_at(std::uint32_t u, std::uint32_t v, float t, Cut& c) const;
+  bool choose_cut(const Face& x, int i, std::uint32_t u, std::uint32_t v, Cut& cut) const;
   void link_shared(std::uint32_t f);
   void unlink_shared(std::uint32_t f);
   bool split(std::uint32_t f, int i);
@@ -119,6 +138,11 @@ class Refiner {
     if (!x.queued) x.queued = 1, next_.push_back(f);
   }
   void process(std::uint32_t f);
+  // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
+  // only failures are inner edges or its centroid waits for the second phase.
+  void defer(std::uint32_t f) { deferred_.push_back(f); }
+  bool first_phase_ = false;
+  convert_detail::HugeVector<std::uint32_t> deferred_;
   void check_budget() const {
     if (faces_.size() > params_.max_triangles)
       throw Error("refinement needs more than " + std::to_string(params_.max_triangles) +
@@ -300,21 +324,73 @@ float Refiner::split_fraction(const Face& x, int i, std::uint32_t u, std::uint32
   return float(double(k / 2) / k);
 }
 
+// The cut of (u, v) at t, measured; false when float32 has no point there between the ends.
+bool Refiner::cut_at(std::uint32_t u, std::uint32_t v, float t, Cut& c) const {
+  c.t = t;
+  c.pm = blend_position(pos_[u], pos_[v], pos_[u], t, 0.0);
+  if (c.pm == pos_[u] || c.pm == pos_[v]) return false;
+  c.p4 = ctx_.port(c.pm);
+  // The pieces in edge_fails' order: the new vertex has the highest index.
+  c.fails[0] = ctx_.segment_fails(pos_[u], c.pm, p4_[u], c.p4, c.s2[0]);
+  c.fails[1] = ctx_.segment_fails(pos_[v], c.pm, p4_[v], c.p4, c.s2[1]);
+  c.known = true;
+  return true;
+}
+
+// Where to cut edge i (u < v) of face x, measured rather than assumed: in curved space an
+// edge does not bend evenly (far from the origin one half deviates more). An edge that one cut
+// can bring within the tolerance (split_fraction says k = 2) is cut where both pieces pass: the
+// midpoint when it does, else the point found by bisection on which piece deviates more. An
+// edge that needs three pieces is cut at 1/3 or 2/3, whichever leaves the short piece passing
+// and the long one bent less.
+bool Refiner::choose_cut(const Face& x, int i, std::uint32_t u, std::uint32_t v, Cut& cut) const {
+  const float t0 = split_fraction(x, i, u, v);
+  if (!cut_at(u, v, t0, cut)) {
+    if (t0 == 0.5f || !cut_at(u, v, 0.5f, cut)) return false;
+    return true;
+  }
+  if (t0 == float(1.0 / 3.0) && x.edge_state[i] == kFail) {
+    // Three pieces: the short one at the end where it passes with the longer piece less bent.
+    Cut c;
+    if (cut_at(u, v, float(2.0 / 3.0), c) &&
+        (cut.fails[0] ? !c.fails[1] || c.s2[1] < cut.s2[0] : !c.fails[1] && c.s2[0] < cut.s2[1]))
+      cut = c;
+    return true;
+  }
+  if (t0 != 0.5f || !(cut.fails[0] || cut.fails[1]) || x.edge_state[i] != kFail) return true;
+  if (ctx_.too_long(p4_[u], p4_[v])) return true;
+  // Both pieces failing: no cut helps; one failing: move the cut toward its end.
+  if (cut.fails[0] && cut.fails[1]) return true;
+  double lo = 0.5, hi = 0.5;
+  if (cut.s2[0] > cut.s2[1])
+    lo = kMinCut;
+  else
+    hi = 1 - kMinCut;
+  for (int step = 0; step < kCutSteps; ++step) {
+    const float t = float(0.5 * (lo + hi));
+    Cut c;
+    if (!cut_at(u, v, t, c)) break;
+    if (!c.fails[0] && !c.fails[1]) {
+      cut = c;
+      break;
+    }
+    if (c.fails[0] && c.fails[1]) break;
+    (c.s2[0] > c.s2[1] ? hi : lo) = t;
+  }
+  return true;
+}
+
 // Bisects face f at its edge i and the neighbour across it (if plain), or every face of a
 // shared edge. Returns false when float32 has no point between the ends.
 bool Refiner::split(std::uint32_t f, int i) {
   std::uint32_t u = faces_[f].v[i], v = faces_[f].v[(i + 1) % 3];
   if (u > v) std::swap(u, v);
-  split_t_ = split_fraction(faces_[f], i, u, v);
-  Vec3 pm = blend_position(pos_[u], pos_[v], pos_[u], split_t_, 0.0);
-  if ((pm == pos_[u] || pm == pos_[v]) && split_t_ != 0.5f) {
-    split_t_ = 0.5f;
-    pm = blend_position(pos_[u], pos_[v], pos_[u], 0.5, 0.0);
-  }
-  if (pm == pos_[u] || pm == pos_[v]) return false;
+  Cut cut;
+  if (!choose_cut(faces_[f], i, u, v, cut)) return false;
+  split_t_ = cut.t;
   const std::uint32_t m = std::uint32_t(pos_.size());
-  pos_.push_back(pm);
-  p4_.push_back(ctx_.port(pm));
+  pos_.push_back(cut.pm);
+  p4_.push_back(cut.p4);
   wedges_seen_.clear();
 
   if (faces_[f].nb[i] == kShared) {
@@ -374,11 +450,17 @@ bool Refiner::split(std::uint32_t f, int i) {
     const std::uint32_t a = halves[0][h];
     const std::uint32_t c = sides[1] == kBoundary ? kBoundary : halves[1][h];
     const std::uint32_t end = h == 0 ? u : v;
+    const std::uint8_t state = cut.fails[h] ? kFail : kPass;
+    const float s2 = float(cut.s2[h]);
     Face& fa = faces_[a];
-    fa.nb[slot_of(fa, end, m)] = c;
+    const int sa = slot_of(fa, end, m);
+    fa.nb[sa] = c;
+    if (cut.known) fa.edge_state[sa] = state, fa.edge_s2[sa] = s2;
     if (c != kBoundary) {
       Face& fc = faces_[c];
-      fc.nb[slot_of(fc, end, m)] = a;
+      const int sc = slot_of(fc, end, m);
+      fc.nb[sc] = a;
+      if (cut.known) fc.edge_state[sc] = state, fc.edge_s2[sc] = s2;
     }
   }
   check_budget();
@@ -578,13 +660,14 @@ void Refiner::process(std::uint32_t f) {
         }
       }
       // Too long (max_edge): the longest such edge. Otherwise the failing edge that deviates
-      // most (ties: lower welded key): far from the origin in hyperbolic space this picks the
+      // most, an edge of the input triangle before an inner one (ties: lower welded key): far from the origin in hyperbolic space this picks the
       // tangential edges, which the exponential map bends, over the radial ones (2.6x fewer
       // triangles than "the longest failing edge" on the floors benchmark scene).
       if (fails && !stuck[i]) {
         const bool too_long = ctx_.too_long(p4_[u], p4_[v]);
         const double score = too_long ? length2(u, v) : s2[i];
-        const int rank = too_long ? 1 : 0;
+        const bool interior = x.nb[i] < kZero && faces_[x.nb[i]].origin == x.origin;
+        const int rank = too_long ? 2 : interior ? 0 : 1;
         if (rank > worst_rank ||
             (rank == worst_rank &&
              (score > worst_s2 || (score == worst_s2 && edge_key(u, v) < worst_key)))) {
@@ -598,7 +681,20 @@ void Refiner::process(std::uint32_t f) {
         queue(f);
         return;
       }
-      if (worst_rank == 0 && flip(f, worst)) return;
+      if (worst_rank < 2 && flip(f, worst)) return;
+      if (first_phase_ && worst_rank == 0) {
+        defer(f);
+        return;
+      }
+      if (worst_rank < 2) {
+        // Another failing edge of the face that a flip removes.
+        int other[2], n = 0;
+        for (int i = 0; i < 3; ++i)
+          if (i != worst && x.nb[i] != kZero && faces_[f].edge_state[i] == kFail) other[n++] = i;
+        if (n == 2 && faces_[f].edge_s2[other[1]] > faces_[f].edge_s2[other[0]]) std::swap(other[0], other[1]);
+        for (int k = 0; k < n; ++k)
+          if (flip(f, other[k])) return;
+      }
       if (split(f, worst)) return;
       // float32 cannot split it: accept the edge as it is.
       ++precision_limited_;
@@ -611,6 +707,10 @@ void Refiner::process(std::uint32_t f) {
     if (!degenerate && ctx_.g != Geometry::euclidean) {
       const double c = ctx_.centroid_s2(pos_[x.v[0]], pos_[x.v[1]], pos_[x.v[2]], p4_[x.v[0]],
                                         p4_[x.v[1]], p4_[x.v[2]]);
+      if (c > ctx_.tolerance_s2 && first_phase_) {
+        defer(f);
+        return;
+      }
       if (c > ctx_.tolerance_s2) {
         int order[3] = {0, 1, 2};
         std::sort(order, order + 3, [&](int a, int b) {
@@ -618,6 +718,23 @@ void Refiner::process(std::uint32_t f) {
           return longer(a0, a1, length2(x.v[b], x.v[(b + 1) % 3]),
                         edge_key(x.v[b], x.v[(b + 1) % 3]));
         });
+        {
+          // First the edge whose midpoint split leaves the halves' centroids nearest their
+          // planes (then the rest, longest first, should float32 not split it).
+          double best = INFINITY;
+          int pick = -1;
+          for (const int i : order) {
+            const std::uint32_t a = x.v[i], b = x.v[(i + 1) % 3], o = x.v[(i + 2) % 3];
+            const Vec3 pm = blend_position(pos_[a], pos_[b], pos_[a], 0.5, 0.0);
+            if (pm == pos_[a] || pm == pos_[b]) continue;
+            const Point4 p4 = ctx_.port(pm);
+            const double h =
+                std::max(ctx_.centroid_s2(pos_[a], pm, pos_[o], p4_[a], p4, p4_[o]),
+                         ctx_.centroid_s2(pm, pos_[b], pos_[o], p4, p4_[b], p4_[o]));
+            if (h < best) best = h, pick = i;
+          }
+          if (pick >= 0) std::rotate(order, std::find(order, order + 3, pick), order + 3);
+        }
         for (const int i : order)
           if (split(f, i)) return;
         ++precision_limited_;
@@ -634,13 +751,23 @@ RefineResult Refiner::run() {
   // Rounds: every face, then the faces the previous round touched.
   convert_detail::HugeVector<std::uint32_t> round(faces_.size());
   for (std::uint32_t f = 0; f < faces_.size(); ++f) round[f] = f, faces_[f].queued = 1;
-  while (!round.empty()) {
-    next_.clear();
-    for (const std::uint32_t f : round) {
-      faces_[f].queued = 0;
-      process(f);
+  first_phase_ = true;
+  for (;;) {
+    while (!round.empty()) {
+      next_.clear();
+      for (const std::uint32_t f : round) {
+        faces_[f].queued = 0;
+        process(f);
+      }
+      std::swap(round, next_);
     }
-    std::swap(round, next_);
+    if (!first_phase_) break;
+    first_phase_ = false;
+    // Deferred faces in order, once each (a face may have been deferred several times).
+    round.clear();
+    for (const std::uint32_t f : deferred_)
+      if (!faces_[f].queued) faces_[f].queued = 1, round.push_back(f);
+    deferred_ = {};
   }
 
   // Leaders' faces by origin, for the followers.

@@ -81,6 +81,33 @@ void fill_indices(const draco::PointCloud& pc, const draco::Mesh* mesh, Accessor
   }
 }
 
+// libdraco allocates from the counts in the header before it reads the data, so counts far
+// beyond what the data holds would exhaust memory inside the decoder. Refuses them first, by
+// an estimate of the decoder's peak: per face its corner table, face list and our index copy;
+// per point, for each attribute the glTF primitive names, the decoder's integer values, its
+// attribute buffer and our converted copy.
+void check_declared_counts(const Scene& scene, const tinygltf::Primitive& primitive,
+                           const tinygltf::Value& attributes, std::span<const std::uint8_t> compressed,
+                           const ReadOptions& options, std::uint64_t decoded_bytes,
+                           const std::string& where) {
+  constexpr std::uint64_t kBytesPerFace = 96, kBytesPerPointComponent = 16, kBytesPerPoint = 8;
+  const auto counts = read_draco_counts(compressed);
+  if (!counts) return;  // libdraco refuses what we cannot read
+  std::uint64_t per_point = kBytesPerPoint;
+  for (const auto& name : attributes.Keys()) {
+    auto it = primitive.attributes.find(name);
+    if (it == primitive.attributes.end()) continue;  // reported after decoding
+    per_point += kBytesPerPointComponent *
+                 std::uint64_t(component_count(scene.document.accessors[std::size_t(it->second)].type));
+  }
+  std::uint64_t faces_bytes = 0, total = 0;
+  if (!mul_add(counts->faces, kBytesPerFace, decoded_bytes, faces_bytes) ||
+      !mul_add(counts->points, per_point, faces_bytes, total) || total > options.max_bytes)
+    throw Error(where + ": the Draco data declares " + std::to_string(counts->faces) + " faces and " +
+                std::to_string(counts->points) + " points; decoding them would exceed the limit of " +
+                std::to_string(options.max_bytes) + " bytes");
+}
+
 }  // namespace
 
 void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
@@ -90,6 +117,8 @@ void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
   const tinygltf::Value& ext = primitive.extensions.at("KHR_draco_mesh_compression");
   const tinygltf::Value& attributes = ext.Get("attributes");
   if (!attributes.IsObject()) throw Error(ext_where + ": 'attributes' is not an object");
+
+  check_declared_counts(scene, primitive, attributes, compressed, options, decoded_bytes, ext_where);
 
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(compressed.data()), compressed.size());

@@ -364,8 +364,17 @@ void GltfReader::check_integers(const json& root) const {
       }
     if (auto c = animations[i].find("channels"); c != animations[i].end() && c->is_array())
       for (std::size_t j = 0; j < c->size(); ++j) {
-        check((*c)[j], "sampler", where + "." + index_name("channels", j), true);
-        if ((*c)[j].contains("target")) check((*c)[j]["target"], "node", where + "." + index_name("channels", j) + ".target", false);
+        const auto cw = where + "." + index_name("channels", j);
+        check((*c)[j], "sampler", cw, true);
+        // tinygltf keeps a channel without a target (it animates nothing and is written back
+        // invalid) and drops one whose target has no node: refuse the first, say the second.
+        auto t = (*c)[j].find("target");
+        if (t == (*c)[j].end() || !t->is_object()) fail(cw, "required property 'target' is missing or not an object");
+        if (!t->contains("path") || !(*t)["path"].is_string())
+          fail(cw + ".target", "required property 'path' is missing or not a string");
+        check(*t, "node", cw + ".target", false);
+        if (!t->contains("node"))
+          warn(cw + ".target: no node (a target that an extension defines is not supported); channel dropped");
       }
   }
   const json& textures = array("textures");

@@ -489,6 +489,8 @@ json GltfWriter::serialize() {
     for (std::size_t k = 0; k < a.channels.size(); ++k) {
       json& c = o["channels"][k];
       put(c, a.channels[k]);
+      // tinygltf writes node -1 for a target without a node (one an extension defines).
+      if (a.channels[k].target_node < 0) c["target"].erase("node");
       io::put_extras_and_extensions(c["target"], tinygltf::Value(), "", a.channels[k].target_extensions,
                                     a.channels[k].target_extensions_json_string);
     }

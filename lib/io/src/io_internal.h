@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -117,6 +118,16 @@ std::string printable(std::string_view text, std::size_t max_length = 200);
 void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
                             std::span<const std::uint8_t> compressed, const ReadOptions& options,
                             std::uint64_t& decoded_bytes, const std::string& where);
+
+// The counts a Draco bitstream declares before its data (draco_header.cpp): faces (0 for a
+// point cloud) and points (for Edgebreaker, the position vertices: attribute seams add
+// points later). nullopt when the header cannot be read; libdraco then refuses it too.
+struct DracoCounts {
+  bool mesh = false;
+  std::uint64_t faces = 0;
+  std::uint64_t points = 0;
+};
+std::optional<DracoCounts> read_draco_counts(std::span<const std::uint8_t> data);
 
 struct DracoAttributeInput {
   std::string name;           // POSITION, NORMAL, TEXCOORD_0, ..., _CUSTOM
