@@ -112,15 +112,14 @@ class Refiner {
   }
   std::uint32_t wedge_between(std::uint32_t w_at_u, std::uint32_t w_at_v, std::uint32_t m);
   float split_fraction(const Face& x, int i, std::uint32_t u, std::uint32_t v) const;
-  // A cut of edge (u, v), u < v, at fraction t from u: the new point and, when `known`, the
-  // deviations of the pieces (u, m) [0] and (v, m) [1] as edge_fails gives them.
+  // A cut of edge (u, v), u < v, at fraction t from u: the new point and the deviations of the
+  // pieces (u, m) [0] and (v, m) [1] as edge_fails gives them.
   struct Cut {
     float t = 0.5f;
     Vec3 pm;
     Point4 p4;
     double s2[2] = {0, 0};
     bool fails[2] = {false, false};
-    bool known = false;
   };
   bool cut_at(std::uint32_t u, std::uint32_t v, float t, Cut& c) const;
   bool choose_cut(const Face& x, int i, std::uint32_t u, std::uint32_t v, Cut& cut) const;
@@ -333,7 +332,6 @@ bool Refiner::cut_at(std::uint32_t u, std::uint32_t v, float t, Cut& c) const {
   // The pieces in edge_fails' order: the new vertex has the highest index.
   c.fails[0] = ctx_.segment_fails(pos_[u], c.pm, p4_[u], c.p4, c.s2[0]);
   c.fails[1] = ctx_.segment_fails(pos_[v], c.pm, p4_[v], c.p4, c.s2[1]);
-  c.known = true;
   return true;
 }
 
@@ -345,10 +343,7 @@ bool Refiner::cut_at(std::uint32_t u, std::uint32_t v, float t, Cut& c) const {
 // and the long one bent less.
 bool Refiner::choose_cut(const Face& x, int i, std::uint32_t u, std::uint32_t v, Cut& cut) const {
   const float t0 = split_fraction(x, i, u, v);
-  if (!cut_at(u, v, t0, cut)) {
-    if (t0 == 0.5f || !cut_at(u, v, 0.5f, cut)) return false;
-    return true;
-  }
+  if (!cut_at(u, v, t0, cut)) return t0 != 0.5f && cut_at(u, v, 0.5f, cut);
   if (t0 == float(1.0 / 3.0) && x.edge_state[i] == kFail) {
     // Three pieces: the short one at the end where it passes with the longer piece less bent.
     Cut c;
@@ -455,12 +450,12 @@ bool Refiner::split(std::uint32_t f, int i) {
     Face& fa = faces_[a];
     const int sa = slot_of(fa, end, m);
     fa.nb[sa] = c;
-    if (cut.known) fa.edge_state[sa] = state, fa.edge_s2[sa] = s2;
+    fa.edge_state[sa] = state, fa.edge_s2[sa] = s2;
     if (c != kBoundary) {
       Face& fc = faces_[c];
       const int sc = slot_of(fc, end, m);
       fc.nb[sc] = a;
-      if (cut.known) fc.edge_state[sc] = state, fc.edge_s2[sc] = s2;
+      fc.edge_state[sc] = state, fc.edge_s2[sc] = s2;
     }
   }
   check_budget();
@@ -660,9 +655,10 @@ void Refiner::process(std::uint32_t f) {
         }
       }
       // Too long (max_edge): the longest such edge. Otherwise the failing edge that deviates
-      // most, an edge of the input triangle before an inner one (ties: lower welded key): far from the origin in hyperbolic space this picks the
-      // tangential edges, which the exponential map bends, over the radial ones (2.6x fewer
-      // triangles than "the longest failing edge" on the floors benchmark scene).
+      // most, an edge of the input triangle before an inner one (ties: lower welded key): far
+      // from the origin in hyperbolic space this picks the tangential edges, which the
+      // exponential map bends, over the radial ones (2.6x fewer triangles than "the longest
+      // failing edge" on the floors benchmark scene).
       if (fails && !stuck[i]) {
         const bool too_long = ctx_.too_long(p4_[u], p4_[v]);
         const double score = too_long ? length2(u, v) : s2[i];
