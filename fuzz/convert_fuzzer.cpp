@@ -28,8 +28,8 @@ int convert_one(const std::uint8_t* data, std::size_t size) {
                                  Geometry::euclidean};
   options.geometry = geometries[size % 4];
   options.placement = (size / 4) % 2 ? Placement::world : Placement::object;
-  const Refine refines[] = {Refine::adaptive, Refine::uniform, Refine::none};
-  options.refine = refines[(size / 8) % 3];
+  const Refine refines[] = {Refine::adaptive, Refine::compact, Refine::uniform, Refine::none};
+  options.refine = refines[(size / 8) % 4];
   options.max_triangles = 20'000;
   if (!fuzz::run_checked([&] { convert_scene(scene, options); })) return 0;
   // What converts must be finite (the converter refuses what it cannot port) and read back.

@@ -9,7 +9,7 @@ namespace {
 using namespace curvify;
 
 // Adaptive refinement of a floor far from the origin (R = 10, hyperbolic), alone.
-void BM_RefineFloor(benchmark::State& state) {
+void BM_RefineFloor(benchmark::State& state, Refine mode) {
   const bench::Grid g = bench::grid({30, -1, 0}, 40, 8);
   const Patch patch{g.positions, g.indices};
   RefineParams params;
@@ -17,7 +17,7 @@ void BM_RefineFloor(benchmark::State& state) {
   params.tolerance = 1.0 / double(state.range(0));
   std::size_t triangles = 0;
   for (auto _ : state) {
-    const RefineResult r = refine_triangles(std::span(&patch, 1), params, Refine::adaptive);
+    const RefineResult r = refine_triangles(std::span(&patch, 1), params, mode);
     triangles += r.patches[0].indices.size() / 3;
     benchmark::DoNotOptimize(r.patches[0].indices.data());
   }
@@ -25,7 +25,15 @@ void BM_RefineFloor(benchmark::State& state) {
   state.counters["output_triangles"] =
       benchmark::Counter(double(triangles) / double(state.iterations()));
 }
-BENCHMARK(BM_RefineFloor)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+// BM_RefineFloor/N: tolerance 1 / N.
+BENCHMARK_CAPTURE(BM_RefineFloor, adaptive, Refine::adaptive)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_RefineFloor, compact, Refine::compact)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 
 // The whole conversion (bake, refine, interpolate attributes, port) of a benchmark scene.
 void BM_ConvertScene(benchmark::State& state, const std::string& name, Refine refine,
@@ -46,6 +54,8 @@ void BM_ConvertScene(benchmark::State& state, const std::string& name, Refine re
       benchmark::Counter(double(triangles) / double(state.iterations()));
 }
 BENCHMARK_CAPTURE(BM_ConvertScene, floor_far_adaptive, "floor_far", Refine::adaptive, 0.001)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ConvertScene, floor_far_compact, "floor_far", Refine::compact, 0.001)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ConvertScene, floors_adaptive, "floors", Refine::adaptive, 0.002)
     ->Unit(benchmark::kMillisecond);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The conversion benchmarks of issue 4, end to end through the curvify tool:
-#   1. quality: adaptive against uniform refinement at the same max deviation, on several
-#      scenes (floors far from the origin among them);
+#   1. quality: adaptive and compact against uniform refinement at the same max deviation, on
+#      several scenes (floors far from the origin among them); 1b: elliptic space within its
+#      injective radius;
 #   2. speed: refinement throughput on one core (Google Benchmark, CPU time);
 #   3. `--refine none` on the I/O benchmark's 2M-triangle GLB, side by side with
 #      `gltf-transform copy` (best of RUNS runs, wall time and peak RSS);
@@ -25,7 +26,7 @@ trap 'rm -rf "$work"' EXIT
 # field FILE KEY: a number from the first record of a --report file.
 field() { python3 -c "import json,sys; r=json.load(open('$1'))['files'][0]; print(r['$2'])"; }
 
-echo "== 1. quality: adaptive vs uniform at the same max deviation"
+echo "== 1. quality: adaptive and compact vs uniform at the same max deviation"
 "$build/bench/convert/curvify_bench_scenes" "$work/scenes" >/dev/null
 scenes=("$work/scenes/floor_far.glb|--radius 10|0.02" "$work/scenes/floors.glb|--radius 10|0.01"
         "$work/scenes/room.glb|--radius 10|0.002")
@@ -40,20 +41,37 @@ fi
   scenes+=("$assets/glTF-Sample-Assets/Models/Duck/glTF-Binary/Duck.glb|--fit 2|0.002")
 [ -f "$assets/obj/common-3d-test-models/data/teapot.obj" ] &&
   scenes+=("$assets/obj/common-3d-test-models/data/teapot.obj|--fit 2|0.0005")
-printf "| scene | geometry | options | uniform triangles | uniform max dev | adaptive triangles | adaptive max dev | adaptive / uniform |\n|---|---|---|---|---|---|---|---|\n"
+# row FILE GEOMETRY OPTIONS TOLERANCE: one table row, or nothing when uniform exceeds its limit.
+row() {
+  local file=$1 geometry=$2 opts=$3 tol=$4
+  # shellcheck disable=SC2086
+  "$curvify" "$file" -o "$work/u.glb" -q -g "$geometry" $opts --refine uniform --tolerance "$tol" --report "$work/u.json" --max-triangles 40000000 || return 0
+  local dev tu ta da tc dc
+  dev=$(field "$work/u.json" max_deviation)
+  # shellcheck disable=SC2086
+  "$curvify" "$file" -o "$work/a.glb" -q -g "$geometry" $opts --refine adaptive --tolerance "$dev" --report "$work/a.json"
+  # shellcheck disable=SC2086
+  "$curvify" "$file" -o "$work/c.glb" -q -g "$geometry" $opts --refine compact --tolerance "$dev" --report "$work/c.json"
+  tu=$(field "$work/u.json" triangles_out); ta=$(field "$work/a.json" triangles_out)
+  da=$(field "$work/a.json" max_deviation)
+  tc=$(field "$work/c.json" triangles_out); dc=$(field "$work/c.json" max_deviation)
+  awk -v f="$(basename "$file")" -v g="$geometry" -v o="$opts, tolerance $tol" -v tu="$tu" -v du="$dev" -v ta="$ta" -v da="$da" -v tc="$tc" -v dc="$dc" \
+    'BEGIN { printf "| %s | %s | %s | %d | %.3g | %d | %.3g | %.1f%% | %d | %.3g | %.1f%% |\n", f, g, o, tu, du, ta, da, 100 * ta / tu, tc, dc, 100 * tc / tu }'
+}
+header="| scene | geometry | options | uniform triangles | uniform max dev | adaptive triangles | adaptive max dev | adaptive / uniform | compact triangles | compact max dev | compact / uniform |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
+# shellcheck disable=SC2059
+printf "$header"
 for entry in "${scenes[@]}"; do
   IFS='|' read -r file opts tol <<<"$entry"
-  for geometry in hyperbolic elliptic; do
-    # shellcheck disable=SC2086
-    "$curvify" "$file" -o "$work/u.glb" -q -g $geometry $opts --refine uniform --tolerance "$tol" --report "$work/u.json" --max-triangles 40000000 || continue
-    dev=$(field "$work/u.json" max_deviation)
-    # shellcheck disable=SC2086
-    "$curvify" "$file" -o "$work/a.glb" -q -g $geometry $opts --refine adaptive --tolerance "$dev" --report "$work/a.json"
-    tu=$(field "$work/u.json" triangles_out); ta=$(field "$work/a.json" triangles_out)
-    da=$(field "$work/a.json" max_deviation)
-    awk -v f="$(basename "$file")" -v g=$geometry -v o="$opts, tolerance $tol" -v tu="$tu" -v du="$dev" -v ta="$ta" -v da="$da" \
-      'BEGIN { printf "| %s | %s | %s | %d | %.3g | %d | %.3g | %.0f%% |\n", f, g, o, tu, du, ta, da, 100 * ta / tu }'
-  done
+  for geometry in hyperbolic elliptic; do row "$file" $geometry "$opts" "$tol"; done
+done
+echo
+echo "== 1b. the same scenes in elliptic space within its injective radius (--fit 1.5 < pi / 2)"
+# shellcheck disable=SC2059
+printf "$header"
+for entry in "${scenes[@]}"; do
+  IFS='|' read -r file _ tol <<<"$entry"
+  row "$file" elliptic "--fit 1.5" "$tol"
 done
 
 echo
@@ -87,12 +105,14 @@ awk -v a="$ours_s" -v b="$theirs_s" 'BEGIN { if (b == b) printf "curvify takes %
 
 echo
 echo "== 4. memory per output vertex"
-/usr/bin/time -f "%e %M" -o "$work/time" "$curvify" "$work/scenes/floor_far.glb" -o "$work/mem.glb" \
-  -q --radius 10 --tolerance 0.0004 --report "$work/mem.json"
-read -r s kb <"$work/time"
-vertices=$(field "$work/mem.json" vertices_out)
-awk -v kb="$kb" -v v="$vertices" -v s="$s" -v t="$(field "$work/mem.json" triangles_out)" \
-  'BEGIN { printf "%d vertices, %d triangles out in %.2f s; peak RSS %.1f MiB = %.0f bytes per output vertex (goal <= 400)\n", v, t, s, kb / 1024, kb * 1024 / v }'
+for mode in adaptive compact; do
+  /usr/bin/time -f "%e %M" -o "$work/time" "$curvify" "$work/scenes/floor_far.glb" -o "$work/mem.glb" \
+    -q --radius 10 --tolerance 0.0004 --refine $mode --report "$work/mem.json"
+  read -r s kb <"$work/time"
+  vertices=$(field "$work/mem.json" vertices_out)
+  awk -v m=$mode -v kb="$kb" -v v="$vertices" -v s="$s" -v t="$(field "$work/mem.json" triangles_out)" \
+    'BEGIN { printf "%s: %d vertices, %d triangles out in %.2f s; peak RSS %.1f MiB = %.0f bytes per output vertex (goal <= 400)\n", m, v, t, s, kb / 1024, kb * 1024 / v }'
+done
 
 echo
 echo "== 5. start-up: a tiny file"

@@ -97,16 +97,19 @@ std::vector<std::size_t> boundaries(const Scene& s) {
 struct Config {
   Geometry geometry;
   Placement placement;
+  Refine refine = Refine::adaptive;
 };
 
 void convert_and_check(const fs::path& file, const Config& config) {
   SCOPED_TRACE(short_name(file) + " " + std::string(geometry_name(config.geometry)) + " " +
-               std::string(placement_name(config.placement)));
+               std::string(placement_name(config.placement)) + " " +
+               std::string(refine_name(config.refine)));
   Scene scene = read_scene(file);
   const std::vector<std::size_t> before = boundaries(scene);
   ConvertOptions o;
   o.geometry = config.geometry;
   o.placement = config.placement;
+  o.refine = config.refine;
   const ConvertReport r = convert_scene(scene, o);
   EXPECT_GE(r.triangles_out, r.triangles_in);
   const CheckResult c = check_converted(scene, r.tolerance);
@@ -144,10 +147,14 @@ INSTANTIATE_TEST_SUITE_P(
                       Config{Geometry::spherical, Placement::object},
                       Config{Geometry::spherical, Placement::world},
                       Config{Geometry::euclidean, Placement::object},
-                      Config{Geometry::euclidean, Placement::world}),
+                      Config{Geometry::euclidean, Placement::world},
+                      Config{Geometry::hyperbolic, Placement::object, Refine::compact},
+                      Config{Geometry::elliptic, Placement::world, Refine::compact}),
     [](const auto& info) {
+      const std::string mode =
+          info.param.refine == Refine::adaptive ? "" : "_" + std::string(refine_name(info.param.refine));
       return std::string(geometry_name(info.param.geometry)) + "_" +
-             std::string(placement_name(info.param.placement));
+             std::string(placement_name(info.param.placement)) + mode;
     });
 
 TEST(ConvertAssetsVariants, EveryVariantConverts) {
@@ -173,12 +180,15 @@ TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
   std::size_t index = 0;
   for (const fs::path& file : assets().main) {
     SCOPED_TRACE(short_name(file));
-    const Placement placement = index++ % 2 ? Placement::world : Placement::object;
+    const std::size_t i = index++;
+    const Placement placement = i % 2 ? Placement::world : Placement::object;
+    const Refine refine = i % 4 >= 2 ? Refine::compact : Refine::adaptive;
     std::vector<std::uint8_t> runs[2];
     for (int run = 0; run < 2; ++run) {
       Scene scene = read_scene(file);
       ConvertOptions o;
       o.placement = placement;
+      o.refine = refine;
       convert_scene(scene, o);
       const fs::path out = dir / ("run" + std::to_string(run) + ".glb");
       write_scene(scene, out);
@@ -198,12 +208,14 @@ TEST(ConvertAssetsValidator, ZeroValidatorErrors) {
   std::size_t written = 0;
   for (const fs::path& file : assets().main) {
     for (const Config config : {Config{Geometry::hyperbolic, Placement::object},
-                                Config{Geometry::elliptic, Placement::world}}) {
+                                Config{Geometry::elliptic, Placement::world},
+                                Config{Geometry::hyperbolic, Placement::world, Refine::compact}}) {
       try {
         Scene scene = read_scene(file);
         ConvertOptions o;
         o.geometry = config.geometry;
         o.placement = config.placement;
+        o.refine = config.refine;
         convert_scene(scene, o);
         write_scene(scene, dir / (std::string(geometry_name(config.geometry)) + "_" +
                                   std::to_string(written) + "_" + file.stem().string() + ".glb"));

@@ -279,34 +279,90 @@ TEST(ConvertExact, FarFloorAdaptiveMeetsToleranceAndBeatsUniform) {
   EXPECT_LT(double(triangles[0]), 0.4 * double(triangles[1]));
 }
 
+// Compact refinement takes out vertices inside input triangles: fewer triangles than adaptive,
+// in both curved geometries (a far floor in hyperbolic space, a floor within the injective
+// radius in elliptic space), every triangle still within the tolerance (recomputed by the
+// check), the input edges cut as adaptive cuts them (the same boundary edges), the attributes of
+// every vertex still the linear blend of its input triangle's (UV is linear in position on this
+// floor), and the same output twice.
+TEST(ConvertExact, CompactTakesOutInnerVerticesAndKeepsTheInvariants) {
+  struct Case {
+    Geometry g;
+    Vec3 center;
+    double size, tolerance;
+  };
+  for (const Case& k : {Case{Geometry::hyperbolic, {30, -1, 0}, 40, 0.02},
+                        Case{Geometry::elliptic, {8, -1, 0}, 8, 0.002}}) {
+    SCOPED_TRACE(std::string(geometry_name(k.g)));
+    std::size_t triangles[3], border[3];
+    std::vector<std::vector<std::uint8_t>> bytes[3];
+    const Refine modes[3] = {Refine::adaptive, Refine::compact, Refine::compact};
+    for (int run = 0; run < 3; ++run) {
+      Scene s = empty_scene();
+      add_node(s, add_mesh(s, grid(k.center, k.size, 2)));
+      ConvertOptions o;
+      o.geometry = k.g;
+      o.radius = 10;
+      o.tolerance = k.tolerance;
+      o.refine = modes[run];
+      const ConvertReport r = convert_scene(s, o);
+      ASSERT_TRUE(r.max_deviation);
+      EXPECT_LE(*r.max_deviation, k.tolerance * (1 + 1e-9));
+      const CheckResult c = check_converted(s, k.tolerance);
+      for (const auto& f : c.failures) ADD_FAILURE() << f;
+      triangles[run] = r.triangles_out;
+      border[run] = boundary_edges(s, 0);
+      const auto& prim = s.document.meshes[0].primitives[0];
+      const AccessorData& pos = s.accessor(prim.attributes.at("POSITION"));
+      const AccessorData& uv = s.accessor(prim.attributes.at("TEXCOORD_0"));
+      double worst = 0;
+      for (std::size_t i = 0; i < pos.count; ++i) {
+        const double u = (pos.get(i, 0) - k.center.x) / k.size + 0.5;
+        const double v = (pos.get(i, 2) - k.center.z) / k.size + 0.5;
+        worst = std::max({worst, std::abs(uv.get(i, 0) - u), std::abs(uv.get(i, 1) - v)});
+      }
+      EXPECT_LT(worst, 1e-5) << refine_name(modes[run]);
+      for (const auto& d : s.data) bytes[run].push_back(d.bytes);
+    }
+    EXPECT_GT(triangles[0], 100u);
+    EXPECT_LT(triangles[1], triangles[0]);
+    EXPECT_EQ(border[1], border[0]);
+    EXPECT_EQ(triangles[2], triangles[1]);
+    EXPECT_TRUE(bytes[2] == bytes[1]) << "a second compact run differs";
+  }
+}
+
 // A closed cube (24 vertices: seams in normals and UVs) stays closed by position, and the new
 // vertices on a face take that face's normal (interpolated, renormalized).
 TEST(ConvertExact, ClosedCubeStaysClosedAcrossSeams) {
-  for (const Placement placement : {Placement::object, Placement::world}) {
-    Scene s = empty_scene();
-    add_node(s, add_mesh(s, cube({0, 0, 0}, 4)), {8, 0, 0});
-    EXPECT_EQ(boundary_edges(s, 0), 0u);
-    ConvertOptions o;
-    o.radius = 5;
-    o.tolerance = 0.002;
-    o.placement = placement;
-    const ConvertReport r = convert_scene(s, o);
-    EXPECT_GT(r.triangles_out, r.triangles_in);
-    EXPECT_EQ(boundary_edges(s, 0), 0u);
-    const CheckResult c = check_converted(s, 0.002);
-    for (const auto& f : c.failures) ADD_FAILURE() << f;
-    const auto& prim = s.document.meshes[0].primitives[0];
-    const AccessorData& pos = s.accessor(prim.attributes.at("POSITION"));
-    const AccessorData& nrm = s.accessor(prim.attributes.at("NORMAL"));
-    const AccessorData& uv = s.accessor(prim.attributes.at("TEXCOORD_0"));
-    for (std::size_t i = 24; i < pos.count; ++i) {
-      const Vec3 n{nrm.get(i, 0), nrm.get(i, 1), nrm.get(i, 2)};
-      EXPECT_NEAR(length(n), 1, 1e-6);
-      EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1, 1e-6);
-      EXPECT_GE(uv.get(i, 0), 0);
-      EXPECT_LE(uv.get(i, 0), 1);
+  for (const Refine mode : {Refine::adaptive, Refine::compact})
+    for (const Placement placement : {Placement::object, Placement::world}) {
+      SCOPED_TRACE(std::string(refine_name(mode)));
+      Scene s = empty_scene();
+      add_node(s, add_mesh(s, cube({0, 0, 0}, 4)), {8, 0, 0});
+      EXPECT_EQ(boundary_edges(s, 0), 0u);
+      ConvertOptions o;
+      o.radius = 5;
+      o.tolerance = 0.002;
+      o.placement = placement;
+      o.refine = mode;
+      const ConvertReport r = convert_scene(s, o);
+      EXPECT_GT(r.triangles_out, r.triangles_in);
+      EXPECT_EQ(boundary_edges(s, 0), 0u);
+      const CheckResult c = check_converted(s, 0.002);
+      for (const auto& f : c.failures) ADD_FAILURE() << f;
+      const auto& prim = s.document.meshes[0].primitives[0];
+      const AccessorData& pos = s.accessor(prim.attributes.at("POSITION"));
+      const AccessorData& nrm = s.accessor(prim.attributes.at("NORMAL"));
+      const AccessorData& uv = s.accessor(prim.attributes.at("TEXCOORD_0"));
+      for (std::size_t i = 24; i < pos.count; ++i) {
+        const Vec3 n{nrm.get(i, 0), nrm.get(i, 1), nrm.get(i, 2)};
+        EXPECT_NEAR(length(n), 1, 1e-6);
+        EXPECT_NEAR(std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)}), 1, 1e-6);
+        EXPECT_GE(uv.get(i, 0), 0);
+        EXPECT_LE(uv.get(i, 0), 1);
+      }
     }
-  }
 }
 
 // Non-manifold input: a fin of three triangles on one edge, a duplicated face, a reversed copy,
@@ -319,11 +375,6 @@ TEST(ConvertExact, NonManifoldAndDegenerateFacesAreKept) {
                1, 0, 2,                    // reversed
                0, 0, 5,                    // degenerate: a repeated vertex
                2, 5, 5};
-  Scene s = empty_scene();
-  add_node(s, add_mesh(s, m));
-  ConvertOptions o;
-  o.radius = 10;
-  o.tolerance = 0.05;
   auto area_and_degenerate = [](const Scene& scene) {
     const auto& prim = scene.document.meshes[0].primitives[0];
     const AccessorData& pos = scene.accessor(prim.attributes.at("POSITION"));
@@ -338,16 +389,25 @@ TEST(ConvertExact, NonManifoldAndDegenerateFacesAreKept) {
     }
     return std::make_pair(area, degenerate);
   };
-  const auto [area_in, degenerate_in] = area_and_degenerate(s);
-  const ConvertReport r = convert_scene(s, o);
-  EXPECT_GT(r.triangles_out, 7u * 10);
-  const CheckResult c = check_converted(s, 0.05);
-  for (const auto& f : c.failures) ADD_FAILURE() << f;
-  // Bisection keeps the area: no face was dropped; the degenerate faces are still there.
-  const auto [area_out, degenerate_out] = area_and_degenerate(s);
-  EXPECT_NEAR(area_out, area_in, 1e-6 * area_in);
-  EXPECT_EQ(degenerate_in, 2u);
-  EXPECT_GE(degenerate_out, degenerate_in);
+  for (const Refine mode : {Refine::adaptive, Refine::compact}) {
+    SCOPED_TRACE(std::string(refine_name(mode)));
+    Scene s = empty_scene();
+    add_node(s, add_mesh(s, m));
+    ConvertOptions o;
+    o.radius = 10;
+    o.tolerance = 0.05;
+    o.refine = mode;
+    const auto [area_in, degenerate_in] = area_and_degenerate(s);
+    const ConvertReport r = convert_scene(s, o);
+    EXPECT_GT(r.triangles_out, 7u * 10);
+    const CheckResult c = check_converted(s, 0.05);
+    for (const auto& f : c.failures) ADD_FAILURE() << f;
+    // The area is kept: no face was dropped; the degenerate faces are still there.
+    const auto [area_out, degenerate_out] = area_and_degenerate(s);
+    EXPECT_NEAR(area_out, area_in, 1e-6 * area_in);
+    EXPECT_EQ(degenerate_in, 2u);
+    EXPECT_GE(degenerate_out, degenerate_in);
+  }
 }
 
 // The same mesh through the shared-edge path, copies included (follow_duplicates off): every

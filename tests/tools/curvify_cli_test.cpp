@@ -80,7 +80,7 @@ TEST_F(Cli, VersionAndHelp) {
   r = run("--help", dir_);
   EXPECT_EQ(r.code, 0);
   for (const char* s : {"--geometry", "hyperbolic", "--placement", "object", "--refine",
-                        "adaptive", "--tolerance", "--max-edge", "--jobs", "--shard",
+                        "adaptive", "compact", "--tolerance", "--max-edge", "--jobs", "--shard",
                         "--inputs-from", "--report", "--draco", "--format", "50000000",
                         "--max-memory", "4G", "130/143", "SIGINT"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
@@ -92,6 +92,7 @@ TEST_F(Cli, UsageErrorsExitOneWithAReason) {
         "in/a.glb -o x.glb --geometry flat",         // unknown geometry
         "in/a.glb -o x.glb --radius 2 --fit 1",      // exclusive
         "in/a.glb -o x.glb --refine none --tolerance 0.1",
+        "in/a.glb -o x.glb --refine finest",         // unknown refinement
         "in/a.glb in/sub/c.glb -o x.glb",            // several inputs need a folder
         "in/a.glb -o x.txt",                         // not .glb/.gltf
         "in/a.glb -o x.glb --format gltf",           // contradiction
@@ -118,6 +119,28 @@ TEST_F(Cli, OneFile) {
   // A tiny file, start-up included (the requirement is well under 0.1 s; this bound leaves
   // room for a loaded test machine).
   EXPECT_LT(seconds, 1.0);
+}
+
+// --refine compact: the same tolerance met with fewer triangles than adaptive.
+TEST_F(Cli, CompactRefinementWritesFewerTriangles) {
+  write("far.glb", {15, 0, 0}, 2);
+  int triangles[2];
+  const char* modes[2] = {"adaptive", "compact"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string out = std::string(modes[k]) + ".glb";
+    const ToolRun r = run("far.glb -o " + out + " -q --radius 10 --tolerance 0.001 --refine " +
+                              modes[k] + " --report " + out + ".json",
+                          dir_);
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto report = nlohmann::json::parse(bytes(dir_ / (out + ".json")));
+    triangles[k] = report["files"][0]["triangles_out"].get<int>();
+    EXPECT_LE(report["files"][0]["max_deviation"].get<double>(), 0.001 * (1 + 1e-9));
+    const Scene s = read_scene(dir_ / out);
+    const CheckResult c = check_converted(s, 0.001);
+    for (const auto& f : c.failures) ADD_FAILURE() << modes[k] << ": " << f;
+  }
+  EXPECT_GT(triangles[0], 100);
+  EXPECT_LT(triangles[1], triangles[0]);
 }
 
 TEST_F(Cli, BatchGoesPastABadFileAndReports) {

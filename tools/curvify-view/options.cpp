@@ -99,7 +99,7 @@ Options parse_options(int argc, char** argv) {
                  "Convert a Euclidean input in-process: euclidean|elliptic|spherical|hyperbolic");
   app.add_option("--radius", o.radius, "Curvature radius for --geometry/--compare (source units)");
   app.add_option("--fit", o.fit, "Instead of --radius: the farthest vertex at this curved distance");
-  app.add_option("--refine", o.refine, "Refinement of the in-process conversion: adaptive|uniform|none (the converter's default)");
+  app.add_option("--refine", o.refine, "Refinement of the in-process conversion: adaptive|compact|uniform|none (the converter's default)");
   app.add_option("--aov", aov, "depth: add a float Z channel (.exr) with the geodesic distance "
                                "from the eye in source units (+inf where nothing is hit)");
   app.add_option("--compare", compare, "Side-by-side grid of geometries, e.g. euclidean,elliptic,hyperbolic");
@@ -170,8 +170,9 @@ Options parse_options(int argc, char** argv) {
     if (o.geometry) throw Failure{kUsage, "--compare and --geometry exclude each other"};
     if (!o.camera.empty()) throw Failure{kUsage, "--compare takes --eye/--target, not --camera"};
   }
-  if (!o.refine.empty() && o.refine != "adaptive" && o.refine != "uniform" && o.refine != "none")
-    throw Failure{kUsage, "--refine: '" + o.refine + "' is not adaptive, uniform or none"};
+  if (!o.refine.empty() && o.refine != "adaptive" && o.refine != "compact" && o.refine != "uniform" &&
+      o.refine != "none")
+    throw Failure{kUsage, "--refine: '" + o.refine + "' is not adaptive, compact, uniform or none"};
   if (!o.refine.empty() && !o.geometry && o.compare.empty() && !o.window)
     throw Failure{kUsage, "--refine applies to --geometry, --compare or --window"};
   if (o.columns < 0) throw Failure{kUsage, "--columns must be positive"};

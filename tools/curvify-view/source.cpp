@@ -61,7 +61,7 @@ Scene convert_to(const Scene& source, Geometry g, const Options& options, std::o
   if (!o.radius && !o.fit_distance && is_curved(source)) o.radius = curved_radius(source);
   if (!options.refine.empty()) {
     const std::optional<Refine> refine = parse_refine(options.refine);
-    if (!refine) throw Failure{kUsage, "--refine: '" + options.refine + "' is not adaptive, uniform or none"};
+    if (!refine) throw Failure{kUsage, "--refine: '" + options.refine + "' is not adaptive, compact, uniform or none"};
     o.refine = *refine;
   }
   o.warn = warn;

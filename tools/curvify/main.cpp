@@ -78,9 +78,11 @@ int main(int argc, char** argv) {
                  "baked, hierarchy flattened)")
       ->capture_default_str()
       ->check(CLI::IsMember({"object", "world"}));
-  app.add_option("--refine", refine, "adaptive, uniform or none")
+  app.add_option("--refine", refine,
+                 "adaptive, compact (adaptive, then merges triangles where the tolerance allows: "
+                 "fewer triangles, about twice the time), uniform or none")
       ->capture_default_str()
-      ->check(CLI::IsMember({"adaptive", "uniform", "none"}));
+      ->check(CLI::IsMember({"adaptive", "compact", "uniform", "none"}));
   app.add_option("--tolerance", tolerance,
                  "Largest deviation of a drawn triangle, source units (default 0.001 x the "
                  "scene's bounding-box diagonal)");

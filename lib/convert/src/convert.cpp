@@ -21,6 +21,7 @@ std::optional<Placement> parse_placement(std::string_view name) {
 std::string_view refine_name(Refine r) {
   switch (r) {
     case Refine::adaptive: return "adaptive";
+    case Refine::compact: return "compact";
     case Refine::uniform: return "uniform";
     case Refine::none: return "none";
   }
@@ -29,6 +30,7 @@ std::string_view refine_name(Refine r) {
 
 std::optional<Refine> parse_refine(std::string_view name) {
   if (name == "adaptive") return Refine::adaptive;
+  if (name == "compact") return Refine::compact;
   if (name == "uniform") return Refine::uniform;
   if (name == "none") return Refine::none;
   return std::nullopt;

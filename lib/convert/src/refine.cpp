@@ -5,6 +5,9 @@
 // takes a point of the Euclidean edge (it lies on the ideal surface; the midpoint or, where the
 // edge needs an odd number of pieces, the point that leaves whole pieces, see split_fraction)
 // and one attribute vertex (a "wedge") per distinct pair of corner wedges, so seams stay seams.
+// A wedge on an input edge blends the two wedges at the ends of the cut piece; a wedge inside an
+// input triangle blends that triangle's three corners by its barycentric coordinates, so that no
+// other wedge depends on it (Refine::compact may take it out again, remove_vertices).
 //
 // The surface is kept as a face array with neighbour links across each edge (a face-based
 // half-edge structure, all in flat arrays: a bisection touches the two faces of the edge and
@@ -27,6 +30,12 @@
 // first: a depth-first order can spiral into ever smaller similar triangles around a fixed
 // point), and faces a split or flip touches are measured again, so every output face was
 // measured after its last change.
+//
+// Refine::compact then takes out vertices inside input triangles that the tolerance does not
+// need (remove_vertices): bisection places vertices one edge at a time, and conformity splits
+// leave some where their neighbours would do. A removal retriangulates the vertex's ring, every
+// new edge and face measured, so the output still meets the tolerance everywhere; the input
+// triangles' edges are never touched, so the result stays conforming and closed meshes closed.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -56,6 +65,19 @@ constexpr double kMinFlipShare = 0.05;
 constexpr double kMinCut = 0.2;
 constexpr int kCutSteps = 5;
 
+// remove_vertex: the largest ring it retriangulates, and the least share of the ring's area that
+// each new triangle must hold (as kMinFlipShare, against slivers on collinear ring vertices).
+constexpr int kMaxRing = 10;
+constexpr double kMinRemovalShare = 0.02;
+// remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
+constexpr int kFlipSweeps = 1;
+constexpr double kMinSpokeShare = 0.1;
+// NewWedge::parent_v of a vertex inside one input triangle: parent_u is then the triangle's
+// origin, and its attributes blend the triangle's three corners (see run()).
+constexpr std::uint32_t kInsideTriangle = UINT32_MAX;
+// NewWedge::vertex of a wedge whose vertex remove_vertex took out.
+constexpr std::uint32_t kRemovedVertex = UINT32_MAX;
+
 enum EdgeState : std::uint8_t { kUnknown = 0, kPass = 1, kFail = 2, kStuck = 3 };
 
 struct Face {
@@ -66,18 +88,20 @@ struct Face {
   float edge_s2[3];     // cached edge deviations (s2), valid when edge_state[i] != kUnknown
   float dev_s2;         // the face's deviation when last measured
   std::uint8_t edge_state[3];
-  std::uint8_t queued, touched;
+  std::uint8_t queued, touched, dead;  // dead: removed by remove_vertex, its slot unused
 };
 
 class Refiner {
  public:
-  Refiner(std::span<const Patch> patches, const RefineParams& params);
+  // compact: remove_vertices after the refinement (Refine::compact).
+  Refiner(std::span<const Patch> patches, const RefineParams& params, bool compact);
   RefineResult run();
 
  private:
   struct NewWedge {
-    std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint
-    std::uint32_t vertex;
+    std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint, or
+                                       // (origin, kInsideTriangle)
+    std::uint32_t vertex;              // or kRemovedVertex
     float t;  // the new vertex is parent_u + t (parent_v - parent_u)
   };
   struct WedgePair {
@@ -87,6 +111,23 @@ class Refiner {
   std::uint32_t patch_of(std::uint32_t wedge) const {
     return std::uint32_t(std::upper_bound(wedge_base_.begin(), wedge_base_.end(), wedge) -
                          wedge_base_.begin() - 1);
+  }
+  std::uint32_t patch_of_origin(std::uint32_t origin) const {
+    return std::uint32_t(std::upper_bound(face_base_.begin(), face_base_.end(), origin) -
+                         face_base_.begin() - 1);
+  }
+  std::uint32_t patch_of(const NewWedge& nw) const {
+    return nw.parent_v == kInsideTriangle ? patch_of_origin(nw.parent_u) : patch_of(nw.parent_u);
+  }
+  // The corner wedges (global) of input triangle `origin`.
+  std::array<std::uint32_t, 3> corners_of_origin(std::uint32_t origin) const {
+    const std::uint32_t p = patch_of_origin(origin);
+    const std::size_t t = std::size_t(origin - face_base_[p]) * 3;
+    const auto& idx = patches_[p].indices;
+    return {wedge_base_[p] + idx[t], wedge_base_[p] + idx[t + 1], wedge_base_[p] + idx[t + 2]};
+  }
+  bool is_inside_wedge(std::uint32_t w) const {
+    return w >= original_wedges_ && new_wedges_[w - original_wedges_].parent_v == kInsideTriangle;
   }
   bool edge_fails(std::uint32_t u, std::uint32_t v, double& s2) const {
     if (u > v) std::swap(u, v);
@@ -126,7 +167,9 @@ class Refiner {
   void link_shared(std::uint32_t f);
   void unlink_shared(std::uint32_t f);
   bool split(std::uint32_t f, int i);
-  bool flip(std::uint32_t f, int i);
+  // settled: after refinement, the new faces must meet the tolerance (centroids too) and are
+  // not queued.
+  bool flip(std::uint32_t f, int i, bool settled = false);
   bool split_across_first(std::uint32_t f, int i);
   void relink(std::uint32_t across, std::uint32_t a, std::uint32_t b, std::uint32_t from,
               std::uint32_t to);
@@ -137,6 +180,10 @@ class Refiner {
     if (!x.queued) x.queued = 1, next_.push_back(f);
   }
   void process(std::uint32_t f);
+  void remove_vertices();
+  bool remove_vertex(std::uint32_t vertex, convert_detail::HugeVector<std::uint32_t>& face_at);
+  std::uint32_t removal_ring_[kMaxRing];  // the ring of the last vertex removed
+  int removal_ring_size_ = 0;
   // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
   // only failures are inner edges or its centroid waits for the second phase.
   void defer(std::uint32_t f) { deferred_.push_back(f); }
@@ -149,11 +196,15 @@ class Refiner {
   }
 
   const RefineParams params_;
+  const bool compact_;
   DeviationContext ctx_;
   std::span<const Patch> patches_;
   std::vector<std::uint32_t> wedge_base_;  // first global wedge of each patch
   std::vector<std::uint32_t> face_base_;   // first origin of each patch
   std::uint32_t original_wedges_ = 0;
+  std::uint32_t original_vertices_ = 0;
+  // Per input triangle: not degenerate, so a point inside it has barycentric coordinates.
+  std::vector<std::uint8_t> has_area_;
 
   convert_detail::ChunkedArray<Vec3> pos_;  // welded vertices
   convert_detail::ChunkedArray<Point4> p4_;
@@ -176,8 +227,8 @@ class Refiner {
   std::size_t precision_limited_ = 0;
 };
 
-Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params)
-    : params_(params), patches_(patches) {
+Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params, bool compact)
+    : params_(params), compact_(compact), patches_(patches) {
   ctx_.g = params.geometry;
   ctx_.inv_radius = 1.0 / params.radius;
   ctx_.tolerance = params.tolerance / params.radius;
@@ -197,6 +248,7 @@ Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params)
     const std::vector<std::uint32_t> ids = convert_detail::weld_positions(all, welded);
     for (const std::uint32_t id : ids) wedge_vertex_.push_back(id);
     for (const Vec3& p : welded) pos_.push_back(p), p4_.push_back(ctx_.port(p));
+    original_vertices_ = std::uint32_t(welded.size());
   }
   all = {};
   (void)n_faces;
@@ -213,6 +265,12 @@ Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params)
         f.v[k] = wedge_vertex_[f.w[k]];
       }
       f.origin = origin;
+      {
+        const Vec3 a = pos_[f.v[0]], e0 = pos_[f.v[1]] - a, e1 = pos_[f.v[2]] - a;
+        const Vec3 n = cross(e0, e1);
+        const double l2 = std::max(dot(e0, e0), dot(e1, e1));
+        has_area_.push_back(dot(n, n) > 1e-12 * l2 * l2);
+      }
       if (f.v[0] != f.v[1] && f.v[1] != f.v[2] && f.v[0] != f.v[2]) {
         std::array<std::uint32_t, 3> key = {f.v[0], f.v[1], f.v[2]};
         std::sort(key.begin(), key.end());
@@ -398,6 +456,11 @@ bool Refiner::split(std::uint32_t f, int i) {
   // c0 c1: A = (c0, m, c2) stays in place, B = (m, c1, c2) is new.
   const std::uint32_t g = faces_[f].nb[i];
   const int j = g < kZero ? slot_of(faces_[g], u, v) : -1;
+  // A cut inside one input triangle: its wedge blends the triangle's corners directly, so that
+  // no other wedge depends on it and remove_vertex may take it out again.
+  const std::uint32_t origin = faces_[f].origin;
+  const bool inside = g < kZero && faces_[g].origin == origin && has_area_[origin];
+  const std::size_t first_new_wedge = new_wedges_.size();
   std::uint32_t halves[2][2];  // [side][0: the half holding the edge's first vertex, 1: second]
   const std::uint32_t sides[2] = {f, g < kZero ? g : kBoundary};
   const int slots[2] = {i, j};
@@ -440,6 +503,9 @@ bool Refiner::split(std::uint32_t f, int i) {
     queue(x);
     queue(b);
   }
+  if (inside)
+    for (std::size_t k = first_new_wedge; k < new_wedges_.size(); ++k)
+      new_wedges_[k].parent_u = origin, new_wedges_[k].parent_v = kInsideTriangle;
   // Link the halves across the split edge: the u halves together, the v halves together.
   for (int h = 0; h < 2; ++h) {
     const std::uint32_t a = halves[0][h];
@@ -518,7 +584,7 @@ void Refiner::relink(std::uint32_t across, std::uint32_t a, std::uint32_t b, std
 // triangle (the two faces are coplanar, so the Euclidean surface and its attributes stay
 // exactly as they were) and only for a strictly convex quad. Flips strictly decrease the sum of
 // the edges' (fixed) deviations, so they cannot cycle.
-bool Refiner::flip(std::uint32_t f, int i) {
+bool Refiner::flip(std::uint32_t f, int i, bool settled) {
   const std::uint32_t g = faces_[f].nb[i];
   if (g >= kZero || faces_[g].origin != faces_[f].origin) return false;
   const Face x = faces_[f], y = faces_[g];
@@ -551,12 +617,24 @@ bool Refiner::flip(std::uint32_t f, int i) {
   G.nb[0] = y.nb[j2], G.edge_state[0] = y.edge_state[j2], G.edge_s2[0] = y.edge_s2[j2];
   G.nb[1] = x.nb[i1], G.edge_state[1] = x.edge_state[i1], G.edge_s2[1] = x.edge_s2[i1];
   G.nb[2] = f, G.edge_state[2] = F.edge_state[1], G.edge_s2[2] = F.edge_s2[1];
+  if (settled) {
+    double dev[2];
+    const Face* both[2] = {&F, &G};
+    for (int k = 0; k < 2; ++k) {
+      const Face& h = *both[k];
+      dev[k] = std::max({double(h.edge_s2[0]), double(h.edge_s2[1]), double(h.edge_s2[2]),
+                         ctx_.centroid_s2(pos_[h.v[0]], pos_[h.v[1]], pos_[h.v[2]], p4_[h.v[0]],
+                                          p4_[h.v[1]], p4_[h.v[2]])});
+      if (dev[k] > ctx_.tolerance_s2) return false;
+    }
+    F.dev_s2 = float(dev[0]), G.dev_s2 = float(dev[1]);
+    F.touched = G.touched = 1;
+  }
   faces_[f] = F;
   faces_[g] = G;
   relink(F.nb[0], a, d, g, f);
   relink(G.nb[1], b, c, f, g);
-  queue(f);
-  queue(g);
+  if (!settled) queue(f), queue(g);
   return true;
 }
 
@@ -742,6 +820,249 @@ void Refiner::process(std::uint32_t f) {
   }
 }
 
+// Takes out vertices inside input triangles that refinement no longer needs: after the last
+// split a vertex may sit where the triangles around it could be merged and still meet the
+// tolerance (bisection places vertices one edge at a time, so a k x k pattern of pieces often
+// ends with more inner vertices than it needs). Each removal retriangulates the vertex's ring
+// (remove_vertex) and saves two triangles. Vertices in index order, rounds until none goes.
+void Refiner::remove_vertices() {
+  // Rounds: every new vertex, then the ring vertices of the ones removed (their rings changed).
+  // The first round takes the vertices in the order of their first face, so that consecutive
+  // rings lie close together in memory (in vertex order every ring walk misses the cache).
+  convert_detail::HugeVector<std::uint32_t> face_at(pos_.size(), kBoundary);
+  convert_detail::HugeVector<std::uint32_t> round, next;
+  std::vector<std::uint8_t> listed(pos_.size(), 0);
+  auto list = [&](std::uint32_t r) {
+    if (r >= original_vertices_ && !listed[r]) listed[r] = 1, next.push_back(r);
+  };
+  for (std::uint32_t f = 0; f < faces_.size(); ++f)
+    for (const std::uint32_t v : faces_[f].v)
+      if (face_at[v] == kBoundary) face_at[v] = f, round.push_back(v);
+  round.erase(std::remove_if(round.begin(), round.end(),
+                             [&](std::uint32_t v) { return v < original_vertices_; }),
+              round.end());
+  for (int sweep = 0;; ++sweep) {
+    while (!round.empty()) {
+      next.clear();
+      for (const std::uint32_t v : round) {
+        listed[v] = 0;
+        if (face_at[v] == kBoundary || !remove_vertex(v, face_at)) continue;
+        for (int k = 0; k < removal_ring_size_; ++k) list(removal_ring_[k]);
+      }
+      std::sort(next.begin(), next.end());
+      std::swap(round, next);
+    }
+    if (sweep == kFlipSweeps) break;
+    // Flips inside input triangles to diagonals that deviate less give the rings of their
+    // corners another chance.
+    next.clear();
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        if (faces_[f].dead || faces_[f].nb[i] >= kZero || faces_[f].nb[i] < f) continue;
+        const std::uint32_t g = faces_[f].nb[i];
+        if (!flip(f, i, true)) continue;
+        for (const std::uint32_t h : {f, g})
+          for (const std::uint32_t v : faces_[h].v) face_at[v] = h, list(v);
+        break;
+      }
+    std::sort(next.begin(), next.end());
+    std::swap(round, next);
+    if (round.empty()) break;
+  }
+}
+
+// Removes `vertex` if it lies inside one input triangle and its ring has a triangulation whose
+// every new edge and triangle meets the tolerance (the best by max deviation, by dynamic
+// programming over the ring polygon). The ring's own edges stay as they are.
+bool Refiner::remove_vertex(std::uint32_t vertex,
+                            convert_detail::HugeVector<std::uint32_t>& face_at) {
+  const std::uint32_t f0 = face_at[vertex];
+  std::uint32_t star[kMaxRing], ring[kMaxRing], ring_w[kMaxRing];
+  float spoke[kMaxRing];  // s2 of edge (vertex, ring[i])
+  struct Outer {
+    std::uint32_t nb;
+    std::uint8_t state;
+    float s2;
+  } outer[kMaxRing];  // across ring edge (ring[i], ring[i + 1])
+  int n = 0;
+  const std::uint32_t origin = faces_[f0].origin;
+  std::uint32_t wedge = kBoundary, last_w = kBoundary;
+  std::uint32_t f = f0;
+  do {
+    if (n == kMaxRing) return false;
+    const Face& x = faces_[f];
+    int k = 0;
+    while (k < 3 && x.v[k] != vertex) ++k;
+    if (k == 3 || x.origin != origin) return false;
+    if (n == 0) {
+      wedge = x.w[k];
+      if (!is_inside_wedge(wedge)) return false;
+    } else if (x.w[k] != wedge || x.w[(k + 1) % 3] != last_w) {
+      return false;
+    }
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    star[n] = f, ring[n] = x.v[k1], ring_w[n] = x.w[k1];
+    spoke[n] = x.edge_s2[k];
+    outer[n] = {x.nb[k1], x.edge_state[k1], x.edge_s2[k1]};
+    if (outer[n].nb == kZero) return false;
+    last_w = x.w[k2];
+    ++n;
+    f = x.nb[k2];
+    if (f >= kZero) return false;
+  } while (f != f0);
+  if (n < 3 || last_w != ring_w[0]) return false;
+  // A vertex whose every edge deviates more than kMinSpokeShare of the tolerance (about a third
+  // of it: s2 grows with the square) has never been removable in the benchmark scenes: its ring's
+  // diagonals are longer still. Skipping it saves the diagonals' measurements.
+  if (!(*std::min_element(spoke, spoke + n) < kMinSpokeShare * ctx_.tolerance_s2)) return false;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if (ring[a] == ring[b]) return false;
+
+  const Vec3 pv = pos_[vertex];
+  Vec3 normal{0, 0, 0};
+  for (int a = 0; a < n; ++a) normal = normal + cross(pos_[ring[a]] - pv, pos_[ring[(a + 1) % n]] - pv);
+  const double area2 = std::sqrt(dot(normal, normal));  // twice the ring's area
+  if (!(area2 > 0)) return false;
+  normal = normal * (1 / area2);
+
+  // s2 of diagonal (a, b), a < b, measured once: NaN unknown, INFINITY failing.
+  double diag[kMaxRing][kMaxRing];
+  for (auto& row : diag)
+    for (double& d : row) d = NAN;
+  auto diagonal = [&](int a, int b) {
+    if (b == a + 1 || (a == 0 && b == n - 1)) return 0.0;  // a ring edge: it stays
+    double& d = diag[a][b];
+    if (std::isnan(d)) {
+      double s2 = 0;
+      d = edge_fails(ring[a], ring[b], s2) ? INFINITY : s2;
+    }
+    return d;
+  };
+  // The triangles whose centroid was found too far from its plane (rare: the DP ranks by edges
+  // alone, and the chosen triangles' centroids are measured afterwards).
+  std::uint32_t rejected[4];
+  int n_rejected = 0;
+  auto code = [](int a, int c, int b) { return std::uint32_t(a | c << 8 | b << 16); };
+  auto triangle = [&](int a, int c, int b) {  // a < c < b, the ring's orientation
+    const Vec3 &pa = pos_[ring[a]], &pc = pos_[ring[c]], &pb = pos_[ring[b]];
+    if (!(dot(cross(pc - pa, pb - pa), normal) > kMinRemovalShare * area2)) return double(INFINITY);
+    for (int r = 0; r < n_rejected; ++r)
+      if (rejected[r] == code(a, c, b)) return double(INFINITY);
+    const double e = std::max({diagonal(a, c), diagonal(c, b), diagonal(a, b)});
+    return e > ctx_.tolerance_s2 ? double(INFINITY) : e;
+  };
+  // best[a][b]: the least max edge deviation of a triangulation of ring[a..b]; pick: its apex.
+  double best[kMaxRing][kMaxRing];
+  std::int8_t pick[kMaxRing][kMaxRing];
+  struct Tri {
+    int c[3];
+  };
+  Tri tris[kMaxRing];
+  double centroid[kMaxRing];
+  int n_tris = 0;
+  // First the fan from the nearest ring vertex (the edge collapse onto it): n - 3 diagonals,
+  // and it is what takes out a vertex that a split placed close to another. Then the DP.
+  const int apex = int(std::min_element(spoke, spoke + n) - spoke);
+  auto fan = [&] {
+    n_tris = 0;
+    for (int i = 1; i + 1 < n; ++i) {
+      const int b = (apex + i) % n, c = (apex + i + 1) % n;
+      const int lo = std::min({apex, b, c}), hi = std::max({apex, b, c});
+      const int mid = apex + b + c - lo - hi;
+      if (!(triangle(lo, mid, hi) <= ctx_.tolerance_s2)) return false;
+      tris[n_tris] = {{apex, b, c}};
+      centroid[n_tris] = ctx_.centroid_s2(pos_[ring[apex]], pos_[ring[b]], pos_[ring[c]],
+                                          p4_[ring[apex]], p4_[ring[b]], p4_[ring[c]]);
+      if (centroid[n_tris] > ctx_.tolerance_s2) return false;
+      ++n_tris;
+    }
+    return true;
+  };
+  const bool fanned = fan();
+  for (; !fanned;) {
+    for (int a = 0; a + 1 < n; ++a) best[a][a + 1] = 0;
+    for (int len = 2; len < n; ++len)
+      for (int a = 0; a + len < n; ++a) {
+        const int b = a + len;
+        best[a][b] = INFINITY, pick[a][b] = -1;
+        for (int c = a + 1; c < b; ++c) {
+          const double sub = std::max(best[a][c], best[c][b]);
+          if (!(sub < best[a][b])) continue;
+          const double cost = std::max(sub, triangle(a, c, b));
+          if (cost < best[a][b]) best[a][b] = cost, pick[a][b] = std::int8_t(c);
+        }
+      }
+    if (!(best[0][n - 1] <= ctx_.tolerance_s2)) return false;
+    n_tris = 0;
+    int stack[kMaxRing][2], top = 0;
+    stack[top][0] = 0, stack[top][1] = n - 1, ++top;
+    while (top > 0) {
+      --top;
+      const int a = stack[top][0], b = stack[top][1];
+      if (b - a < 2) continue;
+      const int c = pick[a][b];
+      tris[n_tris++] = {{a, c, b}};
+      stack[top][0] = a, stack[top][1] = c, ++top;
+      stack[top][0] = c, stack[top][1] = b, ++top;
+    }
+    int failed = -1;
+    for (int t = 0; t < n_tris && failed < 0; ++t) {
+      const int a = tris[t].c[0], c = tris[t].c[1], b = tris[t].c[2];
+      centroid[t] = ctx_.centroid_s2(pos_[ring[a]], pos_[ring[c]], pos_[ring[b]], p4_[ring[a]],
+                                     p4_[ring[c]], p4_[ring[b]]);
+      if (centroid[t] > ctx_.tolerance_s2) failed = t;
+    }
+    if (failed < 0) break;
+    if (n_rejected == 4) return false;
+    rejected[n_rejected++] = code(tris[failed].c[0], tris[failed].c[1], tris[failed].c[2]);
+  }
+
+  // The new faces take the first n - 2 slots of the star; the last two die.
+  std::int8_t diag_face[kMaxRing][kMaxRing];  // the first new face holding diagonal (a, b)
+  std::int8_t diag_slot[kMaxRing][kMaxRing];
+  for (auto& row : diag_face)
+    for (auto& d : row) d = -1;
+  for (int t = 0; t < n_tris; ++t) {
+    const std::uint32_t id = star[t];
+    Face F{};
+    F.origin = origin;
+    F.touched = 1;
+    double dev = 0;
+    for (int k = 0; k < 3; ++k) F.v[k] = ring[tris[t].c[k]], F.w[k] = ring_w[tris[t].c[k]];
+    for (int k = 0; k < 3; ++k) {
+      int a = tris[t].c[k], b = tris[t].c[(k + 1) % 3];
+      if (a > b) std::swap(a, b);
+      const int ring_edge = b == a + 1 ? a : (a == 0 && b == n - 1) ? n - 1 : -1;
+      if (ring_edge >= 0) {
+        const Outer& o = outer[ring_edge];
+        F.nb[k] = o.nb, F.edge_state[k] = o.state, F.edge_s2[k] = o.s2;
+        relink(o.nb, ring[a], ring[b], star[ring_edge], id);
+      } else {
+        F.edge_state[k] = kPass, F.edge_s2[k] = float(diag[a][b]);
+        if (diag_face[a][b] < 0) {
+          diag_face[a][b] = std::int8_t(t), diag_slot[a][b] = std::int8_t(k);
+          F.nb[k] = kBoundary;  // linked when the other face comes
+        } else {
+          const std::uint32_t other = star[diag_face[a][b]];
+          F.nb[k] = other;
+          faces_[other].nb[diag_slot[a][b]] = id;
+        }
+      }
+      dev = std::max(dev, double(F.edge_s2[k]));
+    }
+    F.dev_s2 = float(std::max(dev, centroid[t]));
+    faces_[id] = F;
+    for (const std::uint32_t v : F.v) face_at[v] = id;
+  }
+  for (int t = n_tris; t < n; ++t) faces_[star[t]].dead = 1;
+  face_at[vertex] = kBoundary;
+  new_wedges_[wedge - original_wedges_].vertex = kRemovedVertex;
+  removal_ring_size_ = n;
+  std::copy(ring, ring + n, removal_ring_);
+  return true;
+}
+
 RefineResult Refiner::run() {
   check_budget();
   // Rounds: every face, then the faces the previous round touched.
@@ -765,21 +1086,24 @@ RefineResult Refiner::run() {
       if (!faces_[f].queued) faces_[f].queued = 1, round.push_back(f);
     deferred_ = {};
   }
+  if (compact_) remove_vertices();
 
   // Leaders' faces by origin, for the followers.
   const std::uint32_t n_origins = face_base_.back();
   convert_detail::HugeVector<std::uint32_t> start(n_origins + 1, 0);
-  for (std::size_t f = 0; f < faces_.size(); ++f) ++start[faces_[f].origin + 1];
+  for (std::size_t f = 0; f < faces_.size(); ++f) start[faces_[f].origin + 1] += !faces_[f].dead;
   for (std::uint32_t i = 0; i < n_origins; ++i) start[i + 1] += start[i];
-  convert_detail::HugeVector<std::uint32_t> order(faces_.size());
+  convert_detail::HugeVector<std::uint32_t> order(faces_.size());  // live faces by origin
   {
     convert_detail::HugeVector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t f = 0; f < faces_.size(); ++f) order[fill[faces_[f].origin]++] = f;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+      if (!faces_[f].dead) order[fill[faces_[f].origin]++] = f;
+    order.resize(start[n_origins]);
   }
   RefineResult result;
   double max_s2 = 0;
   for (std::size_t f = 0; f < faces_.size(); ++f)
-    max_s2 = std::max(max_s2, double(faces_[f].dev_s2));
+    if (!faces_[f].dead) max_s2 = std::max(max_s2, double(faces_[f].dev_s2));
   result.max_deviation = ctx_.distance_of(max_s2) * params_.radius;
   result.precision_limited_edges = precision_limited_;
   result.nonmanifold_edges = nonmanifold_edges_;
@@ -803,8 +1127,21 @@ RefineResult Refiner::run() {
       }
       if (const auto it = mapped.find(w); it != mapped.end()) return it->second;
       const NewWedge nw = new_wedges_[w - original_wedges_];
-      const std::uint32_t mu = self(self, nw.parent_u), mv = self(self, nw.parent_v);
       std::uint32_t id = w;
+      if (nw.parent_v == kInsideTriangle) {
+        // Inside the leader's triangle: a blend of the follower's own corners, unless they are
+        // the leader's.
+        bool same = true;
+        for (const std::uint32_t c : corners_of_origin(nw.parent_u)) same = same && self(self, c) == c;
+        if (!same) {
+          id = original_wedges_ + std::uint32_t(new_wedges_.size());
+          new_wedges_.push_back({fl.origin, kInsideTriangle, nw.vertex, 0.0f});
+          wedge_vertex_.push_back(nw.vertex);
+        }
+        mapped.emplace(w, id);
+        return id;
+      }
+      const std::uint32_t mu = self(self, nw.parent_u), mv = self(self, nw.parent_v);
       if (mu != nw.parent_u || mv != nw.parent_v) {
         id = original_wedges_ + std::uint32_t(new_wedges_.size());
         new_wedges_.push_back({mu, mv, nw.vertex, nw.t});
@@ -849,11 +1186,13 @@ RefineResult Refiner::run() {
   if (!out_origin.empty()) {
     const std::uint32_t total = n_faces + std::uint32_t(out_origin.size());
     out_start.assign(n_origins + 1, 0);
-    for (std::uint32_t f = 0; f < total; ++f) ++out_start[origin_of(f) + 1];
+    auto live = [&](std::uint32_t f) { return f >= n_faces || !faces_[f].dead; };
+    for (std::uint32_t f = 0; f < total; ++f) out_start[origin_of(f) + 1] += live(f);
     for (std::uint32_t i = 0; i < n_origins; ++i) out_start[i + 1] += out_start[i];
-    out_order.resize(total);
+    out_order.resize(out_start[n_origins]);
     convert_detail::HugeVector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
-    for (std::uint32_t f = 0; f < total; ++f) out_order[fill[origin_of(f)]++] = f;
+    for (std::uint32_t f = 0; f < total; ++f)
+      if (live(f)) out_order[fill[origin_of(f)]++] = f;
   } else {
     out_start.swap(start);
     out_order.swap(order);
@@ -863,7 +1202,8 @@ RefineResult Refiner::run() {
   result.patches.resize(patches_.size());
   {
     std::vector<std::size_t> per_patch(patches_.size(), 0);
-    for (std::size_t k = 0; k < new_wedges_.size(); ++k) ++per_patch[patch_of(new_wedges_[k].parent_u)];
+    for (std::size_t k = 0; k < new_wedges_.size(); ++k)
+      if (new_wedges_[k].vertex != kRemovedVertex) ++per_patch[patch_of(new_wedges_[k])];
     for (std::size_t p = 0; p < patches_.size(); ++p) {
       result.patches[p].new_vertices.reserve(per_patch[p]);
       result.patches[p].new_positions.reserve(per_patch[p]);
@@ -872,7 +1212,8 @@ RefineResult Refiner::run() {
   convert_detail::HugeVector<std::uint32_t> local(new_wedges_.size());
   for (std::size_t k = 0; k < new_wedges_.size(); ++k) {
     const NewWedge& nw = new_wedges_[k];
-    const std::uint32_t p = patch_of(nw.parent_u);
+    if (nw.vertex == kRemovedVertex) continue;
+    const std::uint32_t p = patch_of(nw);
     RefinedPatch& out = result.patches[p];
     const std::uint32_t base = wedge_base_[p];
     auto to_local = [&](std::uint32_t wedge) {
@@ -880,9 +1221,22 @@ RefineResult Refiner::run() {
     };
     local[k] = std::uint32_t(patches_[p].positions.size() + out.new_vertices.size());
     VertexRecipe r;
-    r.parent[0] = r.parent[2] = to_local(nw.parent_u);
-    r.parent[1] = to_local(nw.parent_v);
-    r.w1 = double(nw.t);
+    if (nw.parent_v == kInsideTriangle) {
+      // Barycentric coordinates of the point in its input triangle (has_area_: not degenerate).
+      const std::array<std::uint32_t, 3> c = corners_of_origin(nw.parent_u);
+      const Vec3 a = pos_[wedge_vertex_[c[0]]];
+      const Vec3 e0 = pos_[wedge_vertex_[c[1]]] - a, e1 = pos_[wedge_vertex_[c[2]]] - a;
+      const Vec3 d = pos_[nw.vertex] - a;
+      const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1);
+      const double d20 = dot(d, e0), d21 = dot(d, e1), den = d00 * d11 - d01 * d01;
+      for (int j = 0; j < 3; ++j) r.parent[j] = c[j] - base;
+      r.w1 = (d11 * d20 - d01 * d21) / den;
+      r.w2 = (d00 * d21 - d01 * d20) / den;
+    } else {
+      r.parent[0] = r.parent[2] = to_local(nw.parent_u);
+      r.parent[1] = to_local(nw.parent_v);
+      r.w1 = double(nw.t);
+    }
     out.new_vertices.push_back(r);
     out.new_positions.push_back(pos_[nw.vertex]);
   }
@@ -924,7 +1278,7 @@ RefineResult refine_triangles(std::span<const Patch> patches, const RefineParams
       r.patches[i].indices.assign(patches[i].indices.begin(), patches[i].indices.end());
     return r;
   }
-  Refiner refiner(patches, params);
+  Refiner refiner(patches, params, mode == Refine::compact);
   return refiner.run();
 }
 

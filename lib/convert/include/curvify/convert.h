@@ -35,14 +35,16 @@ inline constexpr std::string_view kCurvedSpaceExtension = "CURVIFY_curved_space"
 enum class Placement { object, world };
 
 // Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
-// tolerance. Uniform: split every edge of a mesh into the same number of parts, the smallest
-// that meets the tolerance (the baseline of bench/convert). None: port only.
-enum class Refine { adaptive, uniform, none };
+// tolerance. Compact: adaptive, then take out the vertices inside input triangles that the
+// tolerance does not need (fewer triangles for about twice the time; lines as adaptive).
+// Uniform: split every edge of a mesh into the same number of parts, the smallest that meets
+// the tolerance (the baseline of bench/convert). None: port only.
+enum class Refine { adaptive, compact, uniform, none };
 
 // Names as on the command line; parse_* return nullopt for any other string.
 std::string_view placement_name(Placement p);  // "object", "world"
 std::optional<Placement> parse_placement(std::string_view name);
-std::string_view refine_name(Refine r);  // "adaptive", "uniform", "none"
+std::string_view refine_name(Refine r);  // "adaptive", "compact", "uniform", "none"
 std::optional<Refine> parse_refine(std::string_view name);
 
 // What convert_scene does; the defaults are the curvify tool's.
