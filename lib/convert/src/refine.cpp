@@ -45,6 +45,12 @@
 
 #include "convert_internal.h"
 
+
+
+
+
+
+
 namespace curvify {
 
 namespace {
@@ -69,6 +75,8 @@ constexpr int kCutSteps = 5;
 // each new triangle must hold (as kMinFlipShare, against slivers on collinear ring vertices).
 constexpr int kMaxRing = 10;
 constexpr double kMinRemovalShare = 0.02;
+// run: how many faces of a round ahead to fetch a face, and its neighbours and vertices.
+constexpr std::size_t kPrefetchFace = 8, kPrefetchAround = 4;
 // remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
 constexpr int kFlipSweeps = 1;
 constexpr double kMinSpokeShare = 0.1;
@@ -844,7 +852,20 @@ void Refiner::remove_vertices() {
   for (int sweep = 0;; ++sweep) {
     while (!round.empty()) {
       next.clear();
-      for (const std::uint32_t v : round) {
+      for (std::size_t i = 0; i < round.size(); ++i) {
+        // As in run: fetch the next vertices' first faces, their neighbours and vertices.
+        if (i + 2 * kPrefetchFace < round.size()) __builtin_prefetch(&face_at[round[i + 2 * kPrefetchFace]]);
+        if (i + kPrefetchFace < round.size() && face_at[round[i + kPrefetchFace]] != kBoundary)
+          __builtin_prefetch(&faces_[face_at[round[i + kPrefetchFace]]]);
+        if (i + kPrefetchAround < round.size() && face_at[round[i + kPrefetchAround]] != kBoundary) {
+          const Face& ahead = faces_[face_at[round[i + kPrefetchAround]]];
+          for (int k = 0; k < 3; ++k) {
+            if (ahead.nb[k] < kZero) __builtin_prefetch(&faces_[ahead.nb[k]]);
+            __builtin_prefetch(&pos_[ahead.v[k]]);
+            __builtin_prefetch(&p4_[ahead.v[k]]);
+          }
+        }
+        const std::uint32_t v = round[i];
         listed[v] = 0;
         if (face_at[v] == kBoundary || !remove_vertex(v, face_at)) continue;
         for (int k = 0; k < removal_ring_size_; ++k) list(removal_ring_[k]);
@@ -1072,7 +1093,20 @@ RefineResult Refiner::run() {
   for (;;) {
     while (!round.empty()) {
       next_.clear();
-      for (const std::uint32_t f : round) {
+      for (std::size_t i = 0; i < round.size(); ++i) {
+        // The faces of a round lie anywhere in the face array, and process reads each face's
+        // neighbours and vertices: fetch them ahead (memory-bound otherwise; 22% of the time on
+        // the far floor).
+        if (i + kPrefetchFace < round.size()) __builtin_prefetch(&faces_[round[i + kPrefetchFace]]);
+        if (i + kPrefetchAround < round.size()) {
+          const Face& ahead = faces_[round[i + kPrefetchAround]];
+          for (int k = 0; k < 3; ++k) {
+            if (ahead.nb[k] < kZero) __builtin_prefetch(&faces_[ahead.nb[k]]);
+            __builtin_prefetch(&pos_[ahead.v[k]]);
+            __builtin_prefetch(&p4_[ahead.v[k]]);
+          }
+        }
+        const std::uint32_t f = round[i];
         faces_[f].queued = 0;
         process(f);
       }
