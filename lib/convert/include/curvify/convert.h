@@ -36,7 +36,7 @@ enum class Placement { object, world };
 
 // Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
 // tolerance. Compact: adaptive, then take out the vertices inside input triangles that the
-// tolerance does not need (fewer triangles for about twice the time; lines as adaptive).
+// tolerance does not need (fewer triangles for about 2.5 times the time; lines as adaptive).
 // Uniform: split every edge of a mesh into the same number of parts, the smallest that meets
 // the tolerance (the baseline of bench/convert). None: port only.
 enum class Refine { adaptive, compact, uniform, none };
