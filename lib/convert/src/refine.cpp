@@ -45,12 +45,6 @@
 
 #include "convert_internal.h"
 
-
-
-
-
-
-
 namespace curvify {
 
 namespace {
@@ -75,7 +69,7 @@ constexpr int kCutSteps = 5;
 // each new triangle must hold (as kMinFlipShare, against slivers on collinear ring vertices).
 constexpr int kMaxRing = 10;
 constexpr double kMinRemovalShare = 0.02;
-// run: how many faces of a round ahead to fetch a face, and its neighbours and vertices.
+// run, remove_vertices: how many visits ahead to fetch a face, and its neighbours and vertices.
 constexpr std::size_t kPrefetchFace = 8, kPrefetchAround = 4;
 // remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
 constexpr int kFlipSweeps = 1;
@@ -188,6 +182,19 @@ class Refiner {
     if (!x.queued) x.queued = 1, next_.push_back(f);
   }
   void process(std::uint32_t f);
+  // Rounds visit faces that lie anywhere in the face array, and each visit reads the face's
+  // neighbours and vertices: the loops fetch a face kPrefetchFace visits ahead (prefetch_face)
+  // and its neighbours and vertices kPrefetchAround ahead (prefetch_around). Forced inline: as
+  // calls, the refinement loop ran about 20% slower (best of three, 533 ms against 435 ms).
+  [[gnu::always_inline]] void prefetch_face(std::uint32_t f) const { __builtin_prefetch(&faces_[f]); }
+  [[gnu::always_inline]] void prefetch_around(std::uint32_t f) const {
+    const Face& x = faces_[f];
+    for (int k = 0; k < 3; ++k) {
+      if (x.nb[k] < kZero) __builtin_prefetch(&faces_[x.nb[k]]);
+      __builtin_prefetch(&pos_[x.v[k]]);
+      __builtin_prefetch(&p4_[x.v[k]]);
+    }
+  }
   void remove_vertices();
   bool remove_vertex(std::uint32_t vertex, convert_detail::HugeVector<std::uint32_t>& face_at);
   std::uint32_t removal_ring_[kMaxRing];  // the ring of the last vertex removed
@@ -832,7 +839,7 @@ void Refiner::process(std::uint32_t f) {
 // split a vertex may sit where the triangles around it could be merged and still meet the
 // tolerance (bisection places vertices one edge at a time, so a k x k pattern of pieces often
 // ends with more inner vertices than it needs). Each removal retriangulates the vertex's ring
-// (remove_vertex) and saves two triangles. Vertices in index order, rounds until none goes.
+// (remove_vertex) and saves two triangles. Rounds until none goes, then a flip sweep and again.
 void Refiner::remove_vertices() {
   // Rounds: every new vertex, then the ring vertices of the ones removed (their rings changed).
   // The first round takes the vertices in the order of their first face, so that consecutive
@@ -853,18 +860,13 @@ void Refiner::remove_vertices() {
     while (!round.empty()) {
       next.clear();
       for (std::size_t i = 0; i < round.size(); ++i) {
-        // As in run: fetch the next vertices' first faces, their neighbours and vertices.
-        if (i + 2 * kPrefetchFace < round.size()) __builtin_prefetch(&face_at[round[i + 2 * kPrefetchFace]]);
+        // As in run, on the next vertices' first faces (face_at itself further ahead).
+        if (i + 2 * kPrefetchFace < round.size())
+          __builtin_prefetch(&face_at[round[i + 2 * kPrefetchFace]]);
         if (i + kPrefetchFace < round.size() && face_at[round[i + kPrefetchFace]] != kBoundary)
-          __builtin_prefetch(&faces_[face_at[round[i + kPrefetchFace]]]);
-        if (i + kPrefetchAround < round.size() && face_at[round[i + kPrefetchAround]] != kBoundary) {
-          const Face& ahead = faces_[face_at[round[i + kPrefetchAround]]];
-          for (int k = 0; k < 3; ++k) {
-            if (ahead.nb[k] < kZero) __builtin_prefetch(&faces_[ahead.nb[k]]);
-            __builtin_prefetch(&pos_[ahead.v[k]]);
-            __builtin_prefetch(&p4_[ahead.v[k]]);
-          }
-        }
+          prefetch_face(face_at[round[i + kPrefetchFace]]);
+        if (i + kPrefetchAround < round.size() && face_at[round[i + kPrefetchAround]] != kBoundary)
+          prefetch_around(face_at[round[i + kPrefetchAround]]);
         const std::uint32_t v = round[i];
         listed[v] = 0;
         if (face_at[v] == kBoundary || !remove_vertex(v, face_at)) continue;
@@ -935,14 +937,16 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
   // A vertex whose every edge deviates more than kMinSpokeShare of the tolerance (about a third
   // of it: s2 grows with the square) has never been removable in the benchmark scenes: its ring's
   // diagonals are longer still. Skipping it saves the diagonals' measurements.
-  if (!(*std::min_element(spoke, spoke + n) < kMinSpokeShare * ctx_.tolerance_s2)) return false;
+  const int apex = int(std::min_element(spoke, spoke + n) - spoke);  // the nearest ring vertex
+  if (!(spoke[apex] < kMinSpokeShare * ctx_.tolerance_s2)) return false;
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b)
       if (ring[a] == ring[b]) return false;
 
   const Vec3 pv = pos_[vertex];
   Vec3 normal{0, 0, 0};
-  for (int a = 0; a < n; ++a) normal = normal + cross(pos_[ring[a]] - pv, pos_[ring[(a + 1) % n]] - pv);
+  for (int a = 0; a < n; ++a)
+    normal = normal + cross(pos_[ring[a]] - pv, pos_[ring[(a + 1) % n]] - pv);
   const double area2 = std::sqrt(dot(normal, normal));  // twice the ring's area
   if (!(area2 > 0)) return false;
   normal = normal * (1 / area2);
@@ -982,9 +986,12 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
   Tri tris[kMaxRing];
   double centroid[kMaxRing];
   int n_tris = 0;
+  auto centroid_of = [&](int a, int b, int c) {
+    return ctx_.centroid_s2(pos_[ring[a]], pos_[ring[b]], pos_[ring[c]], p4_[ring[a]],
+                            p4_[ring[b]], p4_[ring[c]]);
+  };
   // First the fan from the nearest ring vertex (the edge collapse onto it): n - 3 diagonals,
   // and it is what takes out a vertex that a split placed close to another. Then the DP.
-  const int apex = int(std::min_element(spoke, spoke + n) - spoke);
   auto fan = [&] {
     n_tris = 0;
     for (int i = 1; i + 1 < n; ++i) {
@@ -993,8 +1000,7 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
       const int mid = apex + b + c - lo - hi;
       if (!(triangle(lo, mid, hi) <= ctx_.tolerance_s2)) return false;
       tris[n_tris] = {{apex, b, c}};
-      centroid[n_tris] = ctx_.centroid_s2(pos_[ring[apex]], pos_[ring[b]], pos_[ring[c]],
-                                          p4_[ring[apex]], p4_[ring[b]], p4_[ring[c]]);
+      centroid[n_tris] = centroid_of(apex, b, c);
       if (centroid[n_tris] > ctx_.tolerance_s2) return false;
       ++n_tris;
     }
@@ -1030,8 +1036,7 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
     int failed = -1;
     for (int t = 0; t < n_tris && failed < 0; ++t) {
       const int a = tris[t].c[0], c = tris[t].c[1], b = tris[t].c[2];
-      centroid[t] = ctx_.centroid_s2(pos_[ring[a]], pos_[ring[c]], pos_[ring[b]], p4_[ring[a]],
-                                     p4_[ring[c]], p4_[ring[b]]);
+      centroid[t] = centroid_of(a, c, b);
       if (centroid[t] > ctx_.tolerance_s2) failed = t;
     }
     if (failed < 0) break;
@@ -1094,18 +1099,9 @@ RefineResult Refiner::run() {
     while (!round.empty()) {
       next_.clear();
       for (std::size_t i = 0; i < round.size(); ++i) {
-        // The faces of a round lie anywhere in the face array, and process reads each face's
-        // neighbours and vertices: fetch them ahead (memory-bound otherwise; 22% of the time on
-        // the far floor).
-        if (i + kPrefetchFace < round.size()) __builtin_prefetch(&faces_[round[i + kPrefetchFace]]);
-        if (i + kPrefetchAround < round.size()) {
-          const Face& ahead = faces_[round[i + kPrefetchAround]];
-          for (int k = 0; k < 3; ++k) {
-            if (ahead.nb[k] < kZero) __builtin_prefetch(&faces_[ahead.nb[k]]);
-            __builtin_prefetch(&pos_[ahead.v[k]]);
-            __builtin_prefetch(&p4_[ahead.v[k]]);
-          }
-        }
+        // Memory-bound without (22% of the time on the far floor).
+        if (i + kPrefetchFace < round.size()) prefetch_face(round[i + kPrefetchFace]);
+        if (i + kPrefetchAround < round.size()) prefetch_around(round[i + kPrefetchAround]);
         const std::uint32_t f = round[i];
         faces_[f].queued = 0;
         process(f);
@@ -1166,7 +1162,8 @@ RefineResult Refiner::run() {
         // Inside the leader's triangle: a blend of the follower's own corners, unless they are
         // the leader's.
         bool same = true;
-        for (const std::uint32_t c : corners_of_origin(nw.parent_u)) same = same && self(self, c) == c;
+        for (const std::uint32_t c : corners_of_origin(nw.parent_u))
+          same = same && self(self, c) == c;
         if (!same) {
           id = original_wedges_ + std::uint32_t(new_wedges_.size());
           new_wedges_.push_back({fl.origin, kInsideTriangle, nw.vertex, 0.0f});
