@@ -332,6 +332,37 @@ TEST(ConvertExact, CompactTakesOutInnerVerticesAndKeepsTheInvariants) {
   }
 }
 
+// A floor cell far beyond the injective radius in elliptic space (3.4 to 4 curved units out):
+// the exponential map bends its diagonal in an S, so the diagonal's midpoint lies on the
+// geodesic while its pieces do not. Refinement cut the faces along it at their short edges for
+// ever (more than 200,000 triangles, then the error) until slivers were cut at their longest
+// edge; now it ends, small and within the tolerance.
+TEST(ConvertExact, SliversAlongAnSBentEdgeAreCutAtTheirLongestEdge) {
+  const MeshSpec m = grid({32.5, -1, 17.5}, 5, 1);
+  std::vector<Vec3> positions;
+  for (std::size_t i = 0; i < m.positions.size(); i += 3)
+    positions.push_back({m.positions[i], m.positions[i + 1], m.positions[i + 2]});
+  const Patch patch{positions, m.indices};
+  for (const Refine mode : {Refine::adaptive, Refine::compact}) {
+    RefineParams p;
+    p.geometry = Geometry::elliptic;
+    p.radius = 10;
+    p.tolerance = 0.002;
+    p.max_triangles = 200'000;
+    const RefineResult r = refine_triangles({&patch, 1}, p, mode);
+    const RefinedPatch& out = r.patches[0];
+    EXPECT_LT(out.indices.size() / 3, 1000u) << refine_name(mode);
+    auto at = [&](std::uint32_t i) {
+      return i < positions.size() ? positions[i] : out.new_positions[i - positions.size()];
+    };
+    double worst = 0;
+    for (std::size_t t = 0; t < out.indices.size(); t += 3)
+      worst = std::max(worst, triangle_deviation(p.geometry, p.radius, at(out.indices[t]),
+                                                 at(out.indices[t + 1]), at(out.indices[t + 2])));
+    EXPECT_LE(worst * p.radius, p.tolerance * (1 + 1e-6)) << refine_name(mode);
+  }
+}
+
 // A closed cube (24 vertices: seams in normals and UVs) stays closed by position, and the new
 // vertices on a face take that face's normal (interpolated, renormalized).
 TEST(ConvertExact, ClosedCubeStaysClosedAcrossSeams) {

@@ -61,6 +61,9 @@ constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repe
 constexpr double kLongestEdgeRatio2 = 1;
 // flip: the least share of their quad's area that each new triangle must hold.
 constexpr double kMinFlipShare = 0.05;
+// process: a face whose height over its longest edge is less than this share of that edge, squared,
+// is a sliver, cut at its longest edge.
+constexpr double kSliverHeight2 = 1e-3 * 1e-3;
 // choose_cut: the cut stays within [kMinCut, 1 - kMinCut] of the edge; bisection steps.
 constexpr double kMinCut = 0.2;
 constexpr int kCutSteps = 5;
@@ -763,6 +766,25 @@ void Refiner::process(std::uint32_t f) {
           worst = i, worst_rank = rank;
           worst_s2 = score, worst_key = edge_key(u, v);
         }
+      }
+    }
+    if (worst >= 0 && worst_rank < 2) {
+      // A sliver is cut at its longest edge, passing or not. An edge's deviation is measured at
+      // its midpoint; an edge bent in an S (its midpoint on the geodesic, its pieces off it:
+      // far beyond the injective radius in elliptic space) passes, while a face along it fails
+      // at a short edge again and again, each cut leaving a thinner face next to it (the
+      // runaway on floors far out in elliptic space).
+      int longest = -1;
+      double longest2 = 0;
+      for (int i = 0; i < 3; ++i) {
+        const double l2 = length2(x.v[i], x.v[(i + 1) % 3]);
+        if (l2 > longest2) longest = i, longest2 = l2;
+      }
+      const Vec3 n = cross(pos_[x.v[1]] - pos_[x.v[0]], pos_[x.v[2]] - pos_[x.v[0]]);
+      if (longest != worst && x.nb[longest] != kZero && !stuck[longest] &&
+          dot(n, n) < kSliverHeight2 * longest2 * longest2) {
+        worst = longest;
+        worst_rank = x.nb[longest] < kZero && faces_[x.nb[longest]].origin == x.origin ? 0 : 1;
       }
     }
     if (worst >= 0) {
