@@ -3,7 +3,7 @@
 #   1. quality: adaptive and compact against uniform refinement at the same max deviation, on
 #      several scenes (floors far from the origin among them); 1b: elliptic space within its
 #      injective radius;
-#   2. speed: refinement throughput on one core (Google Benchmark, CPU time);
+#   2. speed: refinement throughput on one core (Google Benchmark, CPU time, best of RUNS runs);
 #   3. `--refine none` on the I/O benchmark's 2M-triangle GLB, side by side with
 #      `gltf-transform copy` (best of RUNS runs, wall time and peak RSS);
 #   4. memory: peak RSS per output vertex of a conversion that writes about 1M vertices;
@@ -75,9 +75,21 @@ for entry in "${scenes[@]}"; do
 done
 
 echo
-echo "== 2. refinement speed (one core, items = output triangles, CPU time)"
-"$build/bench/convert/curvify_bench_refine" --benchmark_filter='BM_RefineFloor|BM_ConvertScene' \
-  --benchmark_counters_tabular=true 2>/dev/null | grep -E "^BM_|^Benchmark"
+echo "== 2. refinement speed (one core, items = output triangles, CPU time; best of $runs runs)"
+# The machines are noisy (the same binary varies by 40% from run to run): each benchmark's
+# fastest of RUNS runs, as section 3 takes the best wall time; each in a process of its own, as
+# one conversion is (after a smaller run in the same process the large floor took 25% longer:
+# memory the first run freed is faulted in again).
+bench_refine=$build/bench/convert/curvify_bench_refine
+for name in $("$bench_refine" --benchmark_list_tests=true --benchmark_filter='BM_RefineFloor|BM_ConvertScene'); do
+  for _ in $(seq "$runs"); do
+    "$bench_refine" --benchmark_filter="^$name\$" --benchmark_counters_tabular=true 2>/dev/null |
+      grep -E "^BM_|^Benchmark"
+  done
+done | awk '/^Benchmark/ { if (!header) header = $0; next }
+            { if (!($1 in best) || $4 + 0 < cpu[$1]) { best[$1] = $0; cpu[$1] = $4 + 0 }
+              if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
+            END { print header; for (i = 1; i <= n; ++i) print best[order[i]] }'
 
 echo
 echo "== 3. --refine none on a 1M-vertex, 2M-triangle GLB, against gltf-transform copy"

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <set>
+#include <tuple>
 
 #include "convert_checks.h"
 
@@ -34,6 +36,26 @@ std::vector<double> node_matrix(const Scene& s, int node) {
 void expect_valid(const Scene& s, double tolerance) {
   const CheckResult r = check_converted(s, tolerance);
   for (const auto& f : r.failures) ADD_FAILURE() << f;
+}
+
+std::vector<Vec3> positions_of(const MeshSpec& m) {
+  std::vector<Vec3> positions;
+  for (std::size_t i = 0; i < m.positions.size(); i += 3)
+    positions.push_back({m.positions[i], m.positions[i + 1], m.positions[i + 2]});
+  return positions;
+}
+
+// The largest deviation (curved units) of a refined patch's triangles, recomputed.
+double worst_deviation(const RefineParams& p, const std::vector<Vec3>& positions,
+                       const RefinedPatch& out) {
+  auto at = [&](std::uint32_t i) {
+    return i < positions.size() ? positions[i] : out.new_positions[i - positions.size()];
+  };
+  double worst = 0;
+  for (std::size_t t = 0; t < out.indices.size(); t += 3)
+    worst = std::max(worst, triangle_deviation(p.geometry, p.radius, at(out.indices[t]),
+                                               at(out.indices[t + 1]), at(out.indices[t + 2])));
+  return worst;
 }
 
 MeshSpec one_triangle() {
@@ -332,6 +354,55 @@ TEST(ConvertExact, CompactTakesOutInnerVerticesAndKeepsTheInvariants) {
   }
 }
 
+// Compact mode at the refine level, on far floors in both curved geometries: it removes
+// vertices and merges others into a moved neighbour (both happen), and every vertex it keeps
+// inside an input triangle, moved or not, lies in that triangle with barycentric weights that
+// give back its position; every triangle within the tolerance; fewer triangles than adaptive;
+// no input edge cut differently (the same vertices on input edges).
+TEST(ConvertExact, CompactRemovesAndMergesVerticesInsideTheirTriangles) {
+  const MeshSpec m = grid({30, -1, 0}, 40, 2);
+  const std::vector<Vec3> positions = positions_of(m);
+  const Patch patch{positions, m.indices};
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic}) {
+    SCOPED_TRACE(std::string(geometry_name(g)));
+    RefineParams p;
+    p.geometry = g;
+    p.radius = 10;
+    p.tolerance = 0.005;
+    p.max_triangles = 1'000'000;  // a runaway stops here with an error
+    const RefineResult adaptive = refine_triangles({&patch, 1}, p, Refine::adaptive);
+    const RefineResult compact = refine_triangles({&patch, 1}, p, Refine::compact);
+    EXPECT_EQ(adaptive.removed_vertices + adaptive.merged_vertices, 0u);
+    EXPECT_GT(compact.removed_vertices, 0u);
+    EXPECT_GT(compact.merged_vertices, 0u);
+    const RefinedPatch& out = compact.patches[0];
+    EXPECT_LT(out.indices.size(), adaptive.patches[0].indices.size());
+    EXPECT_LE(worst_deviation(p, positions, out) * p.radius, p.tolerance * (1 + 1e-6));
+    std::size_t inside = 0;
+    std::set<std::tuple<double, double, double>> on_edges[2];
+    for (int mode = 0; mode < 2; ++mode) {
+      const RefinedPatch& o = mode == 0 ? adaptive.patches[0] : out;
+      for (std::size_t k = 0; k < o.new_vertices.size(); ++k) {
+        const VertexRecipe& r = o.new_vertices[k];
+        const Vec3 q = o.new_positions[k];
+        if (r.parent[2] == r.parent[0]) {  // on an edge: w1 along it
+          on_edges[mode].insert({q.x, q.y, q.z});
+          continue;
+        }
+        if (mode == 0) continue;
+        ++inside;
+        const double w0 = 1 - r.w1 - r.w2;
+        EXPECT_GT(std::min({w0, r.w1, r.w2}), 0) << "vertex " << k << " outside its triangle";
+        const Vec3 b = positions[r.parent[0]] * w0 + positions[r.parent[1]] * r.w1 +
+                       positions[r.parent[2]] * r.w2;
+        EXPECT_LT(length(b - q), 1e-5) << "vertex " << k;
+      }
+    }
+    EXPECT_GT(inside, 0u);
+    EXPECT_TRUE(on_edges[0] == on_edges[1]) << "input edges cut differently";
+  }
+}
+
 // A floor cell far beyond the injective radius in elliptic space (3.4 to 4 curved units out):
 // the exponential map bends its diagonal in an S, so the diagonal's midpoint lies on the
 // geodesic while its pieces do not. Refinement cut the faces along it at their short edges for
@@ -339,9 +410,7 @@ TEST(ConvertExact, CompactTakesOutInnerVerticesAndKeepsTheInvariants) {
 // edge; now it ends, small and within the tolerance.
 TEST(ConvertExact, SliversAlongAnSBentEdgeAreCutAtTheirLongestEdge) {
   const MeshSpec m = grid({32.5, -1, 17.5}, 5, 1);
-  std::vector<Vec3> positions;
-  for (std::size_t i = 0; i < m.positions.size(); i += 3)
-    positions.push_back({m.positions[i], m.positions[i + 1], m.positions[i + 2]});
+  const std::vector<Vec3> positions = positions_of(m);
   const Patch patch{positions, m.indices};
   for (const Refine mode : {Refine::adaptive, Refine::compact}) {
     RefineParams p;
@@ -352,14 +421,8 @@ TEST(ConvertExact, SliversAlongAnSBentEdgeAreCutAtTheirLongestEdge) {
     const RefineResult r = refine_triangles({&patch, 1}, p, mode);
     const RefinedPatch& out = r.patches[0];
     EXPECT_LT(out.indices.size() / 3, 1000u) << refine_name(mode);
-    auto at = [&](std::uint32_t i) {
-      return i < positions.size() ? positions[i] : out.new_positions[i - positions.size()];
-    };
-    double worst = 0;
-    for (std::size_t t = 0; t < out.indices.size(); t += 3)
-      worst = std::max(worst, triangle_deviation(p.geometry, p.radius, at(out.indices[t]),
-                                                 at(out.indices[t + 1]), at(out.indices[t + 2])));
-    EXPECT_LE(worst * p.radius, p.tolerance * (1 + 1e-6)) << refine_name(mode);
+    EXPECT_LE(worst_deviation(p, positions, out) * p.radius, p.tolerance * (1 + 1e-6))
+        << refine_name(mode);
   }
 }
 
@@ -462,14 +525,8 @@ TEST(ConvertExact, SharedEdgePathWithCopiesStaysBounded) {
       const RefineResult r = refine_triangles({&patch, 1}, p, Refine::adaptive);
       EXPECT_EQ(r.duplicate_faces, 2u);
       const RefinedPatch& out = r.patches[0];
-      auto at = [&](std::uint32_t i) {
-        return i < positions.size() ? positions[i] : out.new_positions[i - positions.size()];
-      };
-      double worst = 0;
-      for (std::size_t t = 0; t < out.indices.size(); t += 3)
-        worst = std::max(worst, triangle_deviation(g, p.radius, at(out.indices[t]),
-                                                   at(out.indices[t + 1]), at(out.indices[t + 2])));
-      EXPECT_LE(worst * p.radius, tolerance * (1 + 1e-6)) << tolerance;
+      EXPECT_LE(worst_deviation(p, positions, out) * p.radius, tolerance * (1 + 1e-6))
+          << tolerance;
       EXPECT_GT(out.indices.size() / 3, 7u * 10);
     }
 }

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"object", "world"}));
   app.add_option("--refine", refine,
                  "adaptive, compact (adaptive, then merges triangles where the tolerance allows: "
-                 "fewer triangles, about 2.5 times the time), uniform or none")
+                 "fewer triangles, about 4.5 to 6 times the time), uniform or none")
       ->capture_default_str()
       ->check(CLI::IsMember({"adaptive", "compact", "uniform", "none"}));
   app.add_option("--tolerance", tolerance,

@@ -33,9 +33,11 @@
 //
 // Refine::compact then takes out vertices inside input triangles that the tolerance does not
 // need (remove_vertices): bisection places vertices one edge at a time, and conformity splits
-// leave some where their neighbours would do. A removal retriangulates the vertex's ring, every
-// new edge and face measured, so the output still meets the tolerance everywhere; the input
-// triangles' edges are never touched, so the result stays conforming and closed meshes closed.
+// leave some where their neighbours would do. A removal retriangulates the vertex's ring; where
+// none meets the tolerance, the vertex may instead merge with a neighbour that moves to a new
+// place (collapse_edge). Every new edge and face is measured, so the output still meets the
+// tolerance everywhere; the input triangles' edges are never touched, so the result stays
+// conforming and closed meshes closed.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -61,9 +63,13 @@ constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repe
 constexpr double kLongestEdgeRatio2 = 1;
 // flip: the least share of their quad's area that each new triangle must hold.
 constexpr double kMinFlipShare = 0.05;
-// process: a face whose height over its longest edge is less than this share of that edge, squared,
-// is a sliver, cut at its longest edge.
+// process: a face whose height over its longest edge is less than this share of that edge,
+// squared, is a sliver, cut at its longest edge. Only faces this many splits below their input
+// triangle are looked at: a sliver sequence goes on for ever, so it gets there, and most faces
+// refinement visits are above it (looking at every face cost 3.4% more instructions on the
+// far floor; from depth 16 on, 1.3% of the refinement's).
 constexpr double kSliverHeight2 = 1e-3 * 1e-3;
+constexpr int kSliverDepth = 16;
 // choose_cut: the cut stays within [kMinCut, 1 - kMinCut] of the edge; bisection steps.
 constexpr double kMinCut = 0.2;
 constexpr int kCutSteps = 5;
@@ -72,6 +78,13 @@ constexpr int kCutSteps = 5;
 // each new triangle must hold (as kMinFlipShare, against slivers on collinear ring vertices).
 constexpr int kMaxRing = 10;
 constexpr double kMinRemovalShare = 0.02;
+// collapse_edge: the largest ring of the two vertices together (two rings of kMaxRing, less the
+// two vertices and the two ring vertices they share).
+constexpr int kMaxMerged = 2 * kMaxRing - 4;
+// collapse_edge: only edges that deviate less than this share of the tolerance (s2), about
+// 0.45 of it. In the far hyperbolic floor 88% of the collapses that passed were on such edges, and
+// a quarter of the tries.
+constexpr double kMaxCollapseSpoke = 0.2;
 // run, remove_vertices: how many visits ahead to fetch a face, and its neighbours and vertices.
 constexpr std::size_t kPrefetchFace = 8, kPrefetchAround = 4;
 // remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
@@ -94,7 +107,9 @@ struct Face {
   float dev_s2;         // the face's deviation when last measured
   std::uint8_t edge_state[3];
   std::uint8_t queued, touched, dead;  // dead: removed by remove_vertex, its slot unused
+  std::uint8_t depth;  // splits since the input triangle, up to 255 (see process)
 };
+static_assert(sizeof(Face) == 64, "a face is one cache line");
 
 class Refiner {
  public:
@@ -198,9 +213,48 @@ class Refiner {
       __builtin_prefetch(&p4_[x.v[k]]);
     }
   }
+  // The faces around a vertex inside one input triangle, in order: star[i] = (vertex, ring[i],
+  // ring[i + 1]); outer[i] is what lies across that face's ring edge.
+  struct Outer {
+    std::uint32_t nb;
+    std::uint8_t state;
+    float s2;
+  };
+  struct Ring {
+    int n = 0;
+    std::uint32_t origin = 0, wedge = 0;  // of the vertex
+    std::uint32_t star[kMaxRing], ring[kMaxRing], ring_w[kMaxRing];
+    float spoke[kMaxRing];  // s2 of edge (vertex, ring[i])
+    Outer outer[kMaxRing];
+  };
+  bool walk_ring(std::uint32_t vertex, std::uint32_t first_face, Ring& r) const;
   void remove_vertices();
-  bool remove_vertex(std::uint32_t vertex, convert_detail::HugeVector<std::uint32_t>& face_at);
-  std::uint32_t removal_ring_[kMaxRing];  // the ring of the last vertex removed
+  // Both take the vertex's ring as walk_ring gave it.
+  bool remove_vertex(std::uint32_t vertex, const Ring& r,
+                     convert_detail::HugeVector<std::uint32_t>& face_at);
+  bool collapse_edge(std::uint32_t vertex, const Ring& rv,
+                     convert_detail::HugeVector<std::uint32_t>& face_at);
+  // A fan from a point p over a ring polygon (a vertex `self` placed at p, its spokes to the
+  // ring, one triangle per ring edge), measured.
+  struct Fan {
+    Vec3 p;
+    Point4 p4;
+    float spoke[kMaxMerged];  // s2 of (self, ring[k])
+    float face[kMaxMerged];   // s2 of the centroid of (self, ring[k], ring[k + 1])
+  };
+  // The ring as measure_fan reads it: its vertices, their positions and ported points (copied
+  // once, as every candidate reads them all).
+  struct FanRing {
+    int n = 0;
+    std::uint32_t id[kMaxMerged];
+    Vec3 pos[kMaxMerged];
+    Point4 p4[kMaxMerged];
+    Vec3 normal;   // of the ring polygon, unit
+    double area2;  // twice its area
+  };
+  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, double limit,
+                     Fan& fan) const;
+  std::uint32_t removal_ring_[kMaxMerged];  // the ring of the last vertex removed
   int removal_ring_size_ = 0;
   // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
   // only failures are inner edges or its centroid waits for the second phase.
@@ -241,6 +295,7 @@ class Refiner {
   };
   std::vector<Follower> followers_;
   std::size_t nonmanifold_edges_ = 0, degenerate_faces_ = 0, duplicate_faces_ = 0;
+  std::size_t removed_vertices_ = 0, merged_vertices_ = 0;
   convert_detail::HugeVector<std::uint32_t> next_;
   std::size_t precision_limited_ = 0;
 };
@@ -494,6 +549,7 @@ bool Refiner::split(std::uint32_t f, int i) {
                                      : wedge_between(old.w[k1], old.w[k], m);
     const std::uint32_t b = std::uint32_t(faces_.size());
     Face A = old, B = old;
+    A.depth = B.depth = std::uint8_t(std::min(255, old.depth + 1));
     A.w[k1] = mw, A.v[k1] = m;
     B.w[k] = mw, B.v[k] = m;
     // A: edges (c0, m) [slot k, across: the other side's half], (m, c2) [slot k1 -> B],
@@ -627,6 +683,7 @@ bool Refiner::flip(std::uint32_t f, int i, bool settled) {
   // f becomes (a, d, c): edge 0 = g's (a, d), edge 1 = the new (d, c), edge 2 = f's (c, a).
   // g becomes (d, b, c): edge 0 = g's (d, b), edge 1 = f's (b, c), edge 2 = the new (c, d).
   Face F = x, G = y;
+  F.depth = G.depth = std::max(x.depth, y.depth);
   F.v[0] = a, F.w[0] = x.w[i], F.v[1] = d, F.w[1] = y.w[j2], F.v[2] = c, F.w[2] = x.w[i2];
   F.nb[0] = y.nb[j1], F.edge_state[0] = y.edge_state[j1], F.edge_s2[0] = y.edge_s2[j1];
   F.nb[1] = g, F.edge_state[1] = fails ? kFail : kPass, F.edge_s2[1] = float(s2);
@@ -673,6 +730,7 @@ void Refiner::bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m) {
     for (int k = 0; k < 3; ++k)
       if (old.v[k] == old.v[(k + 1) % 3]) rep = k;
     Face A = old, B = old;
+    A.depth = B.depth = std::uint8_t(std::min(255, old.depth + 1));
     std::uint32_t wa[3], wb[3];
     if (rep >= 0) {
       // (c0, c1, c2) with c0, c1 at one position: the face is the segment c1 c2 (and c2 c0);
@@ -768,23 +826,22 @@ void Refiner::process(std::uint32_t f) {
         }
       }
     }
-    if (worst >= 0 && worst_rank < 2) {
+    if (worst >= 0 && worst_rank < 2 && x.depth >= kSliverDepth) {
       // A sliver is cut at its longest edge, passing or not. An edge's deviation is measured at
       // its midpoint; an edge bent in an S (its midpoint on the geodesic, its pieces off it:
       // far beyond the injective radius in elliptic space) passes, while a face along it fails
       // at a short edge again and again, each cut leaving a thinner face next to it (the
       // runaway on floors far out in elliptic space).
-      int longest = -1;
-      double longest2 = 0;
-      for (int i = 0; i < 3; ++i) {
-        const double l2 = length2(x.v[i], x.v[(i + 1) % 3]);
-        if (l2 > longest2) longest = i, longest2 = l2;
-      }
-      const Vec3 n = cross(pos_[x.v[1]] - pos_[x.v[0]], pos_[x.v[2]] - pos_[x.v[0]]);
-      if (longest != worst && x.nb[longest] != kZero && !stuck[longest] &&
-          dot(n, n) < kSliverHeight2 * longest2 * longest2) {
-        worst = longest;
-        worst_rank = x.nb[longest] < kZero && faces_[x.nb[longest]].origin == x.origin ? 0 : 1;
+      const Vec3 &p0 = pos_[x.v[0]], &p1 = pos_[x.v[1]], &p2 = pos_[x.v[2]];
+      const Vec3 e[3] = {p1 - p0, p2 - p1, p0 - p2};
+      const double l2[3] = {dot(e[0], e[0]), dot(e[1], e[1]), dot(e[2], e[2])};
+      const int longest = l2[0] >= l2[1] ? (l2[0] >= l2[2] ? 0 : 2) : (l2[1] >= l2[2] ? 1 : 2);
+      if (longest != worst && x.nb[longest] != kZero && !stuck[longest]) {
+        const Vec3 n = cross(e[0], e[2]);
+        if (dot(n, n) < kSliverHeight2 * l2[longest] * l2[longest]) {
+          worst = longest;
+          worst_rank = x.nb[longest] < kZero && faces_[x.nb[longest]].origin == x.origin ? 0 : 1;
+        }
       }
     }
     if (worst >= 0) {
@@ -861,7 +918,8 @@ void Refiner::process(std::uint32_t f) {
 // split a vertex may sit where the triangles around it could be merged and still meet the
 // tolerance (bisection places vertices one edge at a time, so a k x k pattern of pieces often
 // ends with more inner vertices than it needs). Each removal retriangulates the vertex's ring
-// (remove_vertex) and saves two triangles. Rounds until none goes, then a flip sweep and again.
+// (remove_vertex) or merges the vertex with a neighbour (collapse_edge), and saves two
+// triangles. Rounds until none goes, then a flip sweep and again.
 void Refiner::remove_vertices() {
   // Rounds: every new vertex, then the ring vertices of the ones removed (their rings changed).
   // The first round takes the vertices in the order of their first face, so that consecutive
@@ -878,7 +936,9 @@ void Refiner::remove_vertices() {
   round.erase(std::remove_if(round.begin(), round.end(),
                              [&](std::uint32_t v) { return v < original_vertices_; }),
               round.end());
-  for (int sweep = 0;; ++sweep) {
+  // Rounds until no vertex goes; a vertex that cannot be removed may still be merged with a
+  // neighbour (collapse_edge).
+  auto rounds = [&] {
     while (!round.empty()) {
       next.clear();
       for (std::size_t i = 0; i < round.size(); ++i) {
@@ -891,12 +951,19 @@ void Refiner::remove_vertices() {
           prefetch_around(face_at[round[i + kPrefetchAround]]);
         const std::uint32_t v = round[i];
         listed[v] = 0;
-        if (face_at[v] == kBoundary || !remove_vertex(v, face_at)) continue;
+        if (face_at[v] == kBoundary) continue;
+        Ring r;
+        if (!walk_ring(v, face_at[v], r) ||
+            !(remove_vertex(v, r, face_at) || collapse_edge(v, r, face_at)))
+          continue;
         for (int k = 0; k < removal_ring_size_; ++k) list(removal_ring_[k]);
       }
       std::sort(next.begin(), next.end());
       std::swap(round, next);
     }
+  };
+  for (int sweep = 0;; ++sweep) {
+    rounds();
     if (sweep == kFlipSweeps) break;
     // Flips inside input triangles to diagonals that deviate less give the rings of their
     // corners another chance.
@@ -916,23 +983,14 @@ void Refiner::remove_vertices() {
   }
 }
 
-// Removes `vertex` if it lies inside one input triangle and its ring has a triangulation whose
-// every new edge and triangle meets the tolerance (the best by max deviation, by dynamic
-// programming over the ring polygon). The ring's own edges stay as they are.
-bool Refiner::remove_vertex(std::uint32_t vertex,
-                            convert_detail::HugeVector<std::uint32_t>& face_at) {
-  const std::uint32_t f0 = face_at[vertex];
-  std::uint32_t star[kMaxRing], ring[kMaxRing], ring_w[kMaxRing];
-  float spoke[kMaxRing];  // s2 of edge (vertex, ring[i])
-  struct Outer {
-    std::uint32_t nb;
-    std::uint8_t state;
-    float s2;
-  } outer[kMaxRing];  // across ring edge (ring[i], ring[i + 1])
+// The ring of `vertex`, walked from first_face; false unless the vertex lies inside one input
+// triangle (its one wedge an inside wedge, every face of that origin) and every face around it is
+// plain, with at most kMaxRing of them.
+bool Refiner::walk_ring(std::uint32_t vertex, std::uint32_t first_face, Ring& r) const {
   int n = 0;
-  const std::uint32_t origin = faces_[f0].origin;
+  const std::uint32_t origin = faces_[first_face].origin;
   std::uint32_t wedge = kBoundary, last_w = kBoundary;
-  std::uint32_t f = f0;
+  std::uint32_t f = first_face;
   do {
     if (n == kMaxRing) return false;
     const Face& x = faces_[f];
@@ -946,16 +1004,32 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
       return false;
     }
     const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-    star[n] = f, ring[n] = x.v[k1], ring_w[n] = x.w[k1];
-    spoke[n] = x.edge_s2[k];
-    outer[n] = {x.nb[k1], x.edge_state[k1], x.edge_s2[k1]};
-    if (outer[n].nb == kZero) return false;
+    r.star[n] = f, r.ring[n] = x.v[k1], r.ring_w[n] = x.w[k1];
+    r.spoke[n] = x.edge_s2[k];
+    r.outer[n] = {x.nb[k1], x.edge_state[k1], x.edge_s2[k1]};
+    if (r.outer[n].nb == kZero) return false;
     last_w = x.w[k2];
     ++n;
     f = x.nb[k2];
     if (f >= kZero) return false;
-  } while (f != f0);
-  if (n < 3 || last_w != ring_w[0]) return false;
+  } while (f != first_face);
+  if (n < 3 || last_w != r.ring_w[0]) return false;
+  r.n = n, r.origin = origin, r.wedge = wedge;
+  return true;
+}
+
+// Removes `vertex` if it lies inside one input triangle and its ring has a triangulation whose
+// every new edge and triangle meets the tolerance (the best by max deviation, by dynamic
+// programming over the ring polygon). The ring's own edges stay as they are.
+bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
+                            convert_detail::HugeVector<std::uint32_t>& face_at) {
+  const int n = r.n;
+  const std::uint32_t origin = r.origin, wedge = r.wedge;
+  const std::uint32_t* const star = r.star;
+  const std::uint32_t* const ring = r.ring;
+  const std::uint32_t* const ring_w = r.ring_w;
+  const float* const spoke = r.spoke;
+  const Outer* const outer = r.outer;
   // A vertex whose every edge deviates more than kMinSpokeShare of the tolerance (about a third
   // of it: s2 grows with the square) has never been removable in the benchmark scenes: its ring's
   // diagonals are longer still. Skipping it saves the diagonals' measurements.
@@ -1106,9 +1180,160 @@ bool Refiner::remove_vertex(std::uint32_t vertex,
   for (int t = n_tris; t < n; ++t) faces_[star[t]].dead = 1;
   face_at[vertex] = kBoundary;
   new_wedges_[wedge - original_wedges_].vertex = kRemovedVertex;
+  ++removed_vertices_;
   removal_ring_size_ = n;
   std::copy(ring, ring + n, removal_ring_);
   return true;
+}
+
+// The largest s2 of the fan's spokes and triangle centroids while none exceeds limit, else
+// INFINITY (also where a triangle holds less than kMinRemovalShare of the ring's area, turned
+// over or a sliver, or a spoke is longer than max_edge). The longest spokes are measured
+// first: they fail first.
+double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p,
+                            double limit, Fan& fan) const {
+  fan.p = p;
+  const int nu = ring.n;
+  int by_length[kMaxMerged];
+  double length[kMaxMerged];
+  for (int k = 0; k < nu; ++k) {
+    const Vec3 &pa = ring.pos[k], &pb = ring.pos[k + 1 == nu ? 0 : k + 1];
+    if (p == pa || !(dot(cross(pa - p, pb - p), ring.normal) > kMinRemovalShare * ring.area2))
+      return INFINITY;
+    length[k] = dot(pa - p, pa - p);
+    int j = k;
+    for (; j > 0 && length[by_length[j - 1]] < length[k]; --j) by_length[j] = by_length[j - 1];
+    by_length[j] = k;
+  }
+  fan.p4 = ctx_.port(p);
+  double worst = 0;
+  for (int j = 0; j < nu; ++j) {
+    // In edge_fails' order: self's index against the ring vertex's.
+    const int k = by_length[j];
+    double s2 = 0;
+    const bool fails = self < ring.id[k]
+                           ? ctx_.segment_fails(p, ring.pos[k], fan.p4, ring.p4[k], s2)
+                           : ctx_.segment_fails(ring.pos[k], p, ring.p4[k], fan.p4, s2);
+    if ((fails && s2 <= ctx_.tolerance_s2) || s2 > limit) return INFINITY;
+    fan.spoke[k] = float(s2);
+    worst = std::max(worst, s2);
+  }
+  for (int k = 0; k < nu; ++k) {
+    const int k1 = k + 1 == nu ? 0 : k + 1;
+    const double s2 =
+        ctx_.centroid_s2(p, ring.pos[k], ring.pos[k1], fan.p4, ring.p4[k], ring.p4[k1]);
+    if (s2 > limit) return INFINITY;
+    fan.face[k] = float(s2);
+    worst = std::max(worst, s2);
+  }
+  return worst;
+}
+
+// Takes out `vertex` where removal cannot: merges it with an inner ring neighbour w into one
+// vertex at a new place, the fan from there over their two rings together (an edge collapse to
+// a point of its own). A removal keeps the ring as it is, so a vertex whose ring needs one vertex
+// inside, only elsewhere, stays; w moved there frees it. The new place is the first of a few
+// candidates whose every new edge and triangle meets the tolerance. w keeps its wedge: inside an
+// input triangle the attributes follow from the position (barycentric, see run()).
+bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
+                            convert_detail::HugeVector<std::uint32_t>& face_at) {
+  const int n = rv.n;
+  // Nearest neighbours first (by spoke deviation, stable): the likeliest to go.
+  int order[kMaxRing];
+  for (int a = 0; a < n; ++a) {
+    int j = a;
+    for (; j > 0 && rv.spoke[order[j - 1]] > rv.spoke[a]; --j) order[j] = order[j - 1];
+    order[j] = a;
+  }
+  for (int oi = 0; oi < n; ++oi) {
+    const int a = order[oi];
+    const std::uint32_t w = rv.ring[a];
+    if (w < original_vertices_) continue;
+    if (!(rv.spoke[a] < kMaxCollapseSpoke * ctx_.tolerance_s2)) break;
+    Ring rw;  // of the same origin: it starts at a face of v's
+    if (!walk_ring(w, rv.star[a], rw)) continue;
+    const int m = rw.n;
+    int b = 0;  // vertex in w's ring
+    while (b < m && rw.ring[b] != vertex) ++b;
+    if (b == m || rw.ring[(b + m - 1) % m] != rv.ring[(a + 1) % n] ||
+        rw.ring[(b + 1) % m] != rv.ring[(a + n - 1) % n])
+      continue;
+    // The merged ring: v's ring from after w round to before it, then w's ring from after
+    // r[a - 1] round to before r[a + 1]. Merged edge k is the outer edge of face slot[k], and the
+    // new face on it takes that slot, so the faces outside keep their links.
+    const int nu = n + m - 4;
+    FanRing fr;
+    fr.n = nu;
+    std::uint32_t* const ring = fr.id;
+    std::uint32_t ring_w[kMaxMerged], slot[kMaxMerged + 2];
+    Outer outer[kMaxMerged];
+    for (int k = 0; k < n - 1; ++k)
+      ring[k] = rv.ring[(a + 1 + k) % n], ring_w[k] = rv.ring_w[(a + 1 + k) % n];
+    for (int k = 0; k < m - 3; ++k)
+      ring[n - 1 + k] = rw.ring[(b + 2 + k) % m], ring_w[n - 1 + k] = rw.ring_w[(b + 2 + k) % m];
+    for (int k = 0; k < nu; ++k) {
+      const bool of_v = k < n - 2;
+      const int i = of_v ? (a + 1 + k) % n : (b + 1 + k - (n - 2)) % m;
+      slot[k] = of_v ? rv.star[i] : rw.star[i];
+      outer[k] = of_v ? rv.outer[i] : rw.outer[i];
+    }
+    slot[nu] = rv.star[a], slot[nu + 1] = rv.star[(a + n - 1) % n];  // the faces of edge (v, w)
+    bool distinct = true;
+    for (int i = 0; i < nu && distinct; ++i)
+      for (int j = i + 1; j < nu; ++j) distinct = distinct && ring[i] != ring[j];
+    if (!distinct) continue;
+    for (int k = 0; k < nu; ++k) fr.pos[k] = pos_[ring[k]], fr.p4[k] = p4_[ring[k]];
+    const Vec3 pv = pos_[vertex], pw = pos_[w];
+    Vec3 normal{0, 0, 0}, centre{0, 0, 0};
+    for (int k = 0; k < nu; ++k) {
+      normal = normal + cross(fr.pos[k] - pv, fr.pos[k + 1 == nu ? 0 : k + 1] - pv);
+      centre = centre + fr.pos[k] * (1.0 / nu);
+    }
+    fr.area2 = std::sqrt(dot(normal, normal));
+    if (!(fr.area2 > 0)) continue;
+    fr.normal = normal * (1 / fr.area2);
+    // The first candidate that passes: the edge's midpoint, the merged ring's centroid, v's place
+    // (w's would be a fan of the removal, which failed), halfway from either end to the
+    // centroid, the edge's quarters.
+    const Vec3 places[7] = {blend_position(pv, pw, pv, 0.5, 0.0),
+                            blend_position(centre, centre, centre, 0.0, 0.0), pv,
+                            blend_position(pv, centre, pv, 0.5, 0.0),
+                            blend_position(pw, centre, pw, 0.5, 0.0),
+                            blend_position(pv, pw, pv, 0.25, 0.0),
+                            blend_position(pv, pw, pv, 0.75, 0.0)};
+    Fan best;
+    bool found = false;
+    for (const Vec3& p : places)
+      if ((found = measure_fan(w, fr, p, ctx_.tolerance_s2, best) <= ctx_.tolerance_s2)) break;
+    if (!found) continue;
+
+    // Face k = (w, ring[k], ring[k + 1]) takes slot k; the last two slots die.
+    pos_[w] = best.p, p4_[w] = best.p4;
+    for (int k = 0; k < nu; ++k) {
+      const std::uint32_t id = slot[k];
+      const int prev = (k + nu - 1) % nu, nxt = (k + 1) % nu;
+      Face F{};
+      F.origin = rv.origin;
+      F.touched = 1;
+      F.v[0] = w, F.v[1] = ring[k], F.v[2] = ring[nxt];
+      F.w[0] = rw.wedge, F.w[1] = ring_w[k], F.w[2] = ring_w[nxt];
+      F.nb[0] = slot[prev], F.edge_state[0] = kPass, F.edge_s2[0] = best.spoke[k];
+      F.nb[1] = outer[k].nb, F.edge_state[1] = outer[k].state, F.edge_s2[1] = outer[k].s2;
+      F.nb[2] = slot[nxt], F.edge_state[2] = kPass, F.edge_s2[2] = best.spoke[nxt];
+      F.dev_s2 = std::max({best.face[k], F.edge_s2[0], F.edge_s2[1], F.edge_s2[2]});
+      faces_[id] = F;
+    }
+    for (int k = 0; k < nu; ++k) face_at[ring[k]] = slot[k];
+    faces_[slot[nu]].dead = 1, faces_[slot[nu + 1]].dead = 1;
+    face_at[w] = slot[0];
+    face_at[vertex] = kBoundary;
+    new_wedges_[rv.wedge - original_wedges_].vertex = kRemovedVertex;
+    ++merged_vertices_;
+    removal_ring_size_ = nu;
+    std::copy(ring, ring + nu, removal_ring_);
+    return true;
+  }
+  return false;
 }
 
 RefineResult Refiner::run() {
@@ -1161,6 +1386,8 @@ RefineResult Refiner::run() {
   result.nonmanifold_edges = nonmanifold_edges_;
   result.degenerate_faces = degenerate_faces_;
   result.duplicate_faces = duplicate_faces_;
+  result.removed_vertices = removed_vertices_;
+  result.merged_vertices = merged_vertices_;
 
   // Output faces: (origin, corner wedges); followers repeat their leader's faces with their own
   // wedges (new ones where their corners differ) and their own orientation.

@@ -36,7 +36,8 @@ enum class Placement { object, world };
 
 // Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
 // tolerance. Compact: adaptive, then take out the vertices inside input triangles that the
-// tolerance does not need (fewer triangles for about 2.5 times the time; lines as adaptive).
+// tolerance does not need, by retriangulating their ring or merging them with a neighbour
+// that moves (fewer triangles for about 4.5 to 6 times the time; lines as adaptive).
 // Uniform: split every edge of a mesh into the same number of parts, the smallest that meets
 // the tolerance (the baseline of bench/convert). None: port only.
 enum class Refine { adaptive, compact, uniform, none };
@@ -171,6 +172,9 @@ struct RefineResult {
   std::size_t nonmanifold_edges = 0;  // welded edges with 3 or more faces
   std::size_t degenerate_faces = 0;   // a welded vertex repeated
   std::size_t duplicate_faces = 0;    // the vertices of an earlier face (copies, reversed copies)
+  // Refine::compact: vertices taken out by retriangulating their ring, and vertices merged with
+  // a neighbour that moved (an edge collapse to a new point).
+  std::size_t removed_vertices = 0, merged_vertices = 0;
 };
 
 // Refines triangle patches that form one surface (welded by exact position across patches, so
