@@ -78,8 +78,8 @@ echo
 echo "== 2. refinement speed (one core, items = output triangles, CPU time; best of $runs runs)"
 # The machines are noisy (the same binary varies by 40% from run to run): each benchmark's
 # fastest of RUNS runs, as section 3 takes the best wall time; each in a process of its own, as
-# one conversion is (after a smaller run in the same process the large floor took 25% longer:
-# memory the first run freed is faulted in again).
+# one conversion is (after a smaller run in the same process the large floor took 25% longer,
+# probably from the memory the first run freed being faulted in again; not looked into).
 bench_refine=$build/bench/convert/curvify_bench_refine
 for name in $("$bench_refine" --benchmark_list_tests=true --benchmark_filter='BM_RefineFloor|BM_ConvertScene'); do
   for _ in $(seq "$runs"); do

@@ -786,6 +786,9 @@ void Refiner::process(std::uint32_t f) {
   bool stuck[3] = {false, false, false};  // edges float32 cannot split (this visit)
   for (int attempt = 0; attempt < 4; ++attempt) {
     Face& x = faces_[f];
+    // Edge i joins two faces of one input triangle (it may be flipped; its rank is below the
+    // input triangle's own edges).
+    auto inner_edge = [&](int i) { return x.nb[i] < kZero && faces_[x.nb[i]].origin == x.origin; };
     double s2[3] = {0, 0, 0};
     int worst = -1, worst_rank = -1;
     double worst_s2 = -1;
@@ -816,8 +819,7 @@ void Refiner::process(std::uint32_t f) {
       if (fails && !stuck[i]) {
         const bool too_long = ctx_.too_long(p4_[u], p4_[v]);
         const double score = too_long ? length2(u, v) : s2[i];
-        const bool interior = x.nb[i] < kZero && faces_[x.nb[i]].origin == x.origin;
-        const int rank = too_long ? 2 : interior ? 0 : 1;
+        const int rank = too_long ? 2 : inner_edge(i) ? 0 : 1;
         if (rank > worst_rank ||
             (rank == worst_rank &&
              (score > worst_s2 || (score == worst_s2 && edge_key(u, v) < worst_key)))) {
@@ -840,7 +842,7 @@ void Refiner::process(std::uint32_t f) {
         const Vec3 n = cross(e[0], e[2]);
         if (dot(n, n) < kSliverHeight2 * l2[longest] * l2[longest]) {
           worst = longest;
-          worst_rank = x.nb[longest] < kZero && faces_[x.nb[longest]].origin == x.origin ? 0 : 1;
+          worst_rank = inner_edge(longest) ? 0 : 1;
         }
       }
     }
