@@ -58,6 +58,16 @@ double worst_deviation(const RefineParams& p, const std::vector<Vec3>& positions
   return worst;
 }
 
+// Refinement parameters at radius 10; max_triangles bounds a runaway (it stops with an error).
+RefineParams refine_params(Geometry g, double tolerance, std::size_t max_triangles) {
+  RefineParams p;
+  p.geometry = g;
+  p.radius = 10;
+  p.tolerance = tolerance;
+  p.max_triangles = max_triangles;
+  return p;
+}
+
 MeshSpec one_triangle() {
   MeshSpec m;
   m.positions = {2, 0, 0, 0, 2, 0, 0, 0, 2};
@@ -365,11 +375,7 @@ TEST(ConvertExact, CompactRemovesAndMergesVerticesInsideTheirTriangles) {
   const Patch patch{positions, m.indices};
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic}) {
     SCOPED_TRACE(std::string(geometry_name(g)));
-    RefineParams p;
-    p.geometry = g;
-    p.radius = 10;
-    p.tolerance = 0.005;
-    p.max_triangles = 1'000'000;  // a runaway stops here with an error
+    const RefineParams p = refine_params(g, 0.005, 1'000'000);
     const RefineResult adaptive = refine_triangles({&patch, 1}, p, Refine::adaptive);
     const RefineResult compact = refine_triangles({&patch, 1}, p, Refine::compact);
     EXPECT_EQ(adaptive.removed_vertices + adaptive.merged_vertices, 0u);
@@ -413,11 +419,7 @@ TEST(ConvertExact, SliversAlongAnSBentEdgeAreCutAtTheirLongestEdge) {
   const std::vector<Vec3> positions = positions_of(m);
   const Patch patch{positions, m.indices};
   for (const Refine mode : {Refine::adaptive, Refine::compact}) {
-    RefineParams p;
-    p.geometry = Geometry::elliptic;
-    p.radius = 10;
-    p.tolerance = 0.002;
-    p.max_triangles = 200'000;
+    const RefineParams p = refine_params(Geometry::elliptic, 0.002, 200'000);
     const RefineResult r = refine_triangles({&patch, 1}, p, mode);
     const RefinedPatch& out = r.patches[0];
     EXPECT_LT(out.indices.size() / 3, 1000u) << refine_name(mode);
@@ -515,11 +517,7 @@ TEST(ConvertExact, SharedEdgePathWithCopiesStaysBounded) {
                                               1, 0, 2, 0, 0, 5, 2, 5, 5};
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic})
     for (const double tolerance : {0.05, 0.01}) {
-      RefineParams p;
-      p.geometry = g;
-      p.radius = 10;
-      p.tolerance = tolerance;
-      p.max_triangles = 200'000;  // the runaway stops here with an error
+      RefineParams p = refine_params(g, tolerance, 200'000);
       p.follow_duplicates = false;
       const Patch patch{positions, indices};
       const RefineResult r = refine_triangles({&patch, 1}, p, Refine::adaptive);

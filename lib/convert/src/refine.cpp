@@ -111,6 +111,9 @@ struct Face {
 };
 static_assert(sizeof(Face) == 64, "a face is one cache line");
 
+// The depth of the two halves of a split face (it stops at 255).
+std::uint8_t deeper(std::uint8_t depth) { return std::uint8_t(std::min(255, depth + 1)); }
+
 class Refiner {
  public:
   // compact: remove_vertices after the refinement (Refine::compact).
@@ -252,8 +255,7 @@ class Refiner {
     Vec3 normal;   // of the ring polygon, unit
     double area2;  // twice its area
   };
-  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, double limit,
-                     Fan& fan) const;
+  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, Fan& fan) const;
   std::uint32_t removal_ring_[kMaxMerged];  // the ring of the last vertex removed
   int removal_ring_size_ = 0;
   // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
@@ -549,7 +551,7 @@ bool Refiner::split(std::uint32_t f, int i) {
                                      : wedge_between(old.w[k1], old.w[k], m);
     const std::uint32_t b = std::uint32_t(faces_.size());
     Face A = old, B = old;
-    A.depth = B.depth = std::uint8_t(std::min(255, old.depth + 1));
+    A.depth = B.depth = deeper(old.depth);
     A.w[k1] = mw, A.v[k1] = m;
     B.w[k] = mw, B.v[k] = m;
     // A: edges (c0, m) [slot k, across: the other side's half], (m, c2) [slot k1 -> B],
@@ -730,7 +732,7 @@ void Refiner::bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m) {
     for (int k = 0; k < 3; ++k)
       if (old.v[k] == old.v[(k + 1) % 3]) rep = k;
     Face A = old, B = old;
-    A.depth = B.depth = std::uint8_t(std::min(255, old.depth + 1));
+    A.depth = B.depth = deeper(old.depth);
     std::uint32_t wa[3], wb[3];
     if (rep >= 0) {
       // (c0, c1, c2) with c0, c1 at one position: the face is the segment c1 c2 (and c2 c0);
@@ -1188,12 +1190,12 @@ bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
   return true;
 }
 
-// The largest s2 of the fan's spokes and triangle centroids while none exceeds limit, else
-// INFINITY (also where a triangle holds less than kMinRemovalShare of the ring's area, turned
-// over or a sliver, or a spoke is longer than max_edge). The longest spokes are measured
-// first: they fail first.
+// The largest s2 of the fan's spokes and triangle centroids while every one meets the
+// tolerance, else INFINITY (also where a triangle holds less than kMinRemovalShare of the ring's
+// area, turned over or a sliver, or a spoke is longer than max_edge). The longest spokes are
+// measured first: they fail first.
 double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p,
-                            double limit, Fan& fan) const {
+                            Fan& fan) const {
   fan.p = p;
   const int nu = ring.n;
   int by_length[kMaxMerged];
@@ -1216,7 +1218,7 @@ double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3&
     const bool fails = self < ring.id[k]
                            ? ctx_.segment_fails(p, ring.pos[k], fan.p4, ring.p4[k], s2)
                            : ctx_.segment_fails(ring.pos[k], p, ring.p4[k], fan.p4, s2);
-    if ((fails && s2 <= ctx_.tolerance_s2) || s2 > limit) return INFINITY;
+    if (fails) return INFINITY;
     fan.spoke[k] = float(s2);
     worst = std::max(worst, s2);
   }
@@ -1224,7 +1226,7 @@ double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3&
     const int k1 = k + 1 == nu ? 0 : k + 1;
     const double s2 =
         ctx_.centroid_s2(p, ring.pos[k], ring.pos[k1], fan.p4, ring.p4[k], ring.p4[k1]);
-    if (s2 > limit) return INFINITY;
+    if (s2 > ctx_.tolerance_s2) return INFINITY;
     fan.face[k] = float(s2);
     worst = std::max(worst, s2);
   }
@@ -1306,7 +1308,7 @@ bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
     Fan best;
     bool found = false;
     for (const Vec3& p : places)
-      if ((found = measure_fan(w, fr, p, ctx_.tolerance_s2, best) <= ctx_.tolerance_s2)) break;
+      if ((found = measure_fan(w, fr, p, best) <= ctx_.tolerance_s2)) break;
     if (!found) continue;
 
     // Face k = (w, ring[k], ring[k + 1]) takes slot k; the last two slots die.
