@@ -18,7 +18,9 @@ Scene empty_scene() {
   return s;
 }
 
-int add_mesh(Scene& s, const MeshSpec& m) {
+namespace {
+
+tinygltf::Primitive make_primitive(Scene& s, const MeshSpec& m) {
   tinygltf::Primitive p;
   p.mode = m.mode;
   p.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.positions));
@@ -28,8 +30,26 @@ int add_mesh(Scene& s, const MeshSpec& m) {
     p.attributes["TEXCOORD_0"] =
         s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, m.texcoords));
   if (!m.indices.empty()) p.indices = s.add_accessor(AccessorData::from_indices(m.indices));
+  for (std::size_t t = 0; t < m.target_positions.size(); ++t) {
+    auto& target = p.targets.emplace_back();
+    target["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_positions[t]));
+    if (t < m.target_normals.size() && !m.target_normals[t].empty())
+      target["NORMAL"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_normals[t]));
+  }
+  return p;
+}
+
+}  // namespace
+
+int add_primitive(Scene& s, int mesh, const MeshSpec& m) {
+  auto& prims = s.document.meshes[mesh].primitives;
+  prims.push_back(make_primitive(s, m));
+  return int(prims.size() - 1);
+}
+
+int add_mesh(Scene& s, const MeshSpec& m) {
   tinygltf::Mesh mesh;
-  mesh.primitives.push_back(p);
+  mesh.primitives.push_back(make_primitive(s, m));
   s.document.meshes.push_back(mesh);
   return int(s.document.meshes.size() - 1);
 }
@@ -66,6 +86,34 @@ MeshSpec cube(Vec3 c, double size) {
         m.texcoords.insert(m.texcoords.end(), {float((k[0] + 1) / 2), float((k[1] + 1) / 2)});
       }
       m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+  return m;
+}
+
+MeshSpec subdivided_box(Vec3 c, Vec3 size, int n) {
+  MeshSpec m;
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const double half[3] = {size.x / 2, size.y / 2, size.z / 2};
+  for (int a = 0; a < 3; ++a)
+    for (int sign = 1; sign >= -1; sign -= 2) {
+      const Vec3 normal = axes[a] * double(sign);
+      const int ua = (a + 1) % 3, va = (a + 2) % 3;
+      // u x v = normal, so the triangles below wind outward.
+      const Vec3 u = axes[ua], v = axes[va] * double(sign);
+      const std::uint32_t base = std::uint32_t(m.positions.size() / 3);
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          const double fu = 2.0 * i / n - 1, fv = 2.0 * j / n - 1;
+          const Vec3 p = c + normal * half[a] + u * (fu * half[ua]) + v * (fv * half[va]);
+          m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
+          m.normals.insert(m.normals.end(), {float(normal.x), float(normal.y), float(normal.z)});
+          m.texcoords.insert(m.texcoords.end(), {float(i) / n, float(j) / n});
+        }
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          const std::uint32_t q = base + std::uint32_t(i * (n + 1) + j), r = q + std::uint32_t(n + 1);
+          m.indices.insert(m.indices.end(), {q, r, r + 1, q, r + 1, q + 1});
+        }
     }
   return m;
 }

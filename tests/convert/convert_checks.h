@@ -20,10 +20,14 @@ struct MeshSpec {
   std::vector<float> texcoords;  // empty or uv
   std::vector<std::uint32_t> indices;  // empty: non-indexed
   int mode = 4;
+  // Morph targets: per target, POSITION deltas and (empty or) NORMAL deltas, xyz per vertex.
+  std::vector<std::vector<float>> target_positions, target_normals;
 };
 
 // Adds a mesh of one primitive; returns the mesh index.
 int add_mesh(Scene& s, const MeshSpec& m);
+// Adds a primitive to mesh `mesh`; returns its index in the mesh.
+int add_primitive(Scene& s, int mesh, const MeshSpec& m);
 // Adds a node; returns its index. Pass parent < 0 to make it a root of scene 0.
 int add_node(Scene& s, int mesh, Vec3 t = {}, Quat r = {}, Vec3 scale = {1, 1, 1}, int parent = -1);
 // An empty scene with one glTF scene.
@@ -31,6 +35,10 @@ Scene empty_scene();
 // A closed unit cube centred at c with side `size`: 24 vertices (per-face normals and UVs), 12
 // triangles, closed by position.
 MeshSpec cube(Vec3 c = {}, double size = 1);
+// A closed box centred at c with sides `size`, each face a grid of n x n quads: 6 (n + 1)^2
+// vertices (per-face normals and UVs), 12 n^2 triangles, face by face (+x, -x, +y, -y, +z, -z),
+// closed by position.
+MeshSpec subdivided_box(Vec3 c, Vec3 size, int n);
 // A flat grid of n x n quads in the xz plane (y = height), side `size`, centred at c.
 MeshSpec grid(Vec3 c, double size, int n);
 

@@ -123,10 +123,14 @@ int UnitConverter::bake(int acc, Role role, int base, const std::string& where) 
       }
       case Role::normal_delta:
       case Role::tangent_delta: {
+        // The baked base is m b / |m b|; the delta m v / |m b| keeps every blend b + sum w v
+        // pointing where m (b + sum w v) points, for any weights, and stays linear (so
+        // refinement interpolates it like the base). Renderers normalize the blend.
         const Mat3& m = role == Role::normal_delta ? normal_map_ : lin;
         Vec3 b{};
         if (base_data) b = read_vec3(*base_data, i);
-        r = normalize(m * (b + v)) - normalize(m * b);
+        const double base_length = length(m * b);
+        r = base_length > 0 ? (m * v) / base_length : m * v;
         break;
       }
     }

@@ -258,7 +258,12 @@ void place_object(Converter& c) {
       out.static_scale = s;
       shape = Mat3::diagonal(s);
     }
-    bake[i] = rot.transposed() * parent_bake * rot * shape;
+    // R^T (s I) R = s I: computed as a product it is only nearly so, and a bake that is not
+    // exactly the identity would round every vertex of an unscaled mesh through it.
+    const double uniform = parent_bake.m[0][0];
+    bake[i] = parent_bake == Mat3::diagonal({uniform, uniform, uniform})
+                  ? Mat3::diagonal({uniform, uniform, uniform}) * shape
+                  : rot.transposed() * parent_bake * rot * shape;
     out.translation = parent_bake * t;
     out.rotation = q;
     out.parent_bake = parent_bake;

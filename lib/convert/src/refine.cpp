@@ -131,6 +131,8 @@ class Refiner {
     std::uint32_t w_u, w_v, id;
   };
 
+  // The patch of an original wedge (w < original_wedges_; a new wedge's patch is its parents',
+  // see patch_of_new).
   std::uint32_t patch_of(std::uint32_t wedge) const {
     return std::uint32_t(std::upper_bound(wedge_base_.begin(), wedge_base_.end(), wedge) -
                          wedge_base_.begin() - 1);
@@ -139,8 +141,12 @@ class Refiner {
     return std::uint32_t(std::upper_bound(face_base_.begin(), face_base_.end(), origin) -
                          face_base_.begin() - 1);
   }
-  std::uint32_t patch_of(const NewWedge& nw) const {
-    return nw.parent_v == kInsideTriangle ? patch_of_origin(nw.parent_u) : patch_of(nw.parent_u);
+  // The patch of new wedge nw, given the patches of the new wedges made before it (a new
+  // wedge's parents may be new wedges themselves, always earlier ones).
+  std::uint32_t patch_of_new(const NewWedge& nw, std::span<const std::uint32_t> earlier) const {
+    if (nw.parent_v == kInsideTriangle) return patch_of_origin(nw.parent_u);
+    return nw.parent_u < original_wedges_ ? patch_of(nw.parent_u)
+                                          : earlier[nw.parent_u - original_wedges_];
   }
   // The corner wedges (global) of input triangle `origin`.
   std::array<std::uint32_t, 3> corners_of_origin(std::uint32_t origin) const {
@@ -1484,10 +1490,13 @@ RefineResult Refiner::run() {
 
   // Per patch: local vertex ids (originals, then new wedges in creation order).
   result.patches.resize(patches_.size());
+  convert_detail::HugeVector<std::uint32_t> wedge_patch(new_wedges_.size());
   {
     std::vector<std::size_t> per_patch(patches_.size(), 0);
-    for (std::size_t k = 0; k < new_wedges_.size(); ++k)
-      if (new_wedges_[k].vertex != kRemovedVertex) ++per_patch[patch_of(new_wedges_[k])];
+    for (std::size_t k = 0; k < new_wedges_.size(); ++k) {
+      wedge_patch[k] = patch_of_new(new_wedges_[k], wedge_patch);
+      if (new_wedges_[k].vertex != kRemovedVertex) ++per_patch[wedge_patch[k]];
+    }
     for (std::size_t p = 0; p < patches_.size(); ++p) {
       result.patches[p].new_vertices.reserve(per_patch[p]);
       result.patches[p].new_positions.reserve(per_patch[p]);
@@ -1497,7 +1506,7 @@ RefineResult Refiner::run() {
   for (std::size_t k = 0; k < new_wedges_.size(); ++k) {
     const NewWedge& nw = new_wedges_[k];
     if (nw.vertex == kRemovedVertex) continue;
-    const std::uint32_t p = patch_of(nw);
+    const std::uint32_t p = wedge_patch[k];
     RefinedPatch& out = result.patches[p];
     const std::uint32_t base = wedge_base_[p];
     auto to_local = [&](std::uint32_t wedge) {
