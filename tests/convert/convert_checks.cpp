@@ -386,7 +386,9 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         if (err > 2e-7)
           fail(r, counts, "rule", where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
                                       std::to_string(err));
-        // Normals and tangents: unit, tangent at p, and the parallel transport of the fallback.
+        // Normals and tangents: unit, tangent at p, and the fallback's mapped by the
+        // differential of the exponential map (kernel surface_normal / surface_tangent, which
+        // the kernel tests check against finite differences).
         for (int kind = 0; kind < 2; ++kind) {
           const AccessorData* E = kind == 0 ? N : T;
           const AccessorData* E4 = kind == 0 ? N4 : T4;
@@ -409,12 +411,12 @@ CheckResult check_converted(const Scene& s, double tolerance) {
           if (ierr > 2e-5)
             fail(r, counts, "invariant", where + (kind ? " tangent " : " normal ") + std::to_string(i) +
                                              " not unit or not tangent");
-          const Vec4 expect = transport_from_origin(g, ideal, e).v;
+          const Vec4 expect = kind == 0 ? surface_normal(g, x / R, e).v : surface_tangent(g, x / R, e).v;
           const Vec4 have = CF * v;
           const double terr = max_abs(have - expect) / std::max(1.0, max_abs(expect));
           if (terr > 2e-5)
-            fail(r, counts, "transport", where + (kind ? " tangent " : " normal ") + std::to_string(i) +
-                                             " is not the transported fallback by " + std::to_string(terr));
+            fail(r, counts, "normal rule", where + (kind ? " tangent " : " normal ") + std::to_string(i) +
+                                               " is not the mapped fallback by " + std::to_string(terr));
         }
       }
       // Triangles and lines: the tolerance.

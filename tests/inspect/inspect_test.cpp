@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -98,15 +99,70 @@ TEST_P(InspectGeometry, MovedFallbackBreaksThePlacementRule) {
   EXPECT_TRUE(check_named(report, "points_on_manifold").passed);
 }
 
-TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
-  const auto [g, placement] = GetParam();
-  if (g == Geometry::euclidean) GTEST_SKIP() << "flat triangles have no deviation";
-  Scene scene = converted_lattice(g, placement);
+void set_root_field(Scene& scene, const char* key, tinygltf::Value value) {
   auto& root = scene.document.extensions.at("CURVIFY_curved_space");
   tinygltf::Value::Object o = root.Get<tinygltf::Value::Object>();
-  o["tolerance"] = tinygltf::Value(1e-9);
+  o[key] = std::move(value);
   root = tinygltf::Value(o);
-  EXPECT_FALSE(check_named(inspect_scene(scene), "tolerance").passed);
+}
+
+TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  set_root_field(scene, "tolerance", tinygltf::Value(1e-9));
+  // Flat triangles have no deviation: in Euclidean space any tolerance holds.
+  EXPECT_EQ(check_named(inspect_scene(scene), "tolerance").passed, g == Geometry::euclidean);
+}
+
+TEST_P(InspectGeometry, FlippedNormalsFailTheDirectionCheck) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  EXPECT_TRUE(check_named(inspect_scene(scene), "normal_direction").passed);
+  EXPECT_GT(check_named(inspect_scene(scene), "normal_direction").checked, 0u);
+  AccessorData& n4 = scene.accessor(first_attribute(scene, "_NORMAL4D"));
+  for (std::size_t i = 0; i < n4.count; ++i)
+    for (int c = 0; c < 4; ++c) n4.set(i, c, -n4.get(i, c));
+  const InspectReport report = inspect_scene(scene);
+  EXPECT_FALSE(check_named(report, "normal_direction").passed);
+  EXPECT_FALSE(check_named(report, "normal_rule").passed);
+  EXPECT_TRUE(check_named(report, "normals_tangent_unit").passed);
+}
+
+// A version 2 file must hold the normals of the ported surface; parallel-transported normals
+// (version 1's rule) fail it, and pass once the file says it is version 1. Object placement:
+// every primitive's normals are ported around its node's origin, so X = POSITION / R.
+TEST(Inspect, TransportedNormalsAreVersionOne) {
+  for (const Geometry g : {Geometry::euclidean, Geometry::elliptic, Geometry::spherical, Geometry::hyperbolic}) {
+    SCOPED_TRACE(geometry_name(g));
+    Scene scene = converted_lattice(g, Placement::object);
+    const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
+    const double R = root.Get("radius").GetNumberAsDouble();
+    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(kCurvedSpaceVersion));
+    std::set<int> done;
+    for (const auto& mesh : scene.document.meshes)
+      for (const auto& prim : mesh.primitives) {
+        if (!prim.attributes.count("_NORMAL4D") || !done.insert(prim.attributes.at("_NORMAL4D")).second) continue;
+        Isometry frame_inverse;
+        if (const auto e = prim.extensions.find("CURVIFY_curved_space"); e != prim.extensions.end()) {
+          Isometry f;
+          for (int i = 0; i < 16; ++i) f.m.m[std::size_t(i)] = e->second.Get("frame").Get(i).GetNumberAsDouble();
+          frame_inverse = inverse(g, f);
+        }
+        const AccessorData& P = scene.accessor(prim.attributes.at("POSITION"));
+        const AccessorData& N = scene.accessor(prim.attributes.at("NORMAL"));
+        AccessorData& n4 = scene.accessor(prim.attributes.at("_NORMAL4D"));
+        for (std::size_t i = 0; i < n4.count; ++i) {
+          const Vec3 x{P.get(i, 0), P.get(i, 1), P.get(i, 2)}, n{N.get(i, 0), N.get(i, 1), N.get(i, 2)};
+          const Vec4 t = frame_inverse.m * transport_from_origin(g, exp_map(g, x / R), normalize(n)).v;
+          for (int c = 0; c < 4; ++c) n4.set(i, c, c == 0 ? t.x : c == 1 ? t.y : c == 2 ? t.z : t.w);
+        }
+      }
+    EXPECT_EQ(check_named(inspect_scene(scene), "normal_rule").passed, g == Geometry::euclidean);
+    set_root_field(scene, "version", tinygltf::Value(1));
+    EXPECT_TRUE(check_named(inspect_scene(scene), "normal_rule").passed);
+    set_root_field(scene, "version", tinygltf::Value(kCurvedSpaceVersion + 1));
+    EXPECT_THROW(inspect_scene(scene), Error);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,

@@ -58,10 +58,49 @@ TEST_P(KernelProperty, PortedNormalsAreUnitAndTangent) {
     ASSERT_NEAR(test::tangent_residual(g, {p[i]}, n[i]), 0.0, 1e-14 * scale) << i;
     ASSERT_NEAR(metric_dot(g, n[i], n[i]), 1.0, 1e-14 * scale) << i;
     if (!curved(g)) { ASSERT_EQ(n[i].w, 0.0); }
-    // The batched closed form is Eq. 30 with the matrix.
-    const Vec4 ref = (translation(g, {p[i]}) * Tangent4{{N[i].x, N[i].y, N[i].z, 0}}).v /
-                     length(N[i]);
-    ASSERT_LT(max_abs_diff(n[i], ref), 1e-14 * scale) << i;
+    // The batched closed form is the translation matrix applied to the corrected direction.
+    ASSERT_LT(max_abs_diff(n[i], surface_normal(g, P[i], N[i]).v), 1e-15 * scale) << i;
+  }
+}
+
+// The normal and tangent rules against finite differences of the exponential map: for a surface
+// through X with unit normal N, the images of two directions u, v in it are the chords
+// exp(X + e u) - exp(X - e u); the ported normal must be metric-orthogonal to both (to within
+// the O(e^2) of the central difference), and a ported tangent parallel to its chord. Plain
+// parallel transport (Eq. 30) fails the same test by degrees.
+TEST_P(KernelProperty, PortedNormalsAndTangentsMatchFiniteDifferences) {
+  const double reach = g == Geometry::hyperbolic ? 6.0 : g == Geometry::euclidean ? 5.0 : 3.0;
+  double worst_normal = 0, worst_tangent = 0, worst_transport = 0;
+  for (int i = 0; i < kSamples / 4; ++i) {
+    const Vec3 X = test::random_vec3(rng, 0, reach), N = test::random_unit(rng);
+    Vec3 u = normalize(cross(N, test::random_unit(rng)));
+    const Vec3 v = cross(N, u);
+    const double e = 1e-5 * std::max(1.0, length(X));
+    auto chord = [&](const Vec3& dir) {
+      const Vec4 d = exp_map(g, X + dir * e).v - exp_map(g, X - dir * e).v;
+      return d / std::sqrt(std::max(1e-300, metric_dot(g, d, d)));
+    };
+    const Vec4 cu = chord(u), cv = chord(v);
+    const Tangent4 n = surface_normal(g, X, N);
+    // The angle between n and the true normal: asin of its component in the surface.
+    const double in_plane = std::hypot(metric_dot(g, n.v, cu), metric_dot(g, n.v, cv));
+    worst_normal = std::max(worst_normal, std::asin(std::min(1.0, in_plane)));
+    const Tangent4 transported = transport_from_origin(g, exp_map(g, X), N);
+    worst_transport = std::max(worst_transport,
+                               std::asin(std::min(1.0, std::hypot(metric_dot(g, transported.v, cu),
+                                                                  metric_dot(g, transported.v, cv)))));
+    const Tangent4 t = surface_tangent(g, X, u);
+    const double along = metric_dot(g, t.v, cu);
+    worst_tangent = std::max(worst_tangent, std::acos(std::min(1.0, along)));
+    const double w = exp_map(g, X).v.w, scale = 1 + w * w;  // coordinates grow like cosh d
+    ASSERT_NEAR(metric_dot(g, t.v, t.v), 1.0, 1e-14 * scale);
+    ASSERT_NEAR(metric_dot(g, t.v, n.v), 0.0, 1e-14 * scale) << "the tangent lies in the surface";
+  }
+  const double degree = std::numbers::pi / 180;
+  EXPECT_LT(worst_normal, 1e-3 * degree);
+  EXPECT_LT(worst_tangent, 1e-3 * degree);
+  if (curved(g)) {
+    EXPECT_GT(worst_transport, 5 * degree) << "the test must tell transport from the rule";
   }
 }
 

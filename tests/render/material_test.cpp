@@ -88,7 +88,7 @@ int add_textured_plane(Scene& s, int material, const PlaneOptions& o = {}) {
     }
   std::vector<Vec4> p4(positions.size()), n4(positions.size()), t4(positions.size());
   port_points_and_normals(g, positions, normals, p4, n4);
-  port_points_and_normals(g, positions, tangents, p4, t4);  // transport carries any vector
+  port_points_and_tangents(g, positions, tangents, p4, t4);
   std::vector<float> fp, f4, fn, ft4, ft;
   for (std::size_t i = 0; i < positions.size(); ++i) {
     for (double c : {positions[i].x, positions[i].y, positions[i].z}) fp.push_back(float(c * R));

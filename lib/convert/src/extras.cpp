@@ -127,6 +127,7 @@ void write_root_extension(Converter& c) {
   obj["radius"] = tinygltf::Value(c.radius);
   obj["placement"] = tinygltf::Value(std::string(placement_name(c.placement)));
   obj["mapping"] = tinygltf::Value(std::string("exponential"));
+  obj["version"] = tinygltf::Value(kCurvedSpaceVersion);
   if (c.tolerance > 0) obj["tolerance"] = tinygltf::Value(c.tolerance);
   c.doc.extensions[ext] = tinygltf::Value(std::move(obj));
   auto& used = c.doc.extensionsUsed;

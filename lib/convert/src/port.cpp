@@ -108,7 +108,7 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
     store(frame_inverse, std::span(pts.data(), m), stored);
     if (T) {
       for (std::size_t i = 0; i < m; ++i) dirs[i] = read_vec3(*T, start + i);
-      port_points_and_normals(c.g, x, std::span(dirs.data(), m), pts, vecs);
+      port_points_and_tangents(c.g, x, std::span(dirs.data(), m), pts, vecs);
       store(frame_inverse, std::span(vecs.data(), m), float_data(t4) + start * 4);
     }
     for (std::size_t i = 0; i < m; ++i) {

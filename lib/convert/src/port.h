@@ -1,5 +1,6 @@
-// Porting a primitive (docs/format.md, sections 4 and 5): _POSITION4D by the exponential map,
-// _NORMAL4D and _TANGENT4D by parallel transport (math.md, Eq. 29 and 30), in double, stored
+// Porting a primitive (docs/format.md, sections 4 and 5): _POSITION4D by the exponential map
+// (Eq. 29), _NORMAL4D and _TANGENT4D by its differential (the kernel's surface_normal and
+// surface_tangent: the normal of the ported surface, not Eq. 30's transport), in double, stored
 // as float; a frame F = T(exp(c / R)) around the primitive's bounding-box centre c keeps the
 // stored coordinates small where that matters (always in world placement).
 #pragma once

@@ -144,6 +144,10 @@ std::vector<std::uint32_t> primitive_indices(const Scene& scene, const tinygltf:
   return out;
 }
 
+// check_normal_direction: which corners count (see there).
+constexpr double kNormalSideMin = 0.2;
+constexpr double kMinHeight = 0.02;
+
 class Inspector {
  public:
   Inspector(const Scene& scene, const InspectOptions& options, InspectReport& report)
@@ -161,8 +165,8 @@ class Inspector {
       for (std::size_t p = 0; p < doc_.meshes[std::size_t(mesh)].primitives.size(); ++p)
         check_primitive(node, mesh, p, worlds.first, worlds.second, object, first);
     }
-    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_,
-                     &tangents_, &placement_, &normal_transport_, &tangent_transport_, &tolerance_})
+    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
+                     &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
     auto& d = report_.distortion;
     if (d.triangles) {
@@ -306,20 +310,24 @@ class Inspector {
     // a mesh) or W P/R (world: once per instance).
     if (object && !first_instance) return;
     const Mat4 CF = object ? F : C * F;
-    // Normals and tangents by parallel transport from the origin (Eq. 30). World placement:
-    // normals by the inverse transpose of W, tangents by W.
+    // Normals and tangents by the differential of the exponential map (version 2; version 1:
+    // parallel transport from the origin, Eq. 30). World placement: normals by the inverse
+    // transpose of W, tangents by W.
     std::vector<Vec3> N, T;
     if (n_i >= 0 && !n4.empty()) N = read_vec3(scene_.accessor(n_i));
     if (t_i >= 0 && !t4.empty()) T = read_vec3(scene_.accessor(t_i));
     std::vector<Vec3> X(P.size());
     for (std::size_t v = 0; v < P.size(); ++v) X[v] = object ? P[v] : transform_point(W, P[v]);
-    auto check_transport = [&](Check& check, const Vec3& euclidean, const Vec4& stored, const Point4& at,
-                               double m, std::size_t v, const char* what) {
+    const bool transported = report_.version < 2;
+    auto check_rule = [&](Check& check, bool normal, const Vec3& euclidean, const Vec4& stored, const Vec3& x,
+                          const Point4& at, double m, std::size_t v) {
       const double len = length(euclidean);
-      if (!(len > 0)) return;  // zero-length input vectors have no direction to transport
-      const Tangent4 want = transport_from_origin(g_, at, euclidean / len);
+      if (!(len > 0)) return;  // zero-length input vectors have no direction to map
+      const Tangent4 want = transported ? transport_from_origin(g_, at, euclidean / len)
+                            : normal    ? surface_normal(g_, x / R_, euclidean)
+                                        : surface_tangent(g_, x / R_, euclidean);
       check.record(max_abs(sub(CF * stored, want.v)) / m, options_.float_tolerance * 16,
-                   [&] { return where(v) + " " + what; });
+                   [&] { return where(v) + (normal ? " normal" : " tangent"); });
     };
     for (std::size_t v = 0; v < P.size(); ++v) {
       const Point4 expected = exp_map(g_, X[v] / R_);
@@ -327,12 +335,57 @@ class Inspector {
       const double m = std::max(1.0, max_abs(expected.v));
       placement_.record(R_ * distance(g_, Point4{stored}, expected), R_ * tol * m, [&] { return where(v); });
       if (v < N.size())
-        check_transport(normal_transport_, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], expected, m, v,
-                        "normal");
+        check_rule(normal_rule_, true, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], X[v], expected, m, v);
       if (v < T.size())
-        check_transport(tangent_transport_, object ? T[v] : linear_apply(W, T[v]), t4[v], expected, m, v, "tangent");
+        check_rule(tangent_rule_, false, object ? T[v] : linear_apply(W, T[v]), t4[v], X[v], expected, m, v);
     }
+    if (!N.empty()) check_normal_direction(prim, P, N, n4, CF, object ? Mat4::identity() : W, prim_label);
     measure_surface(prim, P.size(), X, prim_label);
+  }
+
+  // Every stored normal must face the same side of the drawn triangles it belongs to as its
+  // fallback normal faces the flat triangle: a converter that flips normals, or winds triangles
+  // against them, fails here. The drawn triangle's normal is the 4D cross product of its points
+  // (Eq. 18), raised with J. Only corners where the side is well defined count: the fallback
+  // normal at least kNormalSideMin from the flat triangle's plane (cosine), and the triangle no
+  // sliver (height at least kMinHeight of its longest edge). Elsewhere the map's distortion
+  // (the drawn plane of a thin triangle may tilt about its long side by up to the deviation over
+  // the height) or float rounding of a sliver's positions can put a right normal on either side.
+  void check_normal_direction(const tinygltf::Primitive& prim, const std::vector<Vec3>& P, const std::vector<Vec3>& N,
+                              const std::vector<Vec4>& n4, const Mat4& CF, const Mat4& W, const std::string& label) {
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES) return;
+    const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, P.size());
+    const AccessorData& p4_data = scene_.accessor(attribute(prim, "_POSITION4D"));
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const std::uint32_t c[3] = {idx[t], idx[t + 1], idx[t + 2]};
+      if (c[0] >= P.size() || c[1] >= P.size() || c[2] >= P.size()) continue;
+      Vec3 x[3];
+      Vec4 q[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = transform_point(W, P[c[k]]);
+        q[k] = CF * Vec4{p4_data.get(c[k], 0), p4_data.get(c[k], 1), p4_data.get(c[k], 2), p4_data.get(c[k], 3)};
+      }
+      const Vec3 flat = cross(x[1] - x[0], x[2] - x[0]);
+      const double flat_len = length(flat);
+      const double longest2 = std::max({dot(x[1] - x[0], x[1] - x[0]), dot(x[2] - x[1], x[2] - x[1]),
+                                        dot(x[0] - x[2], x[0] - x[2])});
+      // height / longest = |flat| / longest^2
+      if (!(flat_len > kMinHeight * longest2)) continue;
+      const Vec4 drawn = plane_through(g_, Point4{q[0]}, Point4{q[1]}, Point4{q[2]});
+      if (drawn == Vec4{}) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 n = normalize(W.m == Mat4::identity().m ? N[c[k]] : inverse_transpose_apply(W, N[c[k]]));
+        const double flat_side = dot(n, flat) / flat_len;
+        if (std::abs(flat_side) < kNormalSideMin) continue;
+        const Vec4 stored = CF * n4[c[k]];
+        const double drawn_side = metric_dot(g_, stored, drawn) / std::sqrt(std::max(1e-300, metric_dot(g_, drawn, drawn)));
+        // The error is how far the stored normal is on the wrong side (0 when on the right one).
+        const double error = (flat_side > 0) == (drawn_side > 0) ? 0.0 : std::abs(drawn_side) + std::abs(flat_side);
+        normal_direction_.record(error, 0, [&] {
+          return label + ", triangle " + std::to_string(t / 3) + ", vertex " + std::to_string(c[k]);
+        });
+      }
+    }
   }
 
   static Vec3 linear_apply(const Mat4& W, const Vec3& v) {
@@ -440,8 +493,15 @@ class Inspector {
   Check normals_{"normals_tangent_unit", "<p4,n4> = 0 and <n4,n4> = 1 for every stored normal", options_.float_tolerance * 4, "relative"};
   Check tangents_{"tangents_tangent_unit", "<p4,t4> = 0 and <t4,t4> = 1 for every stored tangent", options_.float_tolerance * 4, "relative"};
   Check placement_{"placement_rule", "C F p4 = exp(X / R) for every vertex (docs/format.md section 5)", options_.float_tolerance, "source units"};
-  Check normal_transport_{"normal_transport", "C F n4 = T(exp(X/R)) (N, 0) for every normal", options_.float_tolerance * 16, "relative"};
-  Check tangent_transport_{"tangent_transport", "C F t4 = T(exp(X/R)) (T, 0) for every tangent", options_.float_tolerance * 16, "relative"};
+  Check normal_rule_{"normal_rule",
+                     "C F n4 = T(exp(X/R)) normalize(N_r + N_perp / sigma) for every normal (version 1: T(exp(X/R)) (N, 0))",
+                     options_.float_tolerance * 16, "relative"};
+  Check tangent_rule_{"tangent_rule",
+                      "C F t4 = T(exp(X/R)) normalize(T_r + sigma T_perp) for every tangent (version 1: T(exp(X/R)) (T, 0))",
+                      options_.float_tolerance * 16, "relative"};
+  Check normal_direction_{"normal_direction",
+                          "every stored normal faces the same side of its drawn triangles as NORMAL faces the flat ones",
+                          0, "metric"};
   Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
 };
 
@@ -478,6 +538,15 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
   report.mapping = string_field("mapping");
   if (report.mapping != "exponential")
     throw Error(file + ": extensions.CURVIFY_curved_space.mapping: unknown mapping '" + report.mapping + "'");
+  if (root->Has("version")) {
+    const tinygltf::Value& v = root->Get("version");
+    if (!v.IsNumber() || v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()) || v.GetNumberAsDouble() < 1)
+      throw Error(file + ": extensions.CURVIFY_curved_space.version: not a positive integer");
+    if (v.GetNumberAsDouble() > kCurvedSpaceVersion)
+      throw Error(file + ": extensions.CURVIFY_curved_space.version " + std::to_string(int(v.GetNumberAsDouble())) +
+                  " is newer than this inspector knows (" + std::to_string(kCurvedSpaceVersion) + ")");
+    report.version = int(v.GetNumberAsDouble());
+  }
   if (root->Has("tolerance") && root->Get("tolerance").IsNumber())
     report.tolerance = root->Get("tolerance").GetNumberAsDouble();
 

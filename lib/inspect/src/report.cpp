@@ -28,6 +28,7 @@ std::string report_to_json(const InspectReport& r) {
   j["radius"] = r.radius;
   j["placement"] = r.placement;
   j["mapping"] = r.mapping;
+  j["version"] = r.version;
   j["tolerance"] = r.tolerance >= 0 ? nlohmann::ordered_json(r.tolerance) : nlohmann::ordered_json();
   j["counts"] = r.counts;
   j["extensions_used"] = r.extensions_used;
@@ -58,7 +59,8 @@ std::string report_to_json(const InspectReport& r) {
 
 std::string report_to_text(const InspectReport& r) {
   std::string out = r.file + ": " + std::string(geometry_name(r.geometry)) + ", radius " + format_number(r.radius) +
-                    ", placement " + r.placement + ", mapping " + r.mapping + ", tolerance " +
+                    ", placement " + r.placement + ", mapping " + r.mapping + ", version " +
+                    std::to_string(r.version) + ", tolerance " +
                     (r.tolerance >= 0 ? format_number(r.tolerance) : std::string("none")) + "\n  counts:";
   for (const auto& [name, count] : r.counts) out += " " + name + " " + std::to_string(count);
   out += "\n  extensions used:";

@@ -28,6 +28,9 @@ namespace curvify {
 
 // The extension's name, as written in extensionsUsed and in every extension object.
 inline constexpr std::string_view kCurvedSpaceExtension = "CURVIFY_curved_space";
+// The version of docs/format.md that the converter writes (the root's "version"; a file without
+// it is version 1, whose normals and tangents were parallel-transported, section 5).
+inline constexpr int kCurvedSpaceVersion = 2;
 
 // Object: each mesh is ported around its node's origin, nodes become isometries (scale baked
 // into meshes). World: world transforms are baked into meshes, everything is ported from the

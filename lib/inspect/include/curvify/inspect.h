@@ -42,6 +42,7 @@ struct InspectReport {
   double radius = 0;
   std::string placement;  // "object" or "world"
   std::string mapping;
+  int version = 1;        // docs/format.md version (the root's "version"; absent: 1)
   double tolerance = -1;  // < 0: the file declares none
   std::map<std::string, std::size_t> counts;  // nodes, meshes, primitives, triangles, ...
   std::vector<std::string> extensions_used;

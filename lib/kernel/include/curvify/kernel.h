@@ -215,6 +215,21 @@ Isometry node_isometry(Geometry g, const Vec3& translation, const Quat& rotation
 // in closed form. The result is tangent at q with the same metric length as V.
 Tangent4 transport_from_origin(Geometry g, const Point4& q, const Vec3& V);
 
+// The exponential map is not conformal: its differential at X (d = |X|) keeps the radial part
+// of a vector (along X) and scales the perpendicular part by sigma = sin d / d (spherical,
+// elliptic), sinh d / d (hyperbolic), 1 (Euclidean), then carries the result to exp(X) by
+// T(exp X) (math.md, "Porting"). Hence, for a surface through X (curved units):
+// - surface_tangent maps a tangent direction T of the surface by the differential:
+//   T(exp X) normalize(T_radial + sigma T_perp);
+// - surface_normal maps its Euclidean normal N by the inverse transpose of the differential:
+//   T(exp X) normalize(N_radial + N_perp / sigma), the normal of the ported surface (the
+//   paper's Eq. 30, plain parallel transport, is off by tens of degrees far from the origin).
+// Both results are unit in the metric and tangent at exp(X); they are equal to parallel
+// transport where the vector is radial or X = 0. A zero vector gives the zero vector. Where
+// sigma = 0 (the antipode, d = pi) the normal is the perpendicular part, the tangent the radial.
+Tangent4 surface_normal(Geometry g, const Vec3& X, const Vec3& N);
+Tangent4 surface_tangent(Geometry g, const Vec3& X, const Vec3& T);
+
 // Returns max |(M^T J M - J)_ij|, 0 for an exact isometry. Euclidean: the larger of
 // max |A^T A - I| for the 3x3 block A and the deviation of the last row from (0, 0, 0, 1).
 // Entries scale with the matrix: far hyperbolic translations have entries ~ e^d, so compare
@@ -313,13 +328,18 @@ Point4 center_of_mass(Geometry g, std::span<const Point4> points,
 // positions.size() elements; only that many are written.
 void port_points(Geometry g, std::span<const Vec3> positions_curved_units, std::span<Vec4> out);
 
-// Ports positions and their normals: out_points[i] = exp_map(g, positions[i]); out_normals[i] is
-// normals[i] normalized and carried from the origin to that point by T(exp(P)) (Eq. 30,
-// erratum 3), so <p, n> = 0 and <n, n> = 1. A zero normal gives the zero vector. normals must
-// have positions.size() elements and both outputs at least that many; only positions.size()
-// elements are written.
+// Ports positions and their normals: out_points[i] = exp_map(g, positions[i]) and
+// out_normals[i] = surface_normal(g, positions[i], normals[i]), so <p, n> = 0 and <n, n> = 1.
+// A zero normal gives the zero vector. normals must have positions.size() elements and both
+// outputs at least that many; only positions.size() elements are written.
 void port_points_and_normals(Geometry g, std::span<const Vec3> positions,
                              std::span<const Vec3> normals, std::span<Vec4> out_points,
                              std::span<Vec4> out_normals);
+
+// The same for surface tangents: out_tangents[i] = surface_tangent(g, positions[i],
+// tangents[i]).
+void port_points_and_tangents(Geometry g, std::span<const Vec3> positions,
+                              std::span<const Vec3> tangents, std::span<Vec4> out_points,
+                              std::span<Vec4> out_tangents);
 
 }  // namespace curvify
