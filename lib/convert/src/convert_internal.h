@@ -232,7 +232,10 @@ struct DeviationContext {
   // s2 of the deviation of segment ab (source positions and their ported points). The caller
   // passes the endpoints in a canonical order so that both sides agree bit for bit.
   double segment_s2(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb) const;
-  // s2 of the centroid deviation of the triangle abc.
+  // s2 of the distance of ported point m from the geodesic segment between pa and pb.
+  double point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const;
+  // s2 of the interior deviation of the triangle abc: the largest distance of the ideal surface
+  // from the geodesic plane, from its centroid and edge midpoints by a fitted cubic (see there).
   double centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
                      const Point4& pb, const Point4& pc) const;
   bool too_long(const Point4& pa, const Point4& pb) const;

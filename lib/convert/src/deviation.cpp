@@ -86,10 +86,7 @@ Point4 DeviationContext::port(const Vec3& source) const {
   return {{x.x * S, x.y * S, x.z * S, C}};
 }
 
-double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& pa,
-                                    const Point4& pb) const {
-  if (g == Geometry::euclidean) return 0;
-  const Point4 m = port((a + b) * 0.5);
+double DeviationContext::point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const {
   const Vec4 d = pb.v - pa.v;
   const double dd = mdot(L, d, d);
   const bool near = g == Geometry::hyperbolic || dot4(pa.v, pb.v) > 0;
@@ -115,20 +112,75 @@ double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& 
   return s2_of(g, point_segment_distance(g, m, pa, pb));
 }
 
+namespace {
+
+// The largest value of the deviation along an edge, given its samples d1, d2, d3 at t = 1/4,
+// 1/2, 3/4: the model d(t) = t (1 - t) q(t), q the quadratic through the three samples (the
+// deviation vanishes at the ends), evaluated on a fine grid; never below the largest sample.
+double fitted_edge_peak(double d1, double d2, double d3) {
+  const double q1 = d1 / 0.1875, q2 = d2 / 0.25, q3 = d3 / 0.1875;
+  // q(t) = q2 + (q3 - q1) (t - 1/2) * 2 + (q1 - 2 q2 + q3) (t - 1/2)^2 * 8
+  const double b = 2 * (q3 - q1), c = 8 * (q1 - 2 * q2 + q3);
+  double best = std::max({d1, d2, d3});
+  for (int k = 1; k < 32; ++k) {
+    const double t = k / 32.0, u = t - 0.5;
+    best = std::max(best, t * (1 - t) * (q2 + b * u + c * u * u));
+  }
+  return best;
+}
+
+}  // namespace
+
+double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& pa,
+                                    const Point4& pb) const {
+  if (g == Geometry::euclidean) return 0;
+  const double mid = point_segment_s2(port((a + b) * 0.5), pa, pb);
+  // Beyond the injective radius of elliptic space (w < 0: more than pi / 2 from the origin) an
+  // edge can bend in an S, where the midpoint alone misses the deviation of the halves: there
+  // the quarter points are measured too and the fitted peak taken (docs/math.md, "Refinement").
+  if (g == Geometry::hyperbolic || (pa.v.w >= 0 && pb.v.w >= 0)) return mid;
+  const double q1 = point_segment_s2(port(a + (b - a) * 0.25), pa, pb);
+  const double q3 = point_segment_s2(port(a + (b - a) * 0.75), pa, pb);
+  const double peak = fitted_edge_peak(std::sqrt(q1), std::sqrt(mid), std::sqrt(q3));
+  return std::min(1.0, peak * peak);
+}
+
 double DeviationContext::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c,
                                      const Point4& pa, const Point4& pb, const Point4& pc) const {
   if (g == Geometry::euclidean) return 0;
-  const Point4 x = port((a + b + c) * (1.0 / 3.0));
   const Vec4 d1 = pb.v - pa.v, d2 = pc.v - pa.v;
   const Vec4 m = cross4(pa.v, d1, d2);  // dot4(m, y) = 0 on the plane
   const double nn = m.x * m.x + m.y * m.y + m.z * m.z + L * m.w * m.w;
   const bool near = g == Geometry::hyperbolic || (dot4(pa.v, pb.v) > 0 && dot4(pa.v, pc.v) > 0);
-  if (nn > 0 && near) {
-    const double s = dot4(m, x.v - pa.v);
-    const double s2 = s * s / nn;
-    // A plane so degenerate that nn is rounding noise gives nonsense: take the segments then.
-    const double scale = dot4(d1, d1) * dot4(d2, d2);
-    if (nn > 1e-24 * scale * std::max(1.0, dot4(pa.v, pa.v))) return s2;
+  // A plane so degenerate that nn is rounding noise gives nonsense: take the segments then.
+  const double scale = dot4(d1, d1) * dot4(d2, d2);
+  if (nn > 0 && near && nn > 1e-24 * scale * std::max(1.0, dot4(pa.v, pa.v))) {
+    // Signed distances from the plane (sin d, sinh d) of the ideal surface at the centroid and
+    // the edge midpoints, and the cubic in barycentric coordinates l that vanishes at the corners
+    // and takes them: f = k01 l0 l1 + k12 l1 l2 + k20 l2 l0 + k l0 l1 l2. Its largest value inside
+    // is near the stationary point of its quadratic part; with the centroid that catches the
+    // peak to within 1% where the centroid alone missed up to 35% of it (docs/math.md).
+    const double inv = 1 / std::sqrt(nn);
+    auto signed_at = [&](const Vec3& x) { return dot4(m, port(x).v - pa.v) * inv; };
+    const double s_c = signed_at((a + b + c) * (1.0 / 3.0));
+    const double k01 = 4 * signed_at((a + b) * 0.5), k12 = 4 * signed_at((b + c) * 0.5),
+                 k20 = 4 * signed_at((c + a) * 0.5);
+    const double k = 27 * s_c - 3 * (k01 + k12 + k20);
+    double best = std::abs(s_c);
+    // Stationary point of the quadratic part on l0 + l1 + l2 = 1: M l = mu (1, 1, 1) with
+    // M = [0 k01 k20; k01 0 k12; k20 k12 0]; solved by Cramer's rule, then scaled to sum 1.
+    const double det = 2 * k01 * k12 * k20;
+    if (det != 0) {
+      const double l0 = k12 * (k01 + k20 - k12), l1 = k20 * (k01 + k12 - k20),
+                   l2 = k01 * (k12 + k20 - k01);
+      const double sum = l0 + l1 + l2;
+      if (sum != 0) {
+        const double u0 = l0 / sum, u1 = l1 / sum, u2 = l2 / sum;
+        if (u0 >= 0 && u1 >= 0 && u2 >= 0)
+          best = std::max(best, std::abs(k01 * u0 * u1 + k12 * u1 * u2 + k20 * u2 * u0 + k * u0 * u1 * u2));
+      }
+    }
+    return best * best;
   }
   // Collinear (or coincident) vertices: the drawn triangle is a segment.
   return std::min({segment_s2(a, b, pa, pb), segment_s2(b, c, pb, pc), segment_s2(c, a, pc, pa)});

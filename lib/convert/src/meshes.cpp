@@ -79,6 +79,7 @@ class UnitConverter {
   void repair_directions(tinygltf::Primitive& p, const std::string& where);
   void refine_triangles_of_unit();
   void refine_lines_of(std::size_t prim);
+  void certify(std::size_t prim);
   void rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
                std::span<const VertexRecipe> recipes, std::span<const Vec3> new_positions,
                std::vector<std::uint32_t> indices);
@@ -257,8 +258,69 @@ void UnitConverter::run() {
                         mode == TINYGLTF_MODE_LINE_STRIP))
       refine_lines_of(pi);
   }
+  if (c_.refine != Refine::none && c_.tolerance > 0)
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
+      if (active_[pi]) certify(pi);
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
     if (active_[pi]) port_primitive(c_, u_, int(pi));
+}
+
+// The tolerance the file states is certified on what is written: every triangle and segment of
+// the primitive, from its float32 POSITION and indices, by the measure curvify-inspect uses
+// (triangle_deviation, segment_deviation). The refinement measured the same data, so this only
+// fails where it could not split further (float32) or on a bug; either way the file would
+// break its promise, so the conversion stops instead.
+void UnitConverter::certify(std::size_t prim) {
+  const tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
+  const int mode = mode_of(p);
+  const bool triangles = mode == TINYGLTF_MODE_TRIANGLES;
+  const bool lines = mode == TINYGLTF_MODE_LINE || mode == TINYGLTF_MODE_LINE_LOOP ||
+                     mode == TINYGLTF_MODE_LINE_STRIP;
+  if (!triangles && !lines) return;
+  const std::string where = prim_name(u_.mesh, prim);
+  const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+  const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
+  DeviationContext ctx;
+  ctx.g = c_.g;
+  ctx.inv_radius = 1.0 / c_.radius;
+  ctx.init();
+  std::vector<Point4> ported(pos.count);
+  std::vector<Vec3> x(pos.count);
+  for (std::size_t i = 0; i < pos.count; ++i) x[i] = read_vec3(pos, i), ported[i] = ctx.port(x[i]);
+  double worst = 0;
+  std::size_t worst_element = 0;
+  auto record = [&](double s2, std::size_t element) {
+    if (s2 > worst) worst = s2, worst_element = element;
+  };
+  if (triangles) {
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
+      record(std::max({ctx.segment_s2(x[a], x[b], ported[a], ported[b]),
+                       ctx.segment_s2(x[b], x[c], ported[b], ported[c]),
+                       ctx.segment_s2(x[c], x[a], ported[c], ported[a]),
+                       ctx.centroid_s2(x[a], x[b], x[c], ported[a], ported[b], ported[c])}),
+             t / 3);
+    }
+  } else {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
+    const std::size_t step = mode == TINYGLTF_MODE_LINE ? 2 : 1;
+    for (std::size_t i = 0; i + 1 < idx.size(); i += step) segments.push_back({idx[i], idx[i + 1]});
+    if (mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2) segments.push_back({idx.back(), idx.front()});
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const auto [a, b] = segments[k];
+      record(ctx.segment_s2(x[a], x[b], ported[a], ported[b]), k);
+    }
+  }
+  const double deviation = ctx.distance_of(worst) * c_.radius;
+  c_.max_deviation = std::max(c_.max_deviation.value_or(0.0), deviation);
+  // The refinement decides on the same values in double; the margin covers only the rounding
+  // of its comparisons (s2 against the tolerance's s2).
+  if (deviation > c_.tolerance * (1 + 1e-9))
+    c_.fail(where + ": " + (triangles ? "triangle " : "segment ") + std::to_string(worst_element) +
+            " deviates " + std::to_string(deviation) + " from its ideal surface, more than the tolerance " +
+            std::to_string(c_.tolerance) +
+            " (source units): float32 positions cannot be split further there; raise the tolerance "
+            "or the radius");
 }
 
 void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
@@ -347,16 +409,11 @@ void UnitConverter::refine_triangles_of_unit() {
   } catch (const Error& e) {
     c_.fail("meshes[" + std::to_string(u_.mesh) + "]: " + e.what());
   }
-  c_.max_deviation = std::max(c_.max_deviation.value_or(0.0), r.max_deviation);
   if (r.nonmanifold_edges || r.degenerate_faces || r.duplicate_faces)
     c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " + std::to_string(r.nonmanifold_edges) +
             " non-manifold edges, " + std::to_string(r.degenerate_faces) + " degenerate and " +
             std::to_string(r.duplicate_faces) +
             " duplicate (or reversed) triangles; all refined conformingly, none dropped");
-  if (r.precision_limited_edges)
-    c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " +
-            std::to_string(r.precision_limited_edges) +
-            " edges could not be split further in float32; the tolerance is not met there");
   patches.clear();
   for (std::size_t k = 0; k < inputs.size(); ++k) {
     RefinedPatch& rp = r.patches[k];
@@ -404,7 +461,6 @@ void UnitConverter::refine_lines_of(std::size_t prim) {
   } catch (const Error& e) {
     c_.fail(where + ": " + e.what());
   }
-  c_.max_deviation = std::max(c_.max_deviation.value_or(0.0), r.max_deviation);
   if (r.new_vertices.empty()) return;
   rebuild(prim, kept, r.new_vertices, r.new_positions, std::move(r.indices));
 }
