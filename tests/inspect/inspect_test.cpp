@@ -165,6 +165,28 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
   }
 }
 
+TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
+  const auto [g, placement] = GetParam();
+  const Scene input = samples::make_sample("lattice");
+  Scene scene = converted_lattice(g, placement);
+  InspectOptions options;
+  options.reference = &input;
+  const InspectCheck& closed = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_TRUE(closed.passed) << closed.worst;
+  EXPECT_GT(closed.checked, 0u) << "the lattice has closed meshes";
+  // Without a reference the check does not run.
+  EXPECT_THROW(check_named(inspect_scene(scene), "closed_meshes"), std::runtime_error);
+  // Opening one: the first triangle of the first mesh is dropped.
+  auto& prim = scene.document.meshes.at(0).primitives.at(0);
+  std::vector<std::uint32_t> idx = scene.accessor(prim.indices).to_indices();
+  idx.erase(idx.begin(), idx.begin() + 3);
+  scene.accessor(prim.indices) = AccessorData::from_indices(idx);
+  scene.document.accessors[std::size_t(prim.indices)].count = idx.size();
+  const InspectCheck& opened = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_FALSE(opened.passed);
+  EXPECT_GE(opened.max_error, 3.0) << "three edges lost their second triangle";
+}
+
 INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,
                          ::testing::Combine(::testing::Values(Geometry::euclidean, Geometry::elliptic,
                                                               Geometry::spherical, Geometry::hyperbolic),
@@ -266,6 +288,18 @@ TEST_F(InspectTool, ExitCodes) {
     ++records;
   }
   EXPECT_EQ(records, 2);
+}
+
+TEST_F(InspectTool, ReferenceChecksClosedMeshes) {
+  write_scene(converted_lattice(Geometry::elliptic, Placement::world), dir_ / "good.glb");
+  write_scene(samples::make_sample("lattice"), dir_ / "flat.glb");
+  const std::string good = (dir_ / "good.glb").string(), flat = (dir_ / "flat.glb").string();
+  EXPECT_EQ(run(good + " --reference " + flat), 0);
+  std::ifstream in(dir_ / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("closed_meshes"), std::string::npos) << text;
+  EXPECT_EQ(run(good + " " + good + " --reference " + flat), 1) << "one FILE with --reference";
+  EXPECT_EQ(run(good + " --reference " + (dir_ / "missing.glb").string()), 3);
 }
 
 }  // namespace

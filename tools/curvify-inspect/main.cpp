@@ -24,11 +24,31 @@ int main(int argc, char** argv) {
   app.add_option("--float-tolerance", options.float_tolerance,
                  "allowance of the manifold and placement checks, relative to coordinate size")
       ->capture_default_str();
+  std::string reference;
+  app.add_option("--reference", reference,
+                 "the Euclidean input FILE was converted from: also check that its closed meshes "
+                 "stay closed (one FILE only)");
   app.add_flag("--allow-external-uris", allow_external, "resolve URIs outside the file's folder");
   app.set_version_flag("--version", "curvify-inspect 0.1.0");
   CLI11_PARSE(app, argc, argv);
+  if (!reference.empty() && files.size() != 1) {
+    std::fprintf(stderr, "curvify-inspect: --reference needs exactly one FILE (see --help)\n");
+    return 1;
+  }
 
   int status = 0;
+  curvify::Scene reference_scene;
+  if (!reference.empty()) {
+    try {
+      curvify::ReadOptions read;
+      read.allow_external_uris = allow_external;
+      reference_scene = curvify::read_scene(reference, read);
+      options.reference = &reference_scene;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "curvify-inspect: %s\n", e.what());
+      return 3;
+    }
+  }
   for (const auto& file : files) {
     try {
       curvify::ReadOptions read;

@@ -243,7 +243,14 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
     r.max_deviation = report.max_deviation;
     r.radius = report.radius;
   } catch (const Error& e) {
+    // Every error line names the file (library messages do; a message from deeper down, e.g.
+    // about an output path or an internal limit, is prefixed rather than left anonymous).
     r.error = e.what();
+    const std::string input = job.input.string();
+    auto names = [&](const std::filesystem::path& p) {
+      return r.error.rfind(p.string(), 0) == 0 || r.error.rfind(p.filename().string(), 0) == 0;
+    };
+    if (!names(job.input) && !names(job.output)) r.error = input + ": " + r.error;
   } catch (const std::bad_alloc&) {
     r.error = job.input.string() + ": out of memory";
   } catch (const std::exception& e) {

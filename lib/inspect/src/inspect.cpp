@@ -168,6 +168,10 @@ class Inspector {
     for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
                      &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
+    if (options_.reference) {
+      check_closed_meshes(*options_.reference);
+      report_.checks.push_back(closed_.finish());
+    }
     auto& d = report_.distortion;
     if (d.triangles) {
       d.mean_deviation = deviation_sum_ / double(d.triangles);
@@ -343,6 +347,43 @@ class Inspector {
     measure_surface(prim, P.size(), X, prim_label);
   }
 
+  // The welded connectivity (OpenMesh, convert.h analyze_connectivity) of a mesh's triangle
+  // primitives, by exact position.
+  static Connectivity connectivity_of(const Scene& scene, int mesh) {
+    std::vector<std::vector<Vec3>> positions;
+    std::vector<std::vector<std::uint32_t>> indices;
+    for (const auto& prim : scene.document.meshes[std::size_t(mesh)].primitives) {
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      const int pos = attribute(prim, "POSITION");
+      if (mode != TINYGLTF_MODE_TRIANGLES || pos < 0) continue;
+      positions.push_back(read_vec3(scene.accessor(pos)));
+      indices.push_back(primitive_indices(scene, prim, positions.back().size()));
+      for (const std::uint32_t i : indices.back())
+        if (i >= positions.back().size()) return {};
+    }
+    std::vector<Patch> patches;
+    for (std::size_t k = 0; k < positions.size(); ++k) patches.push_back({positions[k], indices[k]});
+    return analyze_connectivity(patches);
+  }
+
+  void check_closed_meshes(const Scene& input) {
+    const auto& in_nodes = input.document.nodes;
+    for (std::size_t n = 0; n < in_nodes.size() && n < doc_.nodes.size(); ++n) {
+      const int in_mesh = in_nodes[n].mesh, out_mesh = doc_.nodes[n].mesh;
+      if (in_mesh < 0 || std::size_t(in_mesh) >= input.document.meshes.size()) continue;
+      if (!connectivity_of(input, in_mesh).closed()) continue;
+      if (out_mesh < 0 || std::size_t(out_mesh) >= doc_.meshes.size()) {
+        closed_.fail(node_label(doc_, int(n)) + ": its closed input mesh is gone");
+        continue;
+      }
+      const Connectivity out = connectivity_of(scene_, out_mesh);
+      closed_.record(double(out.boundary_edges), 0, [&] {
+        return node_label(doc_, int(n)) + ", " + mesh_label(doc_, out_mesh) + ": " +
+               std::to_string(out.boundary_edges) + " boundary edges";
+      });
+    }
+  }
+
   // Every stored normal must face the same side of the drawn triangles it belongs to as its
   // fallback normal faces the flat triangle: a converter that flips normals, or winds triangles
   // against them, fails here. The drawn triangle's normal is the 4D cross product of its points
@@ -502,6 +543,8 @@ class Inspector {
   Check normal_direction_{"normal_direction",
                           "every stored normal faces the same side of its drawn triangles as NORMAL faces the flat ones",
                           0, "metric"};
+  Check closed_{"closed_meshes", "every closed input mesh (--reference) is drawn closed: no boundary edge by position",
+                0, "edges"};
   Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
 };
 

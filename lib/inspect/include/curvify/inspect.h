@@ -59,6 +59,11 @@ struct InspectOptions {
   // stored coordinates (stored data is float32: ~6e-8 relative; the default leaves headroom
   // for the double-to-float rounding of several coordinates).
   double float_tolerance = 4e-6;
+  // The Euclidean file the scene was converted from (may be null). With it, the check
+  // closed_meshes runs: every node whose input mesh is closed (every welded edge shared by
+  // two triangles) must draw a closed mesh in the converted scene. Nodes are matched by index
+  // (the converter keeps node indices; nodes it adds come after them).
+  const Scene* reference = nullptr;
 };
 
 // Checks `scene` (read by curvify::read_scene). Throws Error when it is not a curved-space
