@@ -199,6 +199,47 @@ TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
   }
 }
 
+// Runs scripts/validate.sh over a folder; returns its exit code and output.
+std::pair<int, std::string> validate_folder(const fs::path& dir, const std::string& name) {
+  const fs::path script = fs::path(CURVIFY_SOURCE_DIR) / "scripts" / "validate.sh";
+  const fs::path log = output_dir() / (name + ".log");
+  const std::string command = "bash '" + script.string() + "' '" + dir.string() + "' > '" +
+                              log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+          std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}};
+}
+
+// The scenes built in convert_checks.cpp with the structures of real files (several primitives a
+// mesh sharing seams, nested rotated nodes, instancing, animation, 8 morph targets), converted
+// into each curved geometry and both placements, written, read back, and validated.
+TEST(ConvertStructuresValidator, WrittenFilesReadBackAndValidate) {
+  const fs::path dir = output_dir() / "structures";
+  fs::create_directories(dir);
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical})
+    for (const Placement placement : {Placement::object, Placement::world})
+      for (int which = 0; which < 2; ++which) {
+        Scene scene = which == 0 ? vehicle_scene() : morphing_scene();
+        ConvertOptions o;
+        o.geometry = g;
+        o.placement = placement;
+        const ConvertReport report = convert_scene(scene, o);
+        const fs::path file = dir / (std::string(which ? "morph_" : "vehicle_") +
+                                     std::string(geometry_name(g)) + "_" +
+                                     std::string(placement_name(placement)) + ".glb");
+        write_scene(scene, file);
+        const Scene back = read_scene(file);
+        const CheckResult c = check_converted(back, report.tolerance);
+        for (const auto& f : c.failures) ADD_FAILURE() << file.filename() << ": " << f;
+        EXPECT_EQ(back.document.meshes.size(), scene.document.meshes.size());
+      }
+  const auto [code, text] = validate_folder(dir, "structures");
+  if (code == 77) GTEST_SKIP() << "validator unavailable: " << text;
+  EXPECT_EQ(code, 0) << text;
+  EXPECT_NE(text.find(" 0 errors"), std::string::npos) << text;
+}
+
 TEST(ConvertAssetsValidator, ZeroValidatorErrors) {
   if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
   const fs::path script = fs::path(CURVIFY_SOURCE_DIR) / "scripts" / "validate.sh";

@@ -42,6 +42,33 @@ MeshSpec subdivided_box(Vec3 c, Vec3 size, int n);
 // A flat grid of n x n quads in the xz plane (y = height), side `size`, centred at c.
 MeshSpec grid(Vec3 c, double size, int n);
 
+// --- scenes with the structures of real files ----------------------------------------------
+
+Quat axis_angle(Vec3 axis, double radians);
+// Adds an animation that turns `nodes` about z once over a second; returns its index.
+int add_rotation_animation(Scene& s, std::initializer_list<int> nodes);
+// The shape of a textured vehicle: one body mesh of three primitives (a large one and two small
+// ones, each with its own vertices and material, sharing edges by position along the seams) on a
+// child of a root node that turns Y-up into Z-up; a wheel mesh instanced by two grandchild nodes
+// with a rotation; one animation on the wheels. The body is a closed box of long faces, so that
+// refinement cuts its seams into many pieces.
+Scene vehicle_scene();
+
+// Morph targets whose deltas are affine functions of the base position, so that the right delta
+// of any point of a triangle, and so of every vertex refinement adds, is known exactly: target k
+// moves P by position_delta(k).apply(P) and its normal by normal_delta(k).apply(P).
+struct AffineDelta {
+  Mat4 a;  // upper-left 3x3 and last column used
+  Vec3 apply(const Vec3& p) const { return (a * Vec4{p.x, p.y, p.z, 1}).xyz(); }
+};
+AffineDelta position_delta(int k);
+AffineDelta normal_delta(int k);
+inline constexpr int kMorphTargets = 8;
+// A mesh of three primitives (a closed box split as in vehicle_scene) with kMorphTargets targets
+// of POSITION and NORMAL deltas, texture coordinates, and an animation of its weights, on a
+// rotated node.
+Scene morphing_scene();
+
 // --- checking ---------------------------------------------------------------------------------
 
 struct CheckResult {

@@ -21,83 +21,11 @@ std::vector<std::vector<std::uint8_t>> all_accessor_bytes(const Scene& s) {
   return out;
 }
 
-Quat axis_angle(Vec3 axis, double radians) {
-  const Vec3 a = normalize(axis) * std::sin(radians / 2);
-  return {a.x, a.y, a.z, std::cos(radians / 2)};
-}
-
-int add_rotation_animation(Scene& s, std::initializer_list<int> nodes) {
-  tinygltf::Animation anim;
-  tinygltf::AnimationSampler sampler;
-  sampler.input = s.add_accessor(
-      AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 0.5f, 1}));
-  std::vector<float> keys;
-  for (const double angle : {0.0, std::numbers::pi, 2 * std::numbers::pi}) {
-    const Quat q = axis_angle({0, 0, 1}, angle);
-    keys.insert(keys.end(), {float(q.x), float(q.y), float(q.z), float(q.w)});
-  }
-  sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, keys));
-  anim.samplers.push_back(sampler);
-  for (const int node : nodes) {
-    tinygltf::AnimationChannel ch;
-    ch.sampler = 0;
-    ch.target_node = node;
-    ch.target_path = "rotation";
-    anim.channels.push_back(ch);
-  }
-  s.document.animations.push_back(anim);
-  return int(s.document.animations.size() - 1);
-}
-
-// The shape of a textured vehicle: one body mesh of three primitives (a large one and two
-// small ones, each with its own vertices and material, sharing edges by position along the
-// seams) on a child of a root node that turns Y-up into Z-up; a wheel mesh instanced by two
-// grandchild nodes with a rotation; one animation on the wheels. The body is a closed box of
-// subdivided faces: faces 0 to 3 are the large primitive, faces 4 and 5 the small ones.
-Scene vehicle() {
-  Scene s = empty_scene();
-  const MeshSpec box = subdivided_box({0, 0, 0}, {4, 1.5, 2}, 1);
-  std::vector<MeshSpec> parts(3);
-  const std::size_t per_face = box.indices.size() / 6;
-  for (int face = 0; face < 6; ++face) {
-    MeshSpec& m = parts[face < 4 ? 0 : face - 3];
-    std::vector<std::int64_t> local(box.positions.size() / 3, -1);
-    for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
-      const std::uint32_t v = box.indices[i];
-      if (local[v] < 0) {
-        local[v] = std::int64_t(m.positions.size() / 3);
-        m.positions.insert(m.positions.end(), box.positions.begin() + v * 3,
-                           box.positions.begin() + v * 3 + 3);
-        m.normals.insert(m.normals.end(), box.normals.begin() + v * 3,
-                         box.normals.begin() + v * 3 + 3);
-        m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2,
-                           box.texcoords.begin() + v * 2 + 2);
-      }
-      m.indices.push_back(std::uint32_t(local[v]));
-    }
-  }
-  const int body_mesh = add_mesh(s, parts[0]);
-  for (int part = 1; part < 3; ++part) add_primitive(s, body_mesh, parts[part]);
-  for (int part = 0; part < 3; ++part) {
-    s.document.materials.emplace_back();
-    s.document.materials.back().name = "part " + std::to_string(part);
-    s.document.meshes[body_mesh].primitives[part].material = part;
-  }
-  const int wheel_mesh = add_mesh(s, cube({}, 0.6));
-  const int root = add_node(s, -1, {}, axis_angle({1, 0, 0}, -std::numbers::pi / 2));
-  const int car = add_node(s, body_mesh, {0.3, 0.6, 0.2}, {}, {1, 1, 1}, root);
-  const Quat wheel_turn = axis_angle({0, 1, 0}, std::numbers::pi / 2);
-  const int front = add_node(s, wheel_mesh, {1.5, -0.9, 0.9}, wheel_turn, {1, 1, 1}, car);
-  const int back = add_node(s, wheel_mesh, {-1.5, -0.9, 0.9}, wheel_turn, {1, 1, 1}, car);
-  add_rotation_animation(s, {front, back});
-  return s;
-}
-
 TEST(ConvertStructures, VehicleOfSeveralPrimitivesPerMeshMeetsTheFormat) {
   for (const Placement placement : {Placement::object, Placement::world}) {
     for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
       SCOPED_TRACE(std::string(geometry_name(g)) + " " + std::string(placement_name(placement)));
-      Scene first = vehicle(), second = vehicle();
+      Scene first = vehicle_scene(), second = vehicle_scene();
       ConvertOptions o;
       o.geometry = g;
       o.placement = placement;
@@ -118,88 +46,12 @@ TEST(ConvertStructures, VehicleOfSeveralPrimitivesPerMeshMeetsTheFormat) {
   }
 }
 
-// Morph targets whose deltas are affine functions of the base position, so that the right
-// delta of any point of a triangle, and so of every vertex refinement adds, is known exactly:
-// target k moves P by A_k P + b_k and its normal by c_k + D_k P.
-struct AffineDelta {
-  Mat4 a;  // upper-left 3x3 and last column used
-  Vec3 apply(const Vec3& p) const { return (a * Vec4{p.x, p.y, p.z, 1}).xyz(); }
-};
-
-AffineDelta position_delta(int k) {
-  AffineDelta d;
-  d.a = Mat4::identity();
-  for (int i = 0; i < 3; ++i) d.a(i, i) = 0.05 * (k + 1) * (i == k % 3 ? 1 : -0.5);
-  d.a(0, 1) = 0.02 * k, d.a(2, 0) = -0.03 * k;
-  d.a(0, 3) = 0.1 * k, d.a(1, 3) = -0.05 * k, d.a(2, 3) = 0.01;
-  d.a(3, 3) = 1;
-  return d;
-}
-
-AffineDelta normal_delta(int k) {
-  AffineDelta d;
-  d.a = Mat4{};
-  d.a(0, 0) = 0.01 * k, d.a(1, 2) = -0.02, d.a(2, 1) = 0.015 * k;
-  d.a(0, 3) = 0.05, d.a(1, 3) = 0.02 * k, d.a(2, 3) = -0.03;
-  return d;
-}
-
-constexpr int kTargets = 8;
-
-// A mesh of three primitives (a closed box split as in vehicle()) with kTargets morph targets,
-// textures coordinates, and an animation of its weights, on a rotated node.
-Scene morphing_box() {
-  Scene s = empty_scene();
-  const MeshSpec box = subdivided_box({0.5, 0, 0}, {4, 1.5, 2}, 1);
-  std::vector<MeshSpec> parts(3);
-  const std::size_t per_face = box.indices.size() / 6;
-  for (int face = 0; face < 6; ++face) {
-    MeshSpec& m = parts[face < 4 ? 0 : face - 3];
-    for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
-      const std::uint32_t v = box.indices[i];
-      m.indices.push_back(std::uint32_t(m.positions.size() / 3));
-      m.positions.insert(m.positions.end(), box.positions.begin() + v * 3, box.positions.begin() + v * 3 + 3);
-      m.normals.insert(m.normals.end(), box.normals.begin() + v * 3, box.normals.begin() + v * 3 + 3);
-      m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2, box.texcoords.begin() + v * 2 + 2);
-    }
-  }
-  for (MeshSpec& m : parts) {
-    m.target_positions.resize(kTargets);
-    m.target_normals.resize(kTargets);
-    for (int k = 0; k < kTargets; ++k)
-      for (std::size_t v = 0; v < m.positions.size(); v += 3) {
-        const Vec3 p{m.positions[v], m.positions[v + 1], m.positions[v + 2]};
-        const Vec3 dp = position_delta(k).apply(p), dn = normal_delta(k).apply(p);
-        m.target_positions[k].insert(m.target_positions[k].end(), {float(dp.x), float(dp.y), float(dp.z)});
-        m.target_normals[k].insert(m.target_normals[k].end(), {float(dn.x), float(dn.y), float(dn.z)});
-      }
-  }
-  const int mesh = add_mesh(s, parts[0]);
-  for (int part = 1; part < 3; ++part) add_primitive(s, mesh, parts[part]);
-  s.document.meshes[mesh].weights.assign(kTargets, 0.0);
-  add_node(s, mesh, {1, 0.5, 0}, axis_angle({0, 1, 1}, 0.7));
-  tinygltf::Animation anim;
-  tinygltf::AnimationSampler sampler;
-  sampler.input = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
-  std::vector<float> weights(2 * kTargets, 0.f);
-  for (int k = 0; k < kTargets; ++k) weights[kTargets + k] = 1.f / (k + 1);
-  sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, weights));
-  anim.samplers.push_back(sampler);
-  tinygltf::AnimationChannel ch;
-  ch.sampler = 0;
-  ch.target_node = 0;
-  ch.target_path = "weights";
-  anim.channels.push_back(ch);
-  s.document.animations.push_back(anim);
-  return s;
-}
-
 Vec3 element3(const AccessorData& d, std::size_t i) { return {d.get(i, 0), d.get(i, 1), d.get(i, 2)}; }
 
 TEST(ConvertStructures, MorphTargetsFollowRefinement) {
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
     SCOPED_TRACE(geometry_name(g));
-    Scene s = morphing_box(), again = morphing_box();
+    Scene s = morphing_scene(), again = morphing_scene();
     ConvertOptions o;
     o.geometry = g;
     const ConvertReport r = convert_scene(s, o);
@@ -214,8 +66,8 @@ TEST(ConvertStructures, MorphTargetsFollowRefinement) {
     std::size_t checked = 0;
     for (const auto& p : prims) {
       const AccessorData& pos = s.accessor(p.attributes.at("POSITION"));
-      ASSERT_EQ(p.targets.size(), std::size_t(kTargets));
-      for (int k = 0; k < kTargets; ++k) {
+      ASSERT_EQ(p.targets.size(), std::size_t(kMorphTargets));
+      for (int k = 0; k < kMorphTargets; ++k) {
         const AccessorData& dp = s.accessor(p.targets[k].at("POSITION"));
         const AccessorData& dn = s.accessor(p.targets[k].at("NORMAL"));
         ASSERT_EQ(dp.count, pos.count);
@@ -228,7 +80,7 @@ TEST(ConvertStructures, MorphTargetsFollowRefinement) {
       }
     }
     // Refinement added vertices, and each carries all its targets.
-    EXPECT_GT(checked, std::size_t(kTargets) * 3 * 36);
+    EXPECT_GT(checked, std::size_t(kMorphTargets) * 3 * 36);
   }
 }
 
