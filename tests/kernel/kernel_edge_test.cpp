@@ -90,6 +90,29 @@ TEST(SmallDistances, ZeroIsExact) {
 // ---------------------------------------------------------------------------------------------
 // The spherical antipode qw = -1, and qw -> -1
 
+// At d = pi the exponential map folds every direction onto the antipode (sigma = 0): the normal
+// rule keeps the perpendicular part, the tangent rule the radial part, both unit and tangent; at
+// d slightly beyond pi, sigma < 0 and the normal keeps its side of the surface.
+TEST(Antipode, NormalAndTangentRulesAtSigmaZero) {
+  for (Geometry g : {Geometry::spherical, Geometry::elliptic}) {
+    SCOPED_TRACE(geometry_name(g));
+    const Vec3 X{test::kPi, 0, 0};
+    const Vec3 E = normalize(Vec3{1, 1, 0});
+    const Point4 p = exp_map(g, X);
+    const Tangent4 n = surface_normal(g, X, E), t = surface_tangent(g, X, E);
+    for (const Tangent4& v : {n, t}) {
+      EXPECT_NEAR(metric_dot(g, v.v, v.v), 1.0, 1e-12);
+      EXPECT_NEAR(metric_dot(g, v.v, p.v), 0.0, 1e-12);
+    }
+    EXPECT_LT(max_abs_diff(n.v, transport_from_origin(g, p, {0, 1, 0}).v), 1e-12);
+    EXPECT_LT(max_abs_diff(t.v, transport_from_origin(g, p, {1, 0, 0}).v), 1e-12);
+    // Just beyond: the perpendicular part of the normal flips sign with sigma, as the normal of
+    // the folded-over surface does.
+    const Tangent4 beyond = surface_normal(g, {test::kPi + 0.1, 0, 0}, {0, 1, 0});
+    EXPECT_LT(beyond.v.y, -0.99);
+  }
+}
+
 TEST(Antipode, ExactAntipodeHasAWellDefinedTranslation) {
   for (Geometry g : {Geometry::spherical, Geometry::elliptic}) {
     SCOPED_TRACE(geometry_name(g));

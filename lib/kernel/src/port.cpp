@@ -31,19 +31,26 @@ void port_points_with(Coefficients coefficients, std::span<const Vec3> in, std::
 enum class Rule { normal, tangent };
 
 // The unit vector V of the header comment for the input direction E at P; zero for E = 0.
-inline Vec3 differential_direction(Rule rule, const Vec3& P, double d2, double S, Vec3 E) {
-  const double ee = dot(E, E);
-  if (!(ee > 0)) return E;
-  E = E * (1.0 / std::sqrt(ee));
-  if (!(d2 > 0)) return E;
-  const Vec3 radial = P * (1.0 / std::sqrt(d2));
-  const double a = dot(radial, E);
-  const Vec3 perp = E - radial * a;
-  Vec3 v = rule == Rule::normal ? radial * (a * std::abs(S)) + (S < 0 ? -perp : perp)
-                                : radial * a + perp * S;
+// Both rules are linear in E, with P^ (P^ . E) = P (P . E) / d^2, so one normalization at the
+// end does: normal sign(S) E + P (P . E) / d^2 (|S| - sign(S)), tangent S E + P (P . E) / d^2
+// (1 - S). Euclidean (S = 1) and P = 0 leave E's direction.
+inline Vec3 differential_direction(Rule rule, const Vec3& P, double d2, double S, const Vec3& E) {
+  Vec3 v = E;
+  if (d2 > 0 && S != 1) {
+    const double pe = dot(P, E) / d2;
+    if (rule == Rule::normal) {
+      const double sign = S < 0 ? -1.0 : 1.0;
+      v = E * sign + P * (pe * (std::abs(S) - sign));
+    } else {
+      v = E * S + P * (pe * (1 - S));
+    }
+  }
   double vv = dot(v, v);
-  if (!(vv > 0)) {
-    v = rule == Rule::normal ? radial * (a < 0 ? -1.0 : 1.0) : perp;
+  if (!(vv > 0) && dot(E, E) > 0) {
+    // S = 0 (the antipode) with E along one part only: the other rule's limit of the header.
+    const Vec3 radial = P * (dot(P, E) / d2);
+    v = rule == Rule::normal ? radial : E - radial;
+    if (!(dot(v, v) > 0)) v = E;
     vv = dot(v, v);
   }
   return vv > 0 ? v * (1.0 / std::sqrt(vv)) : v;
