@@ -273,7 +273,9 @@ signal_twice)
     --report "$work/report.json" 2>"$work/stderr" &
   pid=$!
   set +m
-  wait_while_running_until "$pid" test -e "$work/out/scene1.glb"
+  # Both signals while scene2 pauses before writing (the tool says when it pauses; a signal
+  # between two files would stop the batch before the second one came).
+  wait_while_running_until "$pid" grep -q "before writing .*scene2.glb" "$work/stderr"
   kill -s INT "$pid"
   sleep 0.3
   kill -s INT "$pid"

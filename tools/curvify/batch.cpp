@@ -228,7 +228,11 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
     ConvertOptions convert = o.convert;
     convert.warn = warn;
     const ConvertReport report = convert_scene(scene, convert);
-    if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    if (delay_ms) {
+      // Says when it pauses, so that a test can send its signal while this file is in progress.
+      std::fprintf(stderr, "test delay: %u ms before writing %s\n", delay_ms, job.output.string().c_str());
+      std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    }
     std::filesystem::create_directories(job.output.parent_path().empty()
                                             ? fs::path(".")
                                             : job.output.parent_path());
