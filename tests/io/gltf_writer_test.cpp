@@ -205,12 +205,12 @@ TEST(GltfWriter, DracoOutputDecodesWithinTheQuantizationError) {
   TempDir dir;
   WriteOptions options;
   options.draco.enabled = true;
-  options.draco.generic_bits = 8;  // raised to 16 for custom attributes
+  options.draco.position_bits = 14;
+  options.draco.generic_bits = 16;
   std::vector<std::string> warnings;
   options.warn = [&](const std::string& w) { warnings.push_back(w); };
   write_scene(s, dir / "d.glb", options);
-  ASSERT_FALSE(warnings.empty());
-  EXPECT_NE(warnings[0].find("raised to 16"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
   const json j = json_of(dir / "d.glb");
   EXPECT_EQ(j["extensionsRequired"], json::array({"KHR_draco_mesh_compression"}));
   const auto& prim = j["meshes"][0]["primitives"][0];
@@ -249,6 +249,47 @@ TEST(GltfWriter, DracoOutputDecodesWithinTheQuantizationError) {
   // Deterministic too.
   write_scene(s, dir / "e.glb", options);
   EXPECT_EQ(read_bytes(dir / "d.glb"), read_bytes(dir / "e.glb"));
+}
+
+// The default (kAutoBits) quantizes POSITION, NORMAL and custom attributes so finely that
+// every decoded value is within DracoOptions::precision of its magnitude; texture coordinates
+// keep 12 bits.
+TEST(GltfWriter, AutoDracoBitsKeepTheRequestedPrecision) {
+  Scene s = grid(12);
+  std::vector<float> p4;
+  for (std::size_t i = 0; i < s.data[0].count; ++i)
+    p4.insert(p4.end(), {float(i) * 0.37f - 20.f, 1.0f + float(i % 7), -2.0f, 55.5f + float(i) * 0.01f});
+  s.document.meshes[0].primitives[0].attributes["_POSITION4D"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, p4));
+  TempDir dir;
+  WriteOptions options;
+  options.draco.enabled = true;
+  write_scene(s, dir / "a.glb", options);
+  const Scene back = read_scene(dir / "a.glb");
+  const auto& bp = back.document.meshes[0].primitives[0];
+  ASSERT_TRUE(back.document.extensionsRequired.empty() ||
+              back.document.extensionsRequired[0] == "KHR_draco_mesh_compression");
+  const AccessorData& pos = back.data[std::size_t(bp.attributes.at("POSITION"))];
+  const AccessorData& p4back = back.data[std::size_t(bp.attributes.at("_POSITION4D"))];
+  double pos_magnitude = 0, p4_magnitude = 0;
+  for (std::size_t i = 0; i < s.data[0].count; ++i)
+    for (int c = 0; c < 4; ++c) {
+      if (c < 3) pos_magnitude = std::max(pos_magnitude, std::abs(s.data[0].get(i, c)));
+      p4_magnitude = std::max(p4_magnitude, std::abs(s.data[5].get(i, c)));
+    }
+  double pos_error = 0, p4_error = 0;
+  for (std::size_t v = 0; v < pos.count; ++v) {
+    // The grid's vertex (x, y) is original vertex y * 12 + x.
+    const std::size_t i = std::size_t(std::lround(pos.get(v, 1)) * 12 + std::lround(pos.get(v, 0)));
+    for (int c = 0; c < 4; ++c) {
+      if (c < 3) pos_error = std::max(pos_error, std::abs(pos.get(v, c) - s.data[0].get(i, c)));
+      p4_error = std::max(p4_error, std::abs(p4back.get(v, c) - s.data[5].get(i, c)));
+    }
+  }
+  const double precision = DracoOptions{}.precision;
+  EXPECT_LE(pos_error, precision * pos_magnitude * 1.01);
+  EXPECT_LE(p4_error, precision * p4_magnitude * 1.01);
+  EXPECT_GT(p4_error, 0.0) << "quantized, not lossless";
 }
 
 TEST(GltfWriter, LosslessDracoKeepsFloatsExact) {

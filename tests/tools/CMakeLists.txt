@@ -22,3 +22,10 @@ if(TARGET curvify_man_pages AND CURVIFY_HELP2MAN)
   add_test(NAME man_pages
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_pages_test.sh ${PROJECT_BINARY_DIR}/man ${man_tools})
 endif()
+
+# curvify --draco: compressed output passes curvify-inspect (docs/io.md, "Draco output").
+curvify_add_test(NAME curvify_draco_output_tests
+  SOURCES draco_output_test.cpp
+  LIBS curvify_inspect curvify_io nlohmann_json::nlohmann_json)
+target_compile_definitions(curvify_draco_output_tests PRIVATE CURVIFY_TOOL="$<TARGET_FILE:curvify>")
+add_dependencies(curvify_draco_output_tests curvify)

@@ -1,5 +1,7 @@
 #include "batch.h"
 
+#include "curvify/inspect.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -149,6 +151,7 @@ struct Record {
   std::size_t triangles_in = 0, triangles_out = 0, vertices_in = 0, vertices_out = 0;
   std::size_t warnings = 0, peak_memory = 0;
   std::optional<double> max_deviation;
+  std::optional<double> placement_error;  // checked on the written file (--draco)
   double seconds = 0, radius = 0;
 };
 
@@ -206,6 +209,30 @@ Scene read_within_budget(const BatchOptions& o, const Job& job, const WarningSin
   }
 }
 
+// A quantized (Draco) file is read back and inspected as a pipeline's gate would: it must pass
+// every check of docs/format.md (the default quantization bits are chosen so that it does;
+// --draco-bits may ask for fewer). Returns the largest placement error (source units); a file
+// that fails is removed and the job fails, naming the check.
+double check_compressed_output(const BatchOptions& o, const Job& job) {
+  const Scene back = read_scene(job.output, o.read);
+  const InspectReport report = inspect_scene(back);
+  double placement = 0;
+  for (const InspectCheck& c : report.checks)
+    if (c.name == "placement_rule") placement = c.max_error;
+  for (const InspectCheck& c : report.checks) {
+    if (c.passed) continue;
+    std::error_code ignored;
+    fs::remove(job.output, ignored);
+    char what[160];
+    std::snprintf(what, sizeof what, "%s: %g > %g %s at %s", c.name.c_str(), c.max_error, c.limit,
+                  c.unit.c_str(), c.worst.c_str());
+    throw Error(job.input.string() + ": its Draco-compressed output " + job.output.string() +
+                " fails curvify-inspect (" + what + "): the quantization is too coarse; raise "
+                "--draco-bits (the output is removed)");
+  }
+  return placement;
+}
+
 // CURVIFY_TEST_DELAY_MS: for the signal tests only (cli_faults_test.sh), each file waits this
 // long between converting and writing, so that a signal certainly finds a file in progress.
 unsigned test_delay_ms() {
@@ -239,6 +266,7 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
     WriteOptions write = o.write;
     write.warn = warn;
     write_scene(scene, job.output, write);
+    if (write.draco.enabled) r.placement_error = check_compressed_output(o, job);
     r.status = "ok";
     r.triangles_in = report.triangles_in;
     r.triangles_out = report.triangles_out;
@@ -265,11 +293,13 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
   if (!r.error.empty()) console.message("error: " + r.error, true);
   if (o.verbose && r.status == "ok") {
     char line[512];
-    std::snprintf(line, sizeof line, "%s -> %s: %zu -> %zu triangles, R %g, max deviation %s, "
+    char placement[64] = "";
+    if (r.placement_error) std::snprintf(placement, sizeof placement, ", placement error %.3g", *r.placement_error);
+    std::snprintf(line, sizeof line, "%s -> %s: %zu -> %zu triangles, R %g, max deviation %s%s, "
                   "%.3f s, %.1f MB", job.input.string().c_str(), job.output.string().c_str(),
                   r.triangles_in, r.triangles_out, r.radius,
-                  r.max_deviation ? std::to_string(*r.max_deviation).c_str() : "-", r.seconds,
-                  double(r.peak_memory) / 1e6);
+                  r.max_deviation ? std::to_string(*r.max_deviation).c_str() : "-", placement,
+                  r.seconds, double(r.peak_memory) / 1e6);
     console.message(line);
   }
   return r;
@@ -287,6 +317,8 @@ nlohmann::ordered_json to_json(const Job& job, const Record& r) {
   j["vertices_out"] = r.vertices_out;
   j["max_deviation"] = r.max_deviation ? nlohmann::ordered_json(*r.max_deviation)
                                        : nlohmann::ordered_json();
+  j["placement_error"] = r.placement_error ? nlohmann::ordered_json(*r.placement_error)
+                                           : nlohmann::ordered_json();
   j["seconds"] = r.seconds;
   j["peak_memory"] = r.peak_memory;
   j["warnings"] = r.warnings;

@@ -3,6 +3,7 @@
 // then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O,
 // 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -32,6 +33,35 @@ std::vector<std::filesystem::path> read_list(const std::string& from) {
     if (!line.empty()) out.emplace_back(line);
   }
   return out;
+}
+
+// --draco-bits KIND=BITS[,KIND=BITS...] into the writer's Draco options (docs/cli.md).
+void parse_draco_bits(const std::string& spec, DracoOptions& draco) {
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t end = std::min(spec.find(',', start), spec.size());
+    const std::string item = spec.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    const std::string kind = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    int* target = kind == "position" ? &draco.position_bits
+                  : kind == "normal"  ? &draco.normal_bits
+                  : kind == "texcoord" ? &draco.texcoord_bits
+                  : kind == "color"    ? &draco.color_bits
+                  : kind == "4d"       ? &draco.generic_bits
+                                       : nullptr;
+    if (!target)
+      throw UsageError("--draco-bits " + spec + ": unknown kind '" + kind +
+                       "' (position, normal, texcoord, color, 4d)");
+    char* rest = nullptr;
+    const long bits = std::strtol(value.c_str(), &rest, 10);
+    if (value == "auto") *target = DracoOptions::kAutoBits;
+    else if (value == "lossless") *target = 0;
+    else if (!value.empty() && *rest == 0 && bits >= 1 && bits <= 30) *target = int(bits);
+    else
+      throw UsageError("--draco-bits " + spec + ": " + kind + "=" + value +
+                       ": expected 1 to 30, lossless or auto");
+    start = end + 1;
+  }
 }
 
 }  // namespace
@@ -101,7 +131,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--format", format, "Output format for folders: glb or gltf (default glb)")
       ->check(CLI::IsMember({"glb", "gltf"}));
-  app.add_flag("--draco", draco, "Compress meshes with KHR_draco_mesh_compression");
+  auto* draco_opt = app.add_flag("--draco", draco, "Compress meshes with KHR_draco_mesh_compression");
+  std::string draco_bits;
+  app.add_option("--draco-bits", draco_bits,
+                 "Draco quantization: KIND=BITS,... with KIND position, normal, texcoord, color, 4d "
+                 "and BITS 1-30, lossless, or auto (the fewest bits that keep the file within "
+                 "curvify-inspect's float limits); defaults position=auto,normal=auto,texcoord=12,"
+                 "color=8,4d=auto")
+      ->needs(draco_opt);
   app.add_option("-j,--jobs", jobs, "Files converted in parallel")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -156,6 +193,7 @@ int main(int argc, char** argv) {
       throw UsageError("--tolerance and --max-edge have no effect with --refine none");
     o.read.allow_external_uris = external;
     o.write.draco.enabled = draco;
+    if (!draco_bits.empty()) parse_draco_bits(draco_bits, o.write.draco);
     o.jobs = jobs;
     if (!shard.empty()) {
       unsigned k = 0, n = 0;

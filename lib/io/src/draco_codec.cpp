@@ -232,7 +232,7 @@ bool draco_data_type(int component_type, draco::DataType& out) {
   }
 }
 
-int quantization_bits(draco::GeometryAttribute::Type type, const DracoOptions& o) {
+int configured_bits(draco::GeometryAttribute::Type type, const DracoOptions& o) {
   switch (type) {
     case draco::GeometryAttribute::POSITION: return o.position_bits;
     case draco::GeometryAttribute::NORMAL: return o.normal_bits;
@@ -240,6 +240,28 @@ int quantization_bits(draco::GeometryAttribute::Type type, const DracoOptions& o
     case draco::GeometryAttribute::COLOR: return o.color_bits;
     default: return o.generic_bits;
   }
+}
+
+// DracoOptions::kAutoBits for float data. Draco quantizes every component on one grid over the
+// attribute's largest component range r with 2^b - 1 steps (the largest error is half a step),
+// and normals on the octahedron [-1, 1]^2 (an angle of about 2.5 / 2^b at most); b is the
+// fewest bits that keep that error within precision times the largest magnitude m:
+// r / (2 (2^b - 1)) <= precision m.
+int auto_bits(const AccessorData& d, bool normal, double precision) {
+  const int n = d.components();
+  double lo[4], hi[4], magnitude = 0;
+  for (int c = 0; c < n; ++c) lo[c] = INFINITY, hi[c] = -INFINITY;
+  for (std::size_t i = 0; i < d.count; ++i)
+    for (int c = 0; c < n; ++c) {
+      const double v = d.get(i, c);
+      lo[c] = std::min(lo[c], v), hi[c] = std::max(hi[c], v);
+      magnitude = std::max(magnitude, std::abs(v));
+    }
+  double range = 0;
+  for (int c = 0; c < n; ++c) range = std::max(range, hi[c] - lo[c]);
+  const double steps = normal ? 2.5 / precision : range / (2 * precision * std::max(magnitude, 1e-30)) + 1;
+  const int bits = int(std::ceil(std::log2(std::max(steps, 2.0))));
+  return std::clamp(bits, 8, 30);
 }
 
 }  // namespace
@@ -302,9 +324,10 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
   for (std::size_t k = 0; k < attributes.size(); ++k) {
     const AccessorData& d = *attributes[k].data;
     if (d.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) continue;  // integers stay lossless
-    int bits = quantization_bits(draco_type(attributes[k].name), options);
-    if (draco_type(attributes[k].name) == draco::GeometryAttribute::GENERIC && bits > 0 && bits < 16)
-      bits = 16;  // custom attributes (4D positions, ...) keep at least 16 bits
+    const draco::GeometryAttribute::Type type = draco_type(attributes[k].name);
+    int bits = configured_bits(type, options);
+    if (bits == DracoOptions::kAutoBits)
+      bits = auto_bits(d, type == draco::GeometryAttribute::NORMAL, options.precision);
     if (bits > 0) encoder.SetAttributeQuantization(ids[k], std::min(bits, 30));
   }
   draco::EncoderBuffer buffer;

@@ -256,9 +256,6 @@ void GltfWriter::compress_with_draco() {
   const auto& m = scene_.document;
   draco_owned_.assign(m.accessors.size(), false);
   if (!options_.draco.enabled) return;
-  if (options_.draco.generic_bits > 0 && options_.draco.generic_bits < 16)
-    warn("Draco: generic_bits " + std::to_string(options_.draco.generic_bits) +
-         " raised to 16 (custom attributes keep at least 16 bits)");
   for (std::size_t mi = 0; mi < m.meshes.size(); ++mi)
     for (std::size_t pi = 0; pi < m.meshes[mi].primitives.size(); ++pi) {
       const auto& p = m.meshes[mi].primitives[pi];

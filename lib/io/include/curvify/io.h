@@ -33,12 +33,18 @@ Scene read_obj(const std::filesystem::path& file, const ReadOptions& options = {
 // KHR_draco_mesh_compression on write (off by default; lossy for the quantized attributes).
 struct DracoOptions {
   bool enabled = false;
-  int position_bits = 14;   // quantization bits, 0 = lossless float where Draco allows
-  int normal_bits = 10;
+  // Quantization bits of float attributes: 1 to 30; 0 for none (lossless floats); or kAutoBits:
+  // the fewest bits whose largest quantization error is at most `precision` times the
+  // attribute's largest magnitude (so that POSITION, NORMAL and the 4D attributes keep the
+  // invariants of docs/format.md at curvify-inspect's float limits, which allow 4e-6 relative).
+  static constexpr int kAutoBits = -1;
+  int position_bits = kAutoBits;
+  int normal_bits = kAutoBits;
   int texcoord_bits = 12;
   int color_bits = 8;
-  int generic_bits = 16;    // custom attributes (_POSITION4D, ...): at least 16
-  int speed = 5;            // Draco encoder speed 0 (slow, small) .. 10 (fast)
+  int generic_bits = kAutoBits;  // custom attributes (_POSITION4D, _NORMAL4D, _TANGENT4D, ...)
+  double precision = 5e-7;       // for kAutoBits
+  int speed = 5;                 // Draco encoder speed 0 (slow, small) .. 10 (fast)
 };
 
 // How write_scene lays out its output.

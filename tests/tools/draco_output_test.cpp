@@ -1,0 +1,107 @@
+// curvify --draco: every compressed file it writes passes curvify-inspect (the quantization is
+// chosen for it, and the tool reads each file back to check), on the bundled samples in every
+// curved geometry and both placements; too coarse --draco-bits fail the file and remove it.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "curvify/inspect.h"
+#include "curvify/io.h"
+
+namespace curvify {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args, const fs::path& log) {
+  const std::string command = "'" + std::string(CURVIFY_TOOL) + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class DracoOutput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("curvify-draco-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+  const fs::path samples_ = fs::path(CURVIFY_SOURCE_DIR) / "samples";
+};
+
+TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
+  std::size_t files = 0;
+  for (const char* geometry : {"hyperbolic", "elliptic", "spherical"})
+    for (const char* placement : {"object", "world"}) {
+      SCOPED_TRACE(std::string(geometry) + " " + placement);
+      const fs::path out = dir_ / (std::string(geometry) + "-" + placement);
+      const fs::path report = out.string() + ".json";
+      ASSERT_EQ(run("'" + samples_.string() + "' -o '" + out.string() + "' --draco -q -g " + geometry +
+                        " --placement " + placement + " --report '" + report.string() + "'",
+                    dir_ / "log.txt"),
+                0)
+          << text_of(dir_ / "log.txt");
+      const auto j = nlohmann::json::parse(text_of(report));
+      for (const auto& record : j["files"]) {
+        ASSERT_EQ(record["status"], "ok") << record.dump();
+        ASSERT_TRUE(record["placement_error"].is_number()) << record.dump();
+        const Scene back = read_scene(record["output"].get<std::string>());
+        // Compressed indeed (the reader decodes Draco and drops the extension from the scene).
+        EXPECT_NE(text_of(record["output"].get<std::string>()).find("\"extensionsRequired\":[\"KHR_draco_mesh_compression\"]"),
+                  std::string::npos);
+        const InspectReport inspected = inspect_scene(back);
+        for (const InspectCheck& c : inspected.checks) {
+          EXPECT_TRUE(c.passed) << record["output"] << ": " << c.name << " " << c.max_error << " > " << c.limit;
+          if (c.name == "placement_rule") {
+            EXPECT_DOUBLE_EQ(c.max_error, record["placement_error"].get<double>());
+          }
+        }
+        ++files;
+      }
+    }
+  EXPECT_EQ(files, 6 * std::size_t(std::distance(fs::directory_iterator(samples_), fs::directory_iterator()) - 1))
+      << "every .glb of samples/ (less its README)";
+}
+
+TEST_F(DracoOutput, TooCoarseBitsFailTheFileAndRemoveIt) {
+  const fs::path in = samples_ / "museum.glb", out = dir_ / "coarse.glb";
+  const int code = run("'" + in.string() + "' -o '" + out.string() + "' --draco --draco-bits position=12,normal=8,4d=12",
+                       dir_ / "log.txt");
+  const std::string log = text_of(dir_ / "log.txt");
+  EXPECT_EQ(code, 3) << log;  // the only input failed
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NE(log.find("museum.glb: its Draco-compressed output"), std::string::npos) << log;
+  EXPECT_NE(log.find("--draco-bits"), std::string::npos) << log;
+  // Lossless floats pass, like the default.
+  EXPECT_EQ(run("'" + in.string() + "' -o '" + out.string() + "' --draco --draco-bits position=lossless,normal=lossless,4d=lossless",
+                dir_ / "log.txt"),
+            0)
+      << text_of(dir_ / "log.txt");
+  EXPECT_TRUE(inspect_scene(read_scene(out)).passed());
+}
+
+TEST_F(DracoOutput, DracoBitsUsageErrors) {
+  const std::string in = "'" + (samples_ / "lattice.glb").string() + "' -o '" + (dir_ / "x.glb").string() + "' ";
+  for (const char* bad : {"--draco-bits position=14",                    // without --draco
+                          "--draco --draco-bits pos=14",                 // unknown kind
+                          "--draco --draco-bits position=31",            // out of range
+                          "--draco --draco-bits normal=fine",            // not a number
+                          "--draco --draco-bits position"}) {            // no value
+    EXPECT_EQ(run(in + bad, dir_ / "log.txt"), 1) << bad << ": " << text_of(dir_ / "log.txt");
+    EXPECT_FALSE(fs::exists(dir_ / "x.glb")) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace curvify
