@@ -5,7 +5,12 @@ add_library(curvify_convert
   src/convert.cpp
   src/placement.cpp
   src/meshes.cpp
-  src/refine.cpp
+  src/refine/build.cpp
+  src/refine/cut.cpp
+  src/refine/edit.cpp
+  src/refine/adaptive.cpp
+  src/refine/compact.cpp
+  src/refine/output.cpp
   src/connectivity.cpp
   src/uniform.cpp
   src/lines.cpp

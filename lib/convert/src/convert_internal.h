@@ -1,6 +1,7 @@
 // Types and helpers shared by the convert sources (not installed).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -216,12 +217,24 @@ std::vector<std::uint32_t> weld_positions(std::span<const Vec3> positions,
 // with s2 = sin^2 (S) or sinh^2 (H) of a distance, which the metric gives without any inverse
 // trigonometric function, and compares it with the same function of the tolerance.
 struct DeviationContext {
+  DeviationContext() = default;
+  // For geometry g at curvature radius `radius`; tolerance and max_edge in source units.
+  DeviationContext(Geometry geometry, double radius, double tolerance_source = 0,
+                   double max_edge_source = INFINITY)
+      : g(geometry), inv_radius(1 / radius), tolerance(tolerance_source / radius),
+        max_edge(max_edge_source / radius) {
+    init();
+  }
+  // For the limits of a refinement.
+  explicit DeviationContext(const RefineParams& p)
+      : DeviationContext(p.geometry, p.radius, p.tolerance, p.max_edge) {}
+
   Geometry g = Geometry::hyperbolic;
   double inv_radius = 1;
   double tolerance = 0;        // curved units
   double max_edge = INFINITY;  // curved units
 
-  // Call after setting the fields above.
+  // Called by the constructors; call again after changing the fields above.
   void init();
   double L = -1;
   double tolerance_s2 = 0;     // s2 of the tolerance
@@ -242,13 +255,14 @@ struct DeviationContext {
   // The distance (curved units) whose s2 is given.
   double distance_of(double s2) const;
 
-  // Distances (curved units), for callers that want them.
+  // The deviation (curved units) of a segment and of a triangle (its edges and its interior).
   double segment(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb) const {
     return distance_of(segment_s2(a, b, pa, pb));
   }
-  double centroid(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
-                  const Point4& pb, const Point4& pc) const {
-    return distance_of(centroid_s2(a, b, c, pa, pb, pc));
+  double triangle_s2(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
+                     const Point4& pb, const Point4& pc) const {
+    return std::max({segment_s2(a, b, pa, pb), segment_s2(b, c, pb, pc), segment_s2(c, a, pc, pa),
+                     centroid_s2(a, b, c, pa, pb, pc)});
   }
   // True when the segment must be split (deviation or length); `deviation` receives its s2.
   bool segment_fails(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb,
@@ -257,6 +271,11 @@ struct DeviationContext {
     return deviation_s2 > tolerance_s2 || too_long(pa, pb);
   }
 };
+
+// The error of a refinement that would pass RefineParams::max_triangles: "<what> needs more than
+// <limit> <unit> (the --max-triangles limit); raise the tolerance or the limit".
+[[noreturn]] void throw_over_triangle_budget(const std::string& what, std::size_t limit,
+                                             const char* unit);
 
 // ---------------------------------------------------------------------------------------------
 // Primitive vertex data handled as a whole: every attribute and morph-target attribute.

@@ -203,20 +203,24 @@ double DeviationContext::distance_of(double s2) const {
 }
 
 double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b) {
-  DeviationContext ctx{g, 1.0 / radius};
-  ctx.init();
+  const DeviationContext ctx(g, radius);
   return ctx.segment(a, b, ctx.port(a), ctx.port(b));
 }
 
 double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b,
                           const Vec3& c) {
-  DeviationContext ctx{g, 1.0 / radius};
-  ctx.init();
-  const Point4 pa = ctx.port(a), pb = ctx.port(b), pc = ctx.port(c);
-  return ctx.distance_of(std::max({ctx.segment_s2(a, b, pa, pb), ctx.segment_s2(b, c, pb, pc),
-                                   ctx.segment_s2(c, a, pc, pa),
-                                   ctx.centroid_s2(a, b, c, pa, pb, pc)}));
+  const DeviationContext ctx(g, radius);
+  return ctx.distance_of(ctx.triangle_s2(a, b, c, ctx.port(a), ctx.port(b), ctx.port(c)));
 }
+
+namespace convert_detail {
+
+void throw_over_triangle_budget(const std::string& what, std::size_t limit, const char* unit) {
+  throw Error(what + " needs more than " + std::to_string(limit) + " " + unit +
+              " (the --max-triangles limit); raise the tolerance or the limit");
+}
+
+}  // namespace convert_detail
 
 Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, double w2) {
   const Vec3 r = p0 + (p1 - p0) * w1 + (p2 - p0) * w2;

@@ -21,13 +21,7 @@ using convert_detail::edge_key;
 class LineRefiner {
  public:
   LineRefiner(std::span<const Vec3> positions, const RefineParams& params, RefinedLines& out)
-      : positions_(positions), params_(params), out_(out) {
-    ctx_.g = params.geometry;
-    ctx_.inv_radius = 1.0 / params.radius;
-    ctx_.tolerance = params.tolerance / params.radius;
-    ctx_.max_edge = params.max_edge / params.radius;
-    ctx_.init();
-  }
+      : positions_(positions), params_(params), ctx_(params), out_(out) {}
 
   Vec3 position(std::uint32_t v) const {
     return v < positions_.size() ? positions_[v] : out_.new_positions[v - positions_.size()];
@@ -61,8 +55,7 @@ class LineRefiner {
       out_.new_positions.push_back(pm);
       midpoints_.emplace(key, m);
       if (out_.new_vertices.size() > params_.max_triangles)
-        throw Error("line refinement needs more than " + std::to_string(params_.max_triangles) +
-                    " vertices (the --max-triangles limit)");
+        convert_detail::throw_over_triangle_budget("line refinement", params_.max_triangles, "vertices");
     }
     subdivide(a, m, seq, depth + 1);
     seq.push_back(m);
@@ -91,8 +84,8 @@ class LineRefiner {
     while (!meets(n, dev)) {
       n = n < 8 ? n + 1 : n + n / 8;
       if (double(n) * segments.size() > double(params_.max_triangles))
-        throw Error("uniform line refinement needs more than " +
-                    std::to_string(params_.max_triangles) + " segments (the --max-triangles limit)");
+        convert_detail::throw_over_triangle_budget("uniform line refinement", params_.max_triangles,
+                                                   "segments");
     }
     out_.max_deviation = ctx_.distance_of(dev) * params_.radius;
     return n;

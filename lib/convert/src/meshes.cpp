@@ -280,10 +280,7 @@ void UnitConverter::certify(std::size_t prim) {
   const std::string where = prim_name(u_.mesh, prim);
   const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
   const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
-  DeviationContext ctx;
-  ctx.g = c_.g;
-  ctx.inv_radius = 1.0 / c_.radius;
-  ctx.init();
+  const DeviationContext ctx(c_.g, c_.radius);
   std::vector<Point4> ported(pos.count);
   std::vector<Vec3> x(pos.count);
   for (std::size_t i = 0; i < pos.count; ++i) x[i] = read_vec3(pos, i), ported[i] = ctx.port(x[i]);
@@ -295,11 +292,7 @@ void UnitConverter::certify(std::size_t prim) {
   if (triangles) {
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
       const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
-      record(std::max({ctx.segment_s2(x[a], x[b], ported[a], ported[b]),
-                       ctx.segment_s2(x[b], x[c], ported[b], ported[c]),
-                       ctx.segment_s2(x[c], x[a], ported[c], ported[a]),
-                       ctx.centroid_s2(x[a], x[b], x[c], ported[a], ported[b], ported[c])}),
-             t / 3);
+      record(ctx.triangle_s2(x[a], x[b], x[c], ported[a], ported[b], ported[c]), t / 3);
     }
   } else {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;

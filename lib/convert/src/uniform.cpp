@@ -24,12 +24,8 @@ struct Face {
 
 class Uniform {
  public:
-  Uniform(std::span<const Patch> patches, const RefineParams& params) : params_(params) {
-    ctx_.g = params.geometry;
-    ctx_.inv_radius = 1.0 / params.radius;
-    ctx_.tolerance = params.tolerance / params.radius;
-    ctx_.max_edge = params.max_edge / params.radius;
-    ctx_.init();
+  Uniform(std::span<const Patch> patches, const RefineParams& params)
+      : params_(params), ctx_(params) {
     std::vector<Vec3> all;
     for (const Patch& p : patches) {
       base_.push_back(std::uint32_t(all.size()));
@@ -164,8 +160,7 @@ class Uniform {
 
   void check_budget(int n) const {
     if (double(faces_.size()) * n * n > double(params_.max_triangles))
-      throw Error("uniform refinement needs more than " + std::to_string(params_.max_triangles) +
-                  " triangles (the --max-triangles limit); raise the tolerance or the limit");
+      convert_detail::throw_over_triangle_budget("uniform refinement", params_.max_triangles, "triangles");
   }
 
   RefineResult build(int n, double max_dev) {
