@@ -281,7 +281,7 @@ Scene morphing_scene() {
 
 namespace {
 
-const std::string kExt(kCurvedSpaceExtension);
+const std::string kExt(curved_space::kExtension);
 
 std::optional<Mat4> matrix_of(const tinygltf::Value& v) {
   if (!v.IsArray() || v.ArrayLen() != 16) return std::nullopt;

@@ -12,7 +12,7 @@
 namespace curvify::test {
 namespace {
 
-const std::string kExt(kCurvedSpaceExtension);
+const std::string kExt(curved_space::kExtension);
 
 Vec4 vertex4(const Scene& s, int mesh, const char* attribute, std::size_t i) {
   const auto& p = s.document.meshes[mesh].primitives[0];

@@ -114,7 +114,7 @@ struct NormalAngles {
 };
 
 NormalAngles normal_angles(const Scene& s) {
-  const auto& root = s.document.extensions.at(std::string(kCurvedSpaceExtension));
+  const auto& root = s.document.extensions.at(std::string(curved_space::kExtension));
   const Geometry g = *parse_geometry(root.Get("geometry").Get<std::string>());
   const double R = root.Get("radius").GetNumberAsDouble();
   auto matrix = [](const tinygltf::Value& v) {
@@ -128,7 +128,7 @@ NormalAngles normal_angles(const Scene& s) {
   for (const auto& mesh : s.document.meshes) {
     for (const auto& p : mesh.primitives) {
       Mat4 F = Mat4::identity();
-      if (auto e = p.extensions.find(std::string(kCurvedSpaceExtension)); e != p.extensions.end())
+      if (auto e = p.extensions.find(std::string(curved_space::kExtension)); e != p.extensions.end())
         F = matrix(e->second.Get("frame"));
       const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
       const AccessorData& N = s.accessor(p.attributes.at("NORMAL"));

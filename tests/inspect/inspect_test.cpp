@@ -137,7 +137,7 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     Scene scene = converted_lattice(g, Placement::object);
     const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
     const double R = root.Get("radius").GetNumberAsDouble();
-    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(kCurvedSpaceVersion));
+    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(curved_space::kVersion));
     std::set<int> done;
     for (const auto& mesh : scene.document.meshes)
       for (const auto& prim : mesh.primitives) {
@@ -160,7 +160,7 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     EXPECT_EQ(check_named(inspect_scene(scene), "normal_rule").passed, g == Geometry::euclidean);
     set_root_field(scene, "version", tinygltf::Value(1));
     EXPECT_TRUE(check_named(inspect_scene(scene), "normal_rule").passed);
-    set_root_field(scene, "version", tinygltf::Value(kCurvedSpaceVersion + 1));
+    set_root_field(scene, "version", tinygltf::Value(curved_space::kVersion + 1));
     EXPECT_THROW(inspect_scene(scene), Error);
   }
 }

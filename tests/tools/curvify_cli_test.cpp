@@ -113,8 +113,8 @@ TEST_F(Cli, OneFile) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.code, 0) << r.output;
   const Scene s = read_scene(dir_ / "out.gltf");
-  EXPECT_TRUE(s.document.extensions.count(std::string(kCurvedSpaceExtension)));
-  const CheckResult c = check_converted(s, s.document.extensions.at(std::string(kCurvedSpaceExtension)).Get("tolerance").GetNumberAsDouble());
+  EXPECT_TRUE(s.document.extensions.count(std::string(curved_space::kExtension)));
+  const CheckResult c = check_converted(s, s.document.extensions.at(std::string(curved_space::kExtension)).Get("tolerance").GetNumberAsDouble());
   for (const auto& f : c.failures) ADD_FAILURE() << f;
   // A tiny file, start-up included (the requirement is well under 0.1 s; this bound leaves
   // room for a loaded test machine).

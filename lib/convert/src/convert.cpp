@@ -10,14 +10,6 @@
 
 namespace curvify {
 
-std::string_view placement_name(Placement p) { return p == Placement::object ? "object" : "world"; }
-
-std::optional<Placement> parse_placement(std::string_view name) {
-  if (name == "object") return Placement::object;
-  if (name == "world") return Placement::world;
-  return std::nullopt;
-}
-
 std::string_view refine_name(Refine r) {
   switch (r) {
     case Refine::adaptive: return "adaptive";
@@ -306,8 +298,8 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
   Converter c(scene, options);
   check_options(c);
   check_scene(scene, c.file.empty() ? std::string("scene") : c.file);
-  if (c.doc.extensions.count(std::string(kCurvedSpaceExtension)))
-    c.fail("already carries " + std::string(kCurvedSpaceExtension) + " (converted twice?)");
+  if (curved_space::is_curved(c.doc))
+    c.fail("already carries " + std::string(curved_space::kExtension) + " (converted twice?)");
   ConvertReport report;
   const Counts in = count(scene);
   report.triangles_in = in.triangles, report.segments_in = in.segments,

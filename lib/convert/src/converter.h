@@ -94,8 +94,5 @@ void write_node_extensions(Converter& c);       // extras.cpp
 void write_root_extension(Converter& c);        // extras.cpp
 void remove_unused_accessors(Converter& c);     // convert.cpp
 
-// tinygltf::Value helpers.
-tinygltf::Value matrix_value(const Mat4& m);
-std::optional<Mat4> matrix_from_value(const tinygltf::Value& v);
 
 }  // namespace curvify::convert_detail

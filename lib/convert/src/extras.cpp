@@ -8,23 +8,6 @@
 
 namespace curvify::convert_detail {
 
-tinygltf::Value matrix_value(const Mat4& m) {
-  tinygltf::Value::Array a;
-  a.reserve(16);
-  for (const double v : m.m) a.emplace_back(v + 0.0);  // no "-0.0" in the JSON
-  return tinygltf::Value(std::move(a));
-}
-
-std::optional<Mat4> matrix_from_value(const tinygltf::Value& v) {
-  if (!v.IsArray() || v.ArrayLen() != 16) return std::nullopt;
-  Mat4 m;
-  for (int i = 0; i < 16; ++i) {
-    if (!v.Get(i).IsNumber()) return std::nullopt;
-    m.m[i] = v.Get(i).GetNumberAsDouble();
-  }
-  return m;
-}
-
 void compute_curved_world(Converter& c) {
   c.curved_world.assign(c.doc.nodes.size(), Isometry{});
   for (const int i : c.order) {
@@ -99,7 +82,6 @@ void convert_cameras_and_lights(Converter& c) {
 }
 
 void write_node_extensions(Converter& c) {
-  const std::string ext(kCurvedSpaceExtension);
   for (std::size_t i = 0; i < c.doc.nodes.size(); ++i) {
     tinygltf::Node& node = c.doc.nodes[i];
     const NodePlacement& np = c.nodes[i];
@@ -114,25 +96,17 @@ void write_node_extensions(Converter& c) {
       node.rotation.clear();
     else
       node.rotation = {q.x, q.y, q.z, q.w};
-    tinygltf::Value::Object obj;
-    obj["matrix"] = matrix_value(c.node_matrix(int(i)).m);
-    node.extensions[ext] = tinygltf::Value(std::move(obj));
+    curved_space::set_node_matrix(node, c.node_matrix(int(i)).m);
   }
 }
 
 void write_root_extension(Converter& c) {
-  const std::string ext(kCurvedSpaceExtension);
-  tinygltf::Value::Object obj;
-  obj["geometry"] = tinygltf::Value(std::string(geometry_name(c.g)));
-  obj["radius"] = tinygltf::Value(c.radius);
-  obj["placement"] = tinygltf::Value(std::string(placement_name(c.placement)));
-  obj["mapping"] = tinygltf::Value(std::string("exponential"));
-  obj["version"] = tinygltf::Value(kCurvedSpaceVersion);
-  if (c.tolerance > 0) obj["tolerance"] = tinygltf::Value(c.tolerance);
-  c.doc.extensions[ext] = tinygltf::Value(std::move(obj));
-  auto& used = c.doc.extensionsUsed;
-  if (std::find(used.begin(), used.end(), ext) == used.end()) used.push_back(ext);
-  std::erase(c.doc.extensionsRequired, ext);
+  curved_space::Root root;
+  root.geometry = c.g;
+  root.radius = c.radius;
+  root.placement = c.placement;
+  if (c.tolerance > 0) root.tolerance = c.tolerance;
+  curved_space::write_root(c.doc, root);
 }
 
 }  // namespace curvify::convert_detail

@@ -188,14 +188,7 @@ void port_primitive(Converter& c, const MeshUnit& u, int prim) {
   p.attributes["_POSITION4D"] = ported.position4d;
   if (ported.normal4d >= 0) p.attributes["_NORMAL4D"] = ported.normal4d;
   if (ported.tangent4d >= 0) p.attributes["_TANGENT4D"] = ported.tangent4d;
-  const std::string ext(kCurvedSpaceExtension);
-  if (ported.frame) {
-    tinygltf::Value::Object obj;
-    obj["frame"] = matrix_value(ported.frame->m);
-    p.extensions[ext] = tinygltf::Value(std::move(obj));
-  } else {
-    p.extensions.erase(ext);
-  }
+  curved_space::set_primitive_frame(p, ported.frame ? std::optional<Mat4>(ported.frame->m) : std::nullopt);
 
   // How far the scene reaches (curved units), per node that draws it: only the w row of
   // C F matters, w = cosh d (H) or cos d (S; elliptic measured on S^3 so that pi/2 shows).

@@ -11,27 +11,10 @@
 #include <set>
 
 #include "curvify/convert.h"
+#include "curvify/curved_space.h"
 
 namespace curvify {
 namespace {
-
-const tinygltf::Value* find_extension(const tinygltf::ExtensionMap& extensions) {
-  auto it = extensions.find(std::string(kCurvedSpaceExtension));
-  return it == extensions.end() ? nullptr : &it->second;
-}
-
-std::optional<Mat4> read_matrix(const tinygltf::Value& object, const char* key) {
-  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
-  const tinygltf::Value& array = object.Get(key);
-  if (!array.IsArray() || array.ArrayLen() != 16) return std::nullopt;
-  Mat4 m;
-  for (int i = 0; i < 16; ++i) {
-    const tinygltf::Value& v = array.Get(i);
-    if (!v.IsNumber()) return std::nullopt;
-    m.m[std::size_t(i)] = v.GetNumberAsDouble();
-  }
-  return m;
-}
 
 // The Euclidean local matrix of a node (glTF: matrix, else T * R * S).
 Mat4 euclidean_local(const tinygltf::Node& node) {
@@ -205,9 +188,7 @@ class Inspector {
         if (visited[std::size_t(n)]) continue;  // a node reached twice (invalid glTF) counts once
         visited[std::size_t(n)] = true;
         const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-        Mat4 local_c = Mat4::identity();
-        if (const auto* ext = find_extension(node.extensions))
-          if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
+        const Mat4 local_c = curved_space::node_matrix(node).value_or(Mat4::identity());
         const Mat4 c = top.parent_c * local_c, w = top.parent_w * euclidean_local(node);
         if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
         // Reversed, so that children are visited in order, as the recursion did.
@@ -219,8 +200,7 @@ class Inspector {
 
   void check_node(int n, bool object) {
     const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-    const auto* ext = find_extension(node.extensions);
-    const auto m = ext ? read_matrix(*ext, "matrix") : std::nullopt;
+    const std::optional<Mat4> m = curved_space::node_matrix(node);
     if (!m) {
       isometries_.fail(node_label(doc_, n) + ": no CURVIFY_curved_space.matrix of 16 numbers");
       return;
@@ -283,8 +263,7 @@ class Inspector {
     if (p4.size() != P.size()) return;
 
     Mat4 F = Mat4::identity();
-    if (const auto* ext = find_extension(prim.extensions))
-      if (auto f = read_matrix(*ext, "frame")) {
+    if (const std::optional<Mat4> f = curved_space::primitive_frame(prim)) {
         F = *f;
         if (first_instance) {
           const double s = std::max(1.0, max_abs_entry(F));
@@ -560,38 +539,16 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
   InspectReport report;
   report.file = scene.source.string();
   report.extensions_used = doc.extensionsUsed;
-  const tinygltf::Value* root = find_extension(doc.extensions);
-  if (!root || !root->IsObject())
-    throw Error(file + ": not a curved-space file (no CURVIFY_curved_space extension on the glTF root)");
-  auto string_field = [&](const char* key) -> std::string {
-    if (!root->Has(key) || !root->Get(key).IsString())
-      throw Error(file + ": extensions.CURVIFY_curved_space." + key + ": missing or not a string");
-    return root->Get(key).Get<std::string>();
-  };
-  const std::string geometry = string_field("geometry");
-  const auto g = parse_geometry(geometry);
-  if (!g) throw Error(file + ": extensions.CURVIFY_curved_space.geometry: unknown geometry '" + geometry + "'");
-  report.geometry = *g;
-  if (!root->Has("radius") || !root->Get("radius").IsNumber() || !(root->Get("radius").GetNumberAsDouble() > 0))
-    throw Error(file + ": extensions.CURVIFY_curved_space.radius: missing or not a positive number");
-  report.radius = root->Get("radius").GetNumberAsDouble();
-  report.placement = string_field("placement");
-  if (report.placement != "object" && report.placement != "world")
-    throw Error(file + ": extensions.CURVIFY_curved_space.placement: unknown placement '" + report.placement + "'");
-  report.mapping = string_field("mapping");
-  if (report.mapping != "exponential")
-    throw Error(file + ": extensions.CURVIFY_curved_space.mapping: unknown mapping '" + report.mapping + "'");
-  if (root->Has("version")) {
-    const tinygltf::Value& v = root->Get("version");
-    if (!v.IsNumber() || v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()) || v.GetNumberAsDouble() < 1)
-      throw Error(file + ": extensions.CURVIFY_curved_space.version: not a positive integer");
-    if (v.GetNumberAsDouble() > kCurvedSpaceVersion)
-      throw Error(file + ": extensions.CURVIFY_curved_space.version " + std::to_string(int(v.GetNumberAsDouble())) +
-                  " is newer than this inspector knows (" + std::to_string(kCurvedSpaceVersion) + ")");
-    report.version = int(v.GetNumberAsDouble());
-  }
-  if (root->Has("tolerance") && root->Get("tolerance").IsNumber())
-    report.tolerance = root->Get("tolerance").GetNumberAsDouble();
+  const std::optional<curved_space::Root> root = curved_space::read_root(doc, file);
+  if (!root)
+    throw Error(file + ": not a curved-space file (no " + std::string(curved_space::kExtension) +
+                " extension on the glTF root)");
+  report.geometry = root->geometry;
+  report.radius = root->radius;
+  report.placement = std::string(placement_name(root->placement));
+  report.mapping = "exponential";
+  report.version = root->version;
+  report.tolerance = root->tolerance.value_or(-1);
 
   std::size_t primitives = 0, triangles = 0, vertices = 0;
   for (const auto& mesh : doc.meshes)

@@ -8,31 +8,12 @@
 #include <map>
 #include <string>
 
+#include "curvify/curved_space.h"
 #include "curvify/render.h"
 
 namespace curvify {
 
 namespace {
-
-constexpr const char* kExtension = "CURVIFY_curved_space";
-
-const tinygltf::Value* find_extension(const tinygltf::ExtensionMap& extensions) {
-  const auto it = extensions.find(kExtension);
-  return it == extensions.end() ? nullptr : &it->second;
-}
-
-// A 16-number column-major matrix from a Value array; nullopt when it is not one.
-std::optional<Mat4> matrix_value(const tinygltf::Value& object, const char* key) {
-  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
-  const tinygltf::Value& a = object.Get(key);
-  if (!a.IsArray() || a.ArrayLen() != 16) return std::nullopt;
-  Mat4 m;
-  for (int i = 0; i < 16; ++i) {
-    if (!a.Get(i).IsNumber()) return std::nullopt;
-    m.m[std::size_t(i)] = a.Get(i).GetNumberAsDouble();
-  }
-  return m;
-}
 
 // Linear, step or cubic-spline sampling of one animation sampler at time t (glTF 2.0 rules);
 // `components` values per key (3 translation, 4 rotation). Rotations are normalized by the caller.
@@ -132,7 +113,7 @@ struct NodePose {
 
 }  // namespace
 
-bool is_curved(const Scene& scene) { return find_extension(scene.document.extensions) != nullptr; }
+bool is_curved(const Scene& scene) { return curved_space::is_curved(scene.document); }
 
 double animation_duration(const Scene& scene) {
   double end = 0;
@@ -151,26 +132,12 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
     if (warn) warn(what + ": " + message);
   };
 
-  const tinygltf::Value* root = find_extension(doc.extensions);
-  if (!root) throw Error(what + ": not a curved-space file (no " + kExtension + " extension)");
+  const std::optional<curved_space::Root> root = curved_space::read_root(doc, what);
+  if (!root)
+    throw Error(what + ": not a curved-space file (no " + std::string(curved_space::kExtension) + " extension)");
   PosedScene posed;
-  {
-    const tinygltf::Value& g = root->Get("geometry");
-    const std::optional<Geometry> geometry =
-        g.IsString() ? parse_geometry(g.Get<std::string>()) : std::nullopt;
-    if (!geometry)
-      throw Error(what + ": " + kExtension + ".geometry must be euclidean, elliptic, " +
-                  "spherical or hyperbolic");
-    posed.geometry = *geometry;
-    const tinygltf::Value& r = root->Get("radius");
-    if (!r.IsNumber() || !(r.GetNumberAsDouble() > 0) || !std::isfinite(r.GetNumberAsDouble()))
-      throw Error(what + ": " + kExtension + ".radius must be a positive number");
-    posed.radius = r.GetNumberAsDouble();
-    const tinygltf::Value& mapping = root->Get("mapping");
-    if (mapping.IsString() && mapping.Get<std::string>() != "exponential")
-      throw Error(what + ": " + kExtension + ".mapping '" + mapping.Get<std::string>() +
-                  "' is not supported (only exponential)");
-  }
+  posed.geometry = root->geometry;
+  posed.radius = root->radius;
   const Geometry g = posed.geometry;
 
   // Animated translations and rotations at `time`.
@@ -211,11 +178,10 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
       if (anim->second.rotation) r = *anim->second.rotation;
       return node_isometry(g, t, r, posed.radius);
     }
-    if (const tinygltf::Value* ext = find_extension(node.extensions)) {
-      if (const std::optional<Mat4> m = matrix_value(*ext, "matrix")) return Isometry{*m};
-      warning("nodes[" + std::to_string(index) + "]: " + kExtension +
+    if (const std::optional<Mat4> m = curved_space::node_matrix(node)) return Isometry{*m};
+    if (node.extensions.count(std::string(curved_space::kExtension)))
+      warning("nodes[" + std::to_string(index) + "]: " + std::string(curved_space::kExtension) +
               ".matrix is not 16 numbers; using its translation and rotation");
-    }
     return node_isometry(g, t, r, posed.radius);
   };
 
@@ -256,8 +222,7 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
           continue;
         }
         Isometry frame;
-        if (const tinygltf::Value* ext = find_extension(prim.extensions))
-          if (const std::optional<Mat4> m = matrix_value(*ext, "frame")) frame = Isometry{*m};
+        if (const std::optional<Mat4> m = curved_space::primitive_frame(prim)) frame = Isometry{*m};
         posed.draws.push_back({item.node, node.mesh, int(p), world * frame});
       }
     }

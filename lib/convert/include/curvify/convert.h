@@ -21,21 +21,12 @@
 #include <string_view>
 #include <vector>
 
+#include "curvify/curved_space.h"
 #include "curvify/kernel.h"
 #include "curvify/scene.h"
 
 namespace curvify {
 
-// The extension's name, as written in extensionsUsed and in every extension object.
-inline constexpr std::string_view kCurvedSpaceExtension = "CURVIFY_curved_space";
-// The version of docs/format.md that the converter writes (the root's "version"; a file without
-// it is version 1, whose normals and tangents were parallel-transported, section 5).
-inline constexpr int kCurvedSpaceVersion = 2;
-
-// Object: each mesh is ported around its node's origin, nodes become isometries (scale baked
-// into meshes). World: world transforms are baked into meshes, everything is ported from the
-// world origin, the hierarchy is flattened and per-primitive frames keep coordinates small.
-enum class Placement { object, world };
 
 // Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
 // tolerance. Compact: adaptive, then take out the vertices inside input triangles that the
@@ -45,9 +36,8 @@ enum class Placement { object, world };
 // the tolerance (the baseline of bench/convert). None: port only.
 enum class Refine { adaptive, compact, uniform, none };
 
-// Names as on the command line; parse_* return nullopt for any other string.
-std::string_view placement_name(Placement p);  // "object", "world"
-std::optional<Placement> parse_placement(std::string_view name);
+// Names as on the command line; parse_refine returns nullopt for any other string (Placement
+// and its names are the format's, curvify/curved_space.h).
 std::string_view refine_name(Refine r);  // "adaptive", "compact", "uniform", "none"
 std::optional<Refine> parse_refine(std::string_view name);
 
