@@ -1,5 +1,4 @@
 # curvify_convert: porting, placements, adaptive refinement and the CURVIFY_curved_space format.
-find_package(OpenMesh REQUIRED)
 
 add_library(curvify_convert
   src/convert.cpp
@@ -11,10 +10,9 @@ add_library(curvify_convert
   src/refine/adaptive.cpp
   src/refine/compact.cpp
   src/refine/output.cpp
-  src/connectivity.cpp
   src/uniform.cpp
   src/lines.cpp
-  src/deviation.cpp
+  src/refine_support.cpp
   src/attributes.cpp
   src/port.cpp
   src/extras.cpp
@@ -22,4 +20,4 @@ add_library(curvify_convert
 add_library(curvify::convert ALIAS curvify_convert)
 target_include_directories(curvify_convert PUBLIC include PRIVATE src)
 target_link_libraries(curvify_convert PUBLIC curvify_kernel curvify_scene
-                      PRIVATE OpenMeshCore curvify_warnings)
+                      PRIVATE curvify_warnings)

@@ -7,7 +7,8 @@ add_library(curvify_kernel
   src/geodesic.cpp
   src/camera.cpp
   src/dynamics.cpp
-  src/port.cpp)
+  src/port.cpp
+  src/deviation.cpp)
 add_library(curvify::kernel ALIAS curvify_kernel)
 target_include_directories(curvify_kernel PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

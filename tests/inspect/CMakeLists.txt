@@ -1,6 +1,6 @@
 find_package(nlohmann_json REQUIRED)
-curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp
-                 LIBS curvify_inspect curvify_convert curvify_io curvify_samples nlohmann_json::nlohmann_json)
+curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp connectivity_test.cpp
+                 LIBS curvify_inspect curvify_convert_checks curvify_io curvify_samples nlohmann_json::nlohmann_json)
 target_compile_definitions(inspect_tests PRIVATE CURVIFY_INSPECT_BIN="$<TARGET_FILE:curvify-inspect>")
 add_dependencies(inspect_tests curvify-inspect)
 

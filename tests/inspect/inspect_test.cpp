@@ -31,7 +31,7 @@ Scene converted_lattice(Geometry g, Placement placement) {
   return scene;
 }
 
-const InspectCheck& check_named(const InspectReport& report, const std::string& name) {
+InspectCheck check_named(const InspectReport& report, const std::string& name) {
   for (const auto& c : report.checks)
     if (c.name == name) return c;
   throw std::runtime_error("no check " + name);
@@ -171,7 +171,7 @@ TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
   Scene scene = converted_lattice(g, placement);
   InspectOptions options;
   options.reference = &input;
-  const InspectCheck& closed = check_named(inspect_scene(scene, options), "closed_meshes");
+  const InspectCheck closed = check_named(inspect_scene(scene, options), "closed_meshes");
   EXPECT_TRUE(closed.passed) << closed.worst;
   EXPECT_GT(closed.checked, 0u) << "the lattice has closed meshes";
   // Without a reference the check does not run.
@@ -182,7 +182,7 @@ TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
   idx.erase(idx.begin(), idx.begin() + 3);
   scene.accessor(prim.indices) = AccessorData::from_indices(idx);
   scene.document.accessors[std::size_t(prim.indices)].count = idx.size();
-  const InspectCheck& opened = check_named(inspect_scene(scene, options), "closed_meshes");
+  const InspectCheck opened = check_named(inspect_scene(scene, options), "closed_meshes");
   EXPECT_FALSE(opened.passed);
   EXPECT_GE(opened.max_error, 3.0) << "three edges lost their second triangle";
 }

@@ -211,66 +211,12 @@ std::vector<std::uint32_t> weld_positions(std::span<const Vec3> positions,
                                           std::vector<Vec3>& welded);
 
 // ---------------------------------------------------------------------------------------------
-// Deviation (curved units), the formulas of math.md "Adaptive refinement".
+// Deviation: the kernel's DeviationMeasure, set up for a refinement's limits.
 
-// Everything the refinement needs to evaluate an edge or a face quickly. The hot path works
-// with s2 = sin^2 (S) or sinh^2 (H) of a distance, which the metric gives without any inverse
-// trigonometric function, and compares it with the same function of the tolerance.
-struct DeviationContext {
-  DeviationContext() = default;
-  // For geometry g at curvature radius `radius`; tolerance and max_edge in source units.
-  DeviationContext(Geometry geometry, double radius, double tolerance_source = 0,
-                   double max_edge_source = INFINITY)
-      : g(geometry), inv_radius(1 / radius), tolerance(tolerance_source / radius),
-        max_edge(max_edge_source / radius) {
-    init();
-  }
-  // For the limits of a refinement.
-  explicit DeviationContext(const RefineParams& p)
-      : DeviationContext(p.geometry, p.radius, p.tolerance, p.max_edge) {}
-
-  Geometry g = Geometry::hyperbolic;
-  double inv_radius = 1;
-  double tolerance = 0;        // curved units
-  double max_edge = INFINITY;  // curved units
-
-  // Called by the constructors; call again after changing the fields above.
-  void init();
-  double L = -1;
-  double tolerance_s2 = 0;     // s2 of the tolerance
-  double max_chord2 = INFINITY;  // <p - q, p - q> of an edge of length max_edge
-
-  // exp(source / R), accurate to a few ulps (the decisions do not need the kernel's last bit).
-  Point4 port(const Vec3& source) const;
-  // s2 of the deviation of segment ab (source positions and their ported points). The caller
-  // passes the endpoints in a canonical order so that both sides agree bit for bit.
-  double segment_s2(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb) const;
-  // s2 of the distance of ported point m from the geodesic segment between pa and pb.
-  double point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const;
-  // s2 of the interior deviation of the triangle abc: the largest distance of the ideal surface
-  // from the geodesic plane, from its centroid and edge midpoints by a fitted cubic (see there).
-  double centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
-                     const Point4& pb, const Point4& pc) const;
-  bool too_long(const Point4& pa, const Point4& pb) const;
-  // The distance (curved units) whose s2 is given.
-  double distance_of(double s2) const;
-
-  // The deviation (curved units) of a segment and of a triangle (its edges and its interior).
-  double segment(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb) const {
-    return distance_of(segment_s2(a, b, pa, pb));
-  }
-  double triangle_s2(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
-                     const Point4& pb, const Point4& pc) const {
-    return std::max({segment_s2(a, b, pa, pb), segment_s2(b, c, pb, pc), segment_s2(c, a, pc, pa),
-                     centroid_s2(a, b, c, pa, pb, pc)});
-  }
-  // True when the segment must be split (deviation or length); `deviation` receives its s2.
-  bool segment_fails(const Vec3& a, const Vec3& b, const Point4& pa, const Point4& pb,
-                     double& deviation_s2) const {
-    deviation_s2 = segment_s2(a, b, pa, pb);
-    return deviation_s2 > tolerance_s2 || too_long(pa, pb);
-  }
-};
+using DeviationContext = DeviationMeasure;
+inline DeviationMeasure deviation_measure(const RefineParams& p) {
+  return DeviationMeasure(p.geometry, p.radius, p.tolerance, p.max_edge);
+}
 
 // The error of a refinement that would pass RefineParams::max_triangles: "<what> needs more than
 // <limit> <unit> (the --max-triangles limit); raise the tolerance or the limit".

@@ -21,7 +21,7 @@ using convert_detail::edge_key;
 class LineRefiner {
  public:
   LineRefiner(std::span<const Vec3> positions, const RefineParams& params, RefinedLines& out)
-      : positions_(positions), params_(params), ctx_(params), out_(out) {}
+      : positions_(positions), params_(params), ctx_(convert_detail::deviation_measure(params)), out_(out) {}
 
   Vec3 position(std::uint32_t v) const {
     return v < positions_.size() ? positions_[v] : out_.new_positions[v - positions_.size()];

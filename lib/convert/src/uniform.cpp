@@ -25,7 +25,7 @@ struct Face {
 class Uniform {
  public:
   Uniform(std::span<const Patch> patches, const RefineParams& params)
-      : params_(params), ctx_(params) {
+      : params_(params), ctx_(convert_detail::deviation_measure(params)) {
     std::vector<Vec3> all;
     for (const Patch& p : patches) {
       base_.push_back(std::uint32_t(all.size()));

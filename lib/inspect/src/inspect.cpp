@@ -10,7 +10,6 @@
 #include <optional>
 #include <set>
 
-#include "curvify/convert.h"
 #include "curvify/curved_space.h"
 
 namespace curvify {
@@ -326,7 +325,7 @@ class Inspector {
     measure_surface(prim, P.size(), X, prim_label);
   }
 
-  // The welded connectivity (OpenMesh, convert.h analyze_connectivity) of a mesh's triangle
+  // The welded connectivity (OpenMesh, analyze_connectivity) of a mesh's triangle
   // primitives, by exact position.
   static Connectivity connectivity_of(const Scene& scene, int mesh) {
     std::vector<std::vector<Vec3>> positions;
@@ -340,9 +339,9 @@ class Inspector {
       for (const std::uint32_t i : indices.back())
         if (i >= positions.back().size()) return {};
     }
-    std::vector<Patch> patches;
-    for (std::size_t k = 0; k < positions.size(); ++k) patches.push_back({positions[k], indices[k]});
-    return analyze_connectivity(patches);
+    std::vector<TriangleList> lists;
+    for (std::size_t k = 0; k < positions.size(); ++k) lists.push_back({positions[k], indices[k]});
+    return analyze_connectivity(lists);
   }
 
   void check_closed_meshes(const Scene& input) {

@@ -1,15 +1,16 @@
 // curvify convert: turns a Euclidean scene into a curved-space scene in place, following
-// docs/format.md (the CURVIFY_curved_space extension) and ../shared/docs/math.md.
+// docs/format.md (the CURVIFY_curved_space extension) and docs/math.md.
 //
 // Stages, in order (each in its own source file):
 //   placement.cpp   node scale baked into meshes (object) or world transforms baked and the
 //                   hierarchy flattened (world); nodes become isometries; skins, animations
-//   refine.cpp      adaptive refinement (a face array with neighbour links, shared edges in a
-//                   map); uniform.cpp and lines.cpp for the uniform mode and line primitives;
-//                   connectivity.cpp the welded connectivity analysis (OpenMesh)
+//   refine/         adaptive refinement (a face array with neighbour links, shared edges in a
+//                   map; refiner.h lists its rooms); uniform.cpp and lines.cpp for the uniform
+//                   mode and line primitives
 //   attributes.cpp  attributes of new vertices (linear, renormalized, joints merged)
+//   meshes.cpp      per placed mesh: bake, refine, certify the tolerance on what is written
 //   port.cpp        _POSITION4D/_NORMAL4D/_TANGENT4D and per-primitive frames
-//   extras.cpp      cameras, lights, the root extension object
+//   extras.cpp      cameras, lights, the root extension object (through curvify/curved_space.h)
 // convert.cpp runs them. The library never prints: warnings go to ConvertOptions::warn.
 #pragma once
 
@@ -109,14 +110,7 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& options);
 // Building blocks, exposed for tests and benchmarks. Positions here are Euclidean, in source
 // units; `radius` converts them to curved units.
 
-// The deviation (curved units) of the segment ab: the distance of exp((a + b) / 2R) from the
-// geodesic segment between exp(a / R) and exp(b / R).
-double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b);
-
-// The deviation (curved units) of the triangle abc: the largest of its three segment deviations
-// and the distance of exp(centroid / R) from the geodesic plane through the three ported
-// vertices (for collinear vertices: from the nearest of the three geodesic segments).
-double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b, const Vec3& c);
+// (The deviation measures, segment_deviation and triangle_deviation, are the kernel's.)
 
 // A vertex made by refinement: position = p[0] + w1 (p[1] - p[0]) + w2 (p[2] - p[0]) in double,
 // rounded to float; other attributes interpolate with weights (1 - w1 - w2, w1, w2). Parents are
@@ -178,18 +172,6 @@ struct RefineResult {
 // (message without a file name) when the triangle count would pass max_triangles.
 RefineResult refine_triangles(std::span<const Patch> patches, const RefineParams& params,
                               Refine mode);
-
-// Welded connectivity of triangle patches, from an OpenMesh TriMesh of the manifold part:
-// vertices welded by exact position across patches, faces OpenMesh accepts (manifold), the
-// rest (non-manifold, repeated vertex, duplicate), and the boundary edges by position (edges
-// of exactly one face, counting every face). A closed mesh has boundary_edges == 0.
-struct Connectivity {
-  std::size_t vertices = 0, faces = 0;
-  std::size_t manifold_faces = 0, nonmanifold_faces = 0, degenerate_faces = 0;
-  std::size_t boundary_edges = 0;
-  bool closed() const { return faces > 0 && boundary_edges == 0; }
-};
-Connectivity analyze_connectivity(std::span<const Patch> patches);
 
 // Line segments: `indices` holds pairs (LINES) or a sequence (LINE_STRIP, LINE_LOOP; the loop's
 // closing segment included). Every segment is split until it meets the tolerance and max_edge.

@@ -5,7 +5,7 @@
 namespace curvify::refine_detail {
 
 Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params, bool compact)
-    : params_(params), compact_(compact), ctx_(params), patches_(patches) {
+    : params_(params), compact_(compact), ctx_(convert_detail::deviation_measure(params)), patches_(patches) {
   std::vector<Vec3> all;
   for (const Patch& p : patches) {
     wedge_base_.push_back(std::uint32_t(all.size()));

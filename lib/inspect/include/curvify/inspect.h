@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,24 @@ struct InspectOptions {
   // (the converter keeps node indices; nodes it adds come after them).
   const Scene* reference = nullptr;
 };
+
+// Welded connectivity of triangle lists (the inspector's closed_meshes check), from an OpenMesh
+// TriMesh of the manifold part: vertices welded by exact position across lists, faces OpenMesh
+// accepts (manifold), the rest (non-manifold, repeated vertex, duplicate), and the boundary
+// edges by position (edges of exactly one face, counting every face). A closed mesh has
+// boundary_edges == 0. (The refiner keeps its own flat arrays: a general-purpose half-edge
+// split costs about 2.5 us an edge, too slow for its million triangles a second.)
+struct TriangleList {
+  std::span<const Vec3> positions;
+  std::span<const std::uint32_t> indices;  // 3 a triangle
+};
+struct Connectivity {
+  std::size_t vertices = 0, faces = 0;
+  std::size_t manifold_faces = 0, nonmanifold_faces = 0, degenerate_faces = 0;
+  std::size_t boundary_edges = 0;
+  bool closed() const { return faces > 0 && boundary_edges == 0; }
+};
+Connectivity analyze_connectivity(std::span<const TriangleList> lists);
 
 // Checks `scene` (read by curvify::read_scene). Throws Error when it is not a curved-space
 // file (no CURVIFY_curved_space root extension, or an unknown geometry/mapping); every rule

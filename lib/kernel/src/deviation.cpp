@@ -1,5 +1,5 @@
-// The deviation of drawn geodesic triangles from their ideal surface (math.md, "Adaptive
-// refinement"): the ideal surface is the exponential-map image of the flat triangle; we sample
+// The deviation of drawn geodesic triangles from their ideal surface (kernel.h; math.md,
+// "Refinement"): the ideal surface is the exponential-map image of the flat triangle; we sample
 // each edge midpoint against the geodesic segment and the centroid against the geodesic plane.
 //
 // The refinement's hot path avoids inverse trigonometric functions: for a unit point m and the
@@ -12,11 +12,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "convert_internal.h"
+#include "curvify/kernel.h"
+#include "internal.h"
 
 namespace curvify {
-
-using convert_detail::DeviationContext;
 
 namespace {
 
@@ -24,18 +23,7 @@ inline double mdot(double L, const Vec4& a, const Vec4& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z + L * a.w * b.w;
 }
 
-inline double det3(double a0, double a1, double a2, double b0, double b1, double b2, double c0,
-                   double c1, double c2) {
-  return a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0);
-}
-
-// The covector m with dot4(m, r) = det(r; a; b; c).
-inline Vec4 cross4(const Vec4& a, const Vec4& b, const Vec4& c) {
-  return {det3(a.y, a.z, a.w, b.y, b.z, b.w, c.y, c.z, c.w),
-          -det3(a.x, a.z, a.w, b.x, b.z, b.w, c.x, c.z, c.w),
-          det3(a.x, a.y, a.w, b.x, b.y, b.w, c.x, c.y, c.w),
-          -det3(a.x, a.y, a.z, b.x, b.y, b.z, c.x, c.y, c.z)};
-}
+using detail::cross4;
 
 inline double s2_of(Geometry g, double d) {
   const double s = g == Geometry::hyperbolic ? std::sinh(d) : std::sin(std::min(d, M_PI / 2));
@@ -44,7 +32,7 @@ inline double s2_of(Geometry g, double d) {
 
 }  // namespace
 
-void DeviationContext::init() {
+void DeviationMeasure::init() {
   L = curvature_sign(g);
   tolerance_s2 = g == Geometry::euclidean ? 0 : s2_of(g, tolerance);
   if (std::isfinite(max_edge)) {
@@ -61,7 +49,7 @@ void DeviationContext::init() {
   }
 }
 
-Point4 DeviationContext::port(const Vec3& source) const {
+Point4 DeviationMeasure::port(const Vec3& source) const {
   const Vec3 x = source * inv_radius;
   const double d2 = dot(x, x);
   if (g == Geometry::euclidean) return {{x.x, x.y, x.z, 1.0}};
@@ -86,7 +74,7 @@ Point4 DeviationContext::port(const Vec3& source) const {
   return {{x.x * S, x.y * S, x.z * S, C}};
 }
 
-double DeviationContext::point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const {
+double DeviationMeasure::point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const {
   const Vec4 d = pb.v - pa.v;
   const double dd = mdot(L, d, d);
   const bool near = g == Geometry::hyperbolic || dot4(pa.v, pb.v) > 0;
@@ -131,7 +119,7 @@ double fitted_edge_peak(double d1, double d2, double d3) {
 
 }  // namespace
 
-double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& pa,
+double DeviationMeasure::segment_s2(const Vec3& a, const Vec3& b, const Point4& pa,
                                     const Point4& pb) const {
   if (g == Geometry::euclidean) return 0;
   const double mid = point_segment_s2(port((a + b) * 0.5), pa, pb);
@@ -145,7 +133,7 @@ double DeviationContext::segment_s2(const Vec3& a, const Vec3& b, const Point4& 
   return std::min(1.0, peak * peak);
 }
 
-double DeviationContext::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c,
+double DeviationMeasure::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c,
                                      const Point4& pa, const Point4& pb, const Point4& pc) const {
   if (g == Geometry::euclidean) return 0;
   const Vec4 d1 = pb.v - pa.v, d2 = pc.v - pa.v;
@@ -186,7 +174,7 @@ double DeviationContext::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c
   return std::min({segment_s2(a, b, pa, pb), segment_s2(b, c, pb, pc), segment_s2(c, a, pc, pa)});
 }
 
-bool DeviationContext::too_long(const Point4& pa, const Point4& pb) const {
+bool DeviationMeasure::too_long(const Point4& pa, const Point4& pb) const {
   if (!std::isfinite(max_chord2)) return false;
   const Vec4 d = pb.v - pa.v;
   double chord2 = g == Geometry::euclidean ? dot(d.xyz(), d.xyz()) : mdot(L, d, d);
@@ -197,34 +185,20 @@ bool DeviationContext::too_long(const Point4& pa, const Point4& pb) const {
   return chord2 > max_chord2;
 }
 
-double DeviationContext::distance_of(double s2) const {
+double DeviationMeasure::distance_of(double s2) const {
   if (g == Geometry::euclidean || !(s2 > 0)) return 0;
   return g == Geometry::hyperbolic ? std::asinh(std::sqrt(s2)) : std::asin(std::min(1.0, std::sqrt(s2)));
 }
 
 double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b) {
-  const DeviationContext ctx(g, radius);
+  const DeviationMeasure ctx(g, radius);
   return ctx.segment(a, b, ctx.port(a), ctx.port(b));
 }
 
 double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b,
                           const Vec3& c) {
-  const DeviationContext ctx(g, radius);
+  const DeviationMeasure ctx(g, radius);
   return ctx.distance_of(ctx.triangle_s2(a, b, c, ctx.port(a), ctx.port(b), ctx.port(c)));
-}
-
-namespace convert_detail {
-
-void throw_over_triangle_budget(const std::string& what, std::size_t limit, const char* unit) {
-  throw Error(what + " needs more than " + std::to_string(limit) + " " + unit +
-              " (the --max-triangles limit); raise the tolerance or the limit");
-}
-
-}  // namespace convert_detail
-
-Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, double w2) {
-  const Vec3 r = p0 + (p1 - p0) * w1 + (p2 - p0) * w2;
-  return convert_detail::canonical_zero(convert_detail::round_to_float(r));
 }
 
 }  // namespace curvify

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <random>
 
-#include "curvify/convert.h"
+#include "curvify/kernel.h"
 
 namespace curvify {
 namespace {

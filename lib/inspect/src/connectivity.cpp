@@ -5,9 +5,11 @@
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
 #include <algorithm>
+#include <array>
 #include <map>
+#include <span>
 
-#include "convert_internal.h"
+#include "curvify/inspect.h"
 
 namespace curvify {
 
@@ -54,20 +56,32 @@ bool can_add_face(const Mesh& mesh, const VH (&v)[3]) {
   return true;
 }
 
+// Welding by exact position (-0 == +0), ids in order of first appearance.
+std::vector<std::uint32_t> weld(std::span<const TriangleList> lists, std::vector<Vec3>& welded) {
+  std::map<std::array<double, 3>, std::uint32_t> ids;
+  std::vector<std::uint32_t> id;
+  for (const TriangleList& l : lists)
+    for (const Vec3& p : l.positions) {
+      const auto [it, fresh] = ids.emplace(std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0},
+                                           std::uint32_t(welded.size()));
+      if (fresh) welded.push_back(p);
+      id.push_back(it->second);
+    }
+  return id;
+}
+
 }  // namespace
 
-Connectivity analyze_connectivity(std::span<const Patch> patches) {
-  std::vector<Vec3> all;
-  for (const Patch& p : patches) all.insert(all.end(), p.positions.begin(), p.positions.end());
+Connectivity analyze_connectivity(std::span<const TriangleList> lists) {
   std::vector<Vec3> welded;
-  const std::vector<std::uint32_t> id = convert_detail::weld_positions(all, welded);
+  const std::vector<std::uint32_t> id = weld(lists, welded);
   Connectivity c;
   c.vertices = welded.size();
   Mesh mesh;
   for (const Vec3& p : welded) mesh.add_vertex(Mesh::Point(p.x, p.y, p.z));
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> uses;
   std::uint32_t base = 0;
-  for (const Patch& p : patches) {
+  for (const TriangleList& p : lists) {
     for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
       ++c.faces;
       const std::uint32_t a[3] = {id[base + p.indices[t]], id[base + p.indices[t + 1]],
