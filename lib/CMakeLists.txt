@@ -1,11 +1,12 @@
 # Modules, dependencies pointing one way:
-#   kernel   curved-space math (STL only)
-#   scene    the in-memory scene (a glTF document plus decoded accessor data)
+#   kernel   curved-space math: exponential map, isometries, deviation measures (STL only)
+#   scene    the in-memory scene (a glTF document plus decoded accessor data) and the
+#            CURVIFY_curved_space format (curvify/curved_space.h)
 #   io       reading glTF/GLB/OBJ into a scene and writing glTF/GLB (tinygltf, Draco, CGAL)
-#   convert  porting, placements, adaptive refinement, the CURVIFY_curved_space format
+#   convert  porting, placements, adaptive refinement
+#   inspect  checking a converted scene against the format's promises (OpenMesh)
 #   render   the preview renderer (OpenGL through EGL/GLFW, OpenImageIO)
+# Every module is required: a missing folder is a configure error, not a silently smaller build.
 foreach(dir third_party kernel scene io convert inspect render)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -57,7 +57,10 @@ class HostileConvert : public ::testing::Test {
     output_ok_ = true;
     return "";
   }
-  void expect_finite_output() { EXPECT_EQ(non_finite_, ""); }
+  void expect_finite_output() {
+    EXPECT_TRUE(output_ok_) << "no output was written and read back";
+    EXPECT_EQ(non_finite_, "");
+  }
   TempDir dir_;
   bool output_ok_ = false;
   std::string non_finite_;
@@ -129,12 +132,13 @@ TEST_F(HostileConvert, ZeroLengthNormals) {
 }
 
 TEST_F(HostileConvert, NanNormals) {
-  // The reader keeps NaN normals (they are not positions); the converter must not spread them
-  // into the 4D data, or refuse the file.
+  // The reader keeps NaN normals (they are not positions); the converter replaces them and
+  // converts the file: no NaN reaches the 4D data.
   const float nan[3] = {std::numeric_limits<float>::quiet_NaN(), 0, 1};
   Scene scene = read(triangle_gltf(triangle_buffer(nan)));
   const std::string e = convert(scene, ConvertOptions{});
-  if (e.empty()) expect_finite_output();
+  EXPECT_EQ(e, "");
+  expect_finite_output();
 }
 
 std::vector<std::uint8_t> scaled_triangle(float s) {
@@ -229,7 +233,7 @@ TEST_F(HostileConvert, DegenerateTrianglesAndEmptyScenes) {
 
 TEST_F(HostileConvert, SceneRootsThatAreChildrenOrListedTwice) {
   // glTF wants scene.nodes to be distinct roots; the reader lets such files through (merely
-  // unusual), so the converter must cope.
+  // unusual), and the converter converts them in both placements, with finite output.
   json j = triangle_gltf();
   j["nodes"] = json::parse(R"([{"children": [1], "translation": [0.5, 0, 0]}, {"mesh": 0}])");
   for (const json& roots : {json{0, 1}, json{0, 0}, json{1}}) {
@@ -239,7 +243,8 @@ TEST_F(HostileConvert, SceneRootsThatAreChildrenOrListedTwice) {
       ConvertOptions o;
       o.placement = placement;
       const std::string e = convert(scene, o);
-      if (e.empty()) expect_finite_output();
+      EXPECT_EQ(e, "") << "roots " << roots.dump();
+      expect_finite_output();
     }
   }
 }

@@ -75,8 +75,8 @@ struct ConvertOptions {
 inline constexpr double kDefaultRelativeTolerance = 1e-3;
 
 // Peak memory of a conversion per output triangle, for ConvertOptions::max_memory: measured
-// 327 bytes of resident memory per output vertex at 1.99 triangles per vertex when refining
-// floor_far to 1.9 M triangles (docs/benchmarks.md), reading and writing included.
+// 330 bytes of resident memory per output vertex at 1.99 triangles per vertex when refining
+// floor_far to 1.5 M triangles (docs/benchmarks.md, "Memory"), reading and writing included.
 inline constexpr std::uint64_t kBytesPerOutputTriangle = 165;
 
 // The triangle cap that ConvertOptions::max_memory implies (SIZE_MAX for no budget).
