@@ -37,6 +37,8 @@ if(CURVIFY_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The modules name their install-tree include folder (CMAKE_INSTALL_INCLUDEDIR) themselves.
+include(GNUInstallDirs)
 add_subdirectory(lib)
 add_subdirectory(tools)
 

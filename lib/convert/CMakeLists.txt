@@ -18,6 +18,7 @@ add_library(curvify_convert
   src/extras.cpp
   src/linear.cpp)
 add_library(curvify::convert ALIAS curvify_convert)
-target_include_directories(curvify_convert PUBLIC include PRIVATE src)
+target_include_directories(curvify_convert PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(curvify_convert PUBLIC curvify_kernel curvify_scene
                       PRIVATE curvify_warnings)

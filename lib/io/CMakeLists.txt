@@ -16,7 +16,8 @@ add_library(curvify_io
   # CGAL is costly to compile (~40 s, 1.4 GB a translation unit): it lives in this one file.
   src/polygon_triangulation.cpp)
 add_library(curvify::io ALIAS curvify_io)
-target_include_directories(curvify_io PUBLIC include PRIVATE src)
+target_include_directories(curvify_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 # Draco statically: libdraco.so bundles a tinygltf of its own, and an executable whose link
 # line met it before libcurvify_tinygltf.a would call that copy (and crash). From the static
 # archive the linker takes only the codec objects we use. draco::draco_static reaches the link

@@ -10,8 +10,8 @@ add_library(curvify_kernel
   src/port.cpp
   src/deviation.cpp)
 add_library(curvify::kernel ALIAS curvify_kernel)
-target_include_directories(curvify_kernel PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(curvify_kernel PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(curvify_kernel PUBLIC cxx_std_20)
 target_link_libraries(curvify_kernel PRIVATE curvify_warnings)
 # The kernel never reads errno; without it sqrt is a single instruction in the porting loops.

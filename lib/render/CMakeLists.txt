@@ -19,7 +19,8 @@ add_library(curvify_render
   src/renderer.cpp
   src/image.cpp)
 add_library(curvify::render ALIAS curvify_render)
-target_include_directories(curvify_render PUBLIC include PRIVATE src)
+target_include_directories(curvify_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(curvify_render
   PUBLIC curvify_kernel curvify_scene
   PRIVATE OpenGL::OpenGL OpenGL::EGL OpenImageIO::OpenImageIO curvify_warnings)
