@@ -1,8 +1,34 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Tests that read ../shared/assets find it here; they skip with a message when it is absent.
+# Third-party models: the curated set in the repository (tests/data/README.md). Every test
+# finds its data there or builds it; nothing outside the repository is needed.
+set(CURVIFY_TEST_DATA "${PROJECT_SOURCE_DIR}/tests/data")
+# A larger folder of the same layout, where it exists beside the checkout, adds coverage:
+# the asset tests run once more over it (label `shared_assets`, curvify_add_shared_assets_test).
+# Without it those runs are not registered at all, so a bare clone has no skipped test for them.
 get_filename_component(CURVIFY_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" ABSOLUTE)
+if(IS_DIRECTORY "${CURVIFY_SHARED_ASSETS}/glTF-Sample-Assets")
+  set(CURVIFY_HAVE_SHARED_ASSETS ON)
+  message(STATUS "curvify: ${CURVIFY_SHARED_ASSETS} found: tests labelled shared_assets run over it too")
+else()
+  set(CURVIFY_HAVE_SHARED_ASSETS OFF)
+endif()
+
+# curvify_add_shared_assets_test(NAME name COMMAND ... [TIMEOUT s]): a test run with
+# CURVIFY_ASSETS pointing at ../shared/assets, labelled shared_assets; nothing without it.
+function(curvify_add_shared_assets_test)
+  cmake_parse_arguments(S "" "NAME;TIMEOUT" "COMMAND" ${ARGN})
+  if(NOT CURVIFY_HAVE_SHARED_ASSETS)
+    return()
+  endif()
+  add_test(NAME ${S_NAME} COMMAND ${S_COMMAND})
+  if(NOT S_TIMEOUT)
+    set(S_TIMEOUT 1500)
+  endif()
+  set_tests_properties(${S_NAME} PROPERTIES LABELS shared_assets TIMEOUT ${S_TIMEOUT}
+                       ENVIRONMENT "CURVIFY_ASSETS=${CURVIFY_SHARED_ASSETS}")
+endfunction()
 
 # curvify_add_test(NAME name SOURCES ... LIBS ... [ENVIRONMENT VAR=value ...]): one GoogleTest
 # binary per module; ENVIRONMENT is set for each of its tests.
@@ -10,8 +36,9 @@ function(curvify_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main curvify_warnings)
+  target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${T_NAME} PRIVATE
-    CURVIFY_SHARED_ASSETS="${CURVIFY_SHARED_ASSETS}"
+    CURVIFY_TEST_DATA="${CURVIFY_TEST_DATA}"
     CURVIFY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(T_ENVIRONMENT)
     gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${T_ENVIRONMENT}")
@@ -21,7 +48,7 @@ function(curvify_add_test)
 endfunction()
 
 # One folder per lib/ module or tool; each adds its own test binaries.
-foreach(dir kernel scene io convert inspect render tools samples package reliability)
+foreach(dir kernel scene io convert inspect render tools samples package reliability repo)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

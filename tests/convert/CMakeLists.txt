@@ -1,4 +1,4 @@
-# curvify_convert: exact tiny cases and the invariants over the shared sample assets.
+# curvify_convert: exact tiny cases and the invariants over the test data (tests/data).
 add_library(curvify_convert_checks STATIC convert_checks.cpp)
 target_link_libraries(curvify_convert_checks PUBLIC curvify_convert PRIVATE curvify_warnings)
 
@@ -9,3 +9,5 @@ curvify_add_test(NAME curvify_convert_tests
 curvify_add_test(NAME curvify_convert_assets_tests
   SOURCES convert_assets_test.cpp
   LIBS curvify_convert_checks curvify_io)
+# The asset invariants once more over ../shared/assets where it exists (label shared_assets).
+curvify_add_shared_assets_test(NAME shared_assets_convert COMMAND curvify_convert_assets_tests TIMEOUT 2400)

@@ -1,8 +1,8 @@
-// Every model of ../shared/assets converted in each geometry and both placements, each output
+// Every model of the test data (tests/data, or $CURVIFY_ASSETS: test_data.h) converted in each
+// geometry and both placements, each output
 // checked against docs/format.md (the placement rule on every vertex, the manifold and tangent
 // invariants, node isometries, the tolerance on every triangle, closed meshes staying closed),
 // plus byte-identical output on a second run and the Khronos validator over the results.
-// Skips with a message when the assets are absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,13 +15,14 @@
 
 #include "convert_checks.h"
 #include "curvify/io.h"
+#include "test_data.h"
 
 namespace curvify::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kAssets = CURVIFY_SHARED_ASSETS;
+const fs::path kAssets = test_data::root();
 
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -127,7 +128,7 @@ void convert_and_check(const fs::path& file, const Config& config) {
 class ConvertAssets : public ::testing::TestWithParam<Config> {};
 
 TEST_P(ConvertAssets, EveryModelMeetsTheFormat) {
-  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  ASSERT_FALSE(assets().main.empty()) << "no models under " << kAssets;
   const Config config = GetParam();
   for (const fs::path& file : assets().main) {
     try {
@@ -158,7 +159,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 TEST(ConvertAssetsVariants, EveryVariantConverts) {
-  if (assets().variants.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  ASSERT_FALSE(assets().variants.empty()) << "no model variants under " << kAssets;
   for (const fs::path& file : assets().variants) {
     try {
       convert_and_check(file, {Geometry::hyperbolic, Placement::object});
@@ -174,7 +175,7 @@ std::vector<std::uint8_t> bytes_of(const fs::path& file) {
 }
 
 TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
-  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  ASSERT_FALSE(assets().main.empty()) << "no models under " << kAssets;
   const fs::path dir = output_dir() / "determinism";
   fs::create_directories(dir);
   std::size_t index = 0;
@@ -200,9 +201,9 @@ TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
 }
 
 TEST(ConvertAssetsValidator, ZeroValidatorErrors) {
-  if (assets().main.empty()) GTEST_SKIP() << "no sample assets under " << kAssets;
+  ASSERT_FALSE(assets().main.empty()) << "no models under " << kAssets;
   const fs::path script = fs::path(CURVIFY_SOURCE_DIR) / "scripts" / "validate.sh";
-  if (!fs::exists(script)) GTEST_SKIP() << "scripts/validate.sh is missing";
+  ASSERT_TRUE(fs::exists(script)) << script;
   const fs::path dir = output_dir() / "validator";
   fs::create_directories(dir);
   std::size_t written = 0;

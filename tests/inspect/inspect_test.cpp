@@ -98,15 +98,16 @@ TEST_P(InspectGeometry, MovedFallbackBreaksThePlacementRule) {
   EXPECT_TRUE(check_named(report, "points_on_manifold").passed);
 }
 
+// A tolerance far below what refinement delivered fails the check in curved space; in
+// Euclidean space flat triangles deviate by nothing, so even 1e-9 holds there.
 TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
   const auto [g, placement] = GetParam();
-  if (g == Geometry::euclidean) GTEST_SKIP() << "flat triangles have no deviation";
   Scene scene = converted_lattice(g, placement);
   auto& root = scene.document.extensions.at("CURVIFY_curved_space");
   tinygltf::Value::Object o = root.Get<tinygltf::Value::Object>();
   o["tolerance"] = tinygltf::Value(1e-9);
   root = tinygltf::Value(o);
-  EXPECT_FALSE(check_named(inspect_scene(scene), "tolerance").passed);
+  EXPECT_EQ(check_named(inspect_scene(scene), "tolerance").passed, g == Geometry::euclidean);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,

@@ -1,4 +1,5 @@
-// Round trip over every .gltf/.glb of the shared Khronos sample assets: read, write .glb and
+// Round trip over every .gltf/.glb of the Khronos sample models (tests/data, or
+// $CURVIFY_ASSETS: test_data.h): read, write .glb and
 // .gltf, read again; the two scenes must be equal (counts, names, extras, extensions,
 // attribute data bit for bit, indices as triangles, materials, textures, image bytes), the
 // output byte-identical when written twice, and extras/extensions verbatim in the JSON.
@@ -160,8 +161,7 @@ std::string test_name(const fs::path& file) {
 class SampleRoundTrip : public ::testing::TestWithParam<fs::path> {};
 
 TEST(SampleAssets, ArePresent) {
-  if (sample_files().empty()) GTEST_SKIP() << "no sample assets at " << sample_assets() << "; round trips skipped";
-  EXPECT_GE(sample_files().size(), 60u);
+  EXPECT_FALSE(sample_files().empty()) << "no .gltf or .glb under " << sample_assets();
 }
 
 TEST_P(SampleRoundTrip, ReadWriteReadIsLosslessAndDeterministic) {

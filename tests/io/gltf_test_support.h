@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "curvify/io.h"
+#include "test_data.h"
 
 namespace curvify::gltf_test {
 
@@ -82,9 +83,10 @@ inline std::string read_error(const fs::path& file, const ReadOptions& options =
   return "";
 }
 
-inline fs::path sample_assets() { return fs::path(CURVIFY_SHARED_ASSETS) / "glTF-Sample-Assets"; }
+// The Khronos sample models: tests/data's curated set, or $CURVIFY_ASSETS (test_data.h).
+inline fs::path sample_assets() { return test_data::root() / "glTF-Sample-Assets"; }
 
-// Every .gltf and .glb under the sample assets, sorted ("" entries when absent).
+// Every .gltf and .glb under the sample assets, sorted (none when the folder is absent).
 inline std::vector<fs::path> sample_files() {
   std::vector<fs::path> files;
   std::error_code ec;

@@ -1,4 +1,4 @@
-// Every OBJ model in ../shared/assets/obj: it loads, its triangle count is the one its faces
+// Every OBJ model of the test data (tests/data/obj, or $CURVIFY_ASSETS/obj: test_data.h): it loads, its triangle count is the one its faces
 // imply (corners - 2 per face, counted here independently of the reader), and each face's
 // triangles have the face's area.
 #include <gtest/gtest.h>
@@ -11,11 +11,12 @@
 #include <sstream>
 
 #include "obj_test_support.h"
+#include "test_data.h"
 
 namespace curvify::test {
 namespace {
 
-const fs::path assets_folder = fs::path(CURVIFY_SHARED_ASSETS) / "obj";
+const fs::path assets_folder = test_data::root() / "obj";
 
 std::vector<fs::path> obj_files() {
   std::vector<fs::path> files;
@@ -104,10 +105,7 @@ double flatness_of(const std::vector<Vec3>& corners) {
 
 TEST(ObjAssets, EveryModelLoadsWithItsTrianglesAndArea) {
   const std::vector<fs::path> files = obj_files();
-  if (files.empty()) {
-    GTEST_SKIP() << "no OBJ models under " << assets_folder
-                 << " (the shared assets are not checked out next to the repository)";
-  }
+  ASSERT_FALSE(files.empty()) << "no OBJ models under " << assets_folder;
   for (const fs::path& file : files) {
     SCOPED_TRACE(file.string());
     Loaded loaded;
@@ -197,7 +195,7 @@ TEST(ObjAssets, EveryModelLoadsWithItsTrianglesAndArea) {
 
 TEST(ObjAssets, SpiderTexturesWithWindowsPathsAreRead) {
   const fs::path file = assets_folder / "assimp/test/models/OBJ/spider.obj";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not there";
+  ASSERT_TRUE(fs::exists(file)) << file << " is not there";
   const Loaded loaded = load(file);
   const auto& document = loaded.scene.document;
   EXPECT_EQ(document.images.size(), 5u) << all_warnings(loaded);
@@ -212,7 +210,7 @@ TEST(ObjAssets, SpiderTexturesWithWindowsPathsAreRead) {
 
 TEST(ObjAssets, ConcaveKeyholePolygonKeepsItsHole) {
   const fs::path file = assets_folder / "assimp/test/models/OBJ/concave_polygon.obj";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not there";
+  ASSERT_TRUE(fs::exists(file)) << file << " is not there";
   const Loaded loaded = load(file);
   EXPECT_TRUE(loaded.warnings.empty()) << all_warnings(loaded);
   ASSERT_EQ(loaded.scene.document.meshes.size(), 1u);

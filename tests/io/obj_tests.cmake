@@ -1,5 +1,5 @@
 # OBJ + MTL reader tests, included from tests/io/CMakeLists.txt. Fixtures are written by the
-# tests into a temporary folder; the shared OBJ assets are read in place (skipped if absent).
+# tests into a temporary folder; the OBJ models of tests/data are read in place.
 curvify_add_test(NAME curvify_obj_tests
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/obj_reader_test.cpp

@@ -1,6 +1,7 @@
-// Writes every sample asset as .glb, as .gltf (+ .bin + images) and as Draco-compressed .glb
+// Writes every sample model as .glb, as .gltf (+ .bin + images) and as Draco-compressed .glb
 // into OUT, for scripts/validate.sh to check. Usage: curvify_write_samples ASSETS OUT.
-// Exit codes: 0 written, 1 a read or write failed, 2 usage, 77 no assets (test skipped).
+// OUT is emptied first, so that a later test never validates what an earlier run left.
+// Exit codes: 0 written, 1 a read or write failed or ASSETS holds no model, 2 usage.
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -18,16 +19,17 @@ int main(int argc, char** argv) {
   }
   const fs::path assets = argv[1], out = argv[2];
   std::error_code ec;
-  if (!fs::is_directory(assets, ec)) {
-    std::cout << "no sample assets at " << assets << "; skipped\n";
-    return 77;
-  }
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(assets))
-    if (e.is_regular_file() && (e.path().extension() == ".gltf" || e.path().extension() == ".glb"))
-      files.push_back(e.path());
-  std::sort(files.begin(), files.end());
   fs::remove_all(out, ec);
+  std::vector<fs::path> files;
+  if (fs::is_directory(assets, ec))
+    for (const auto& e : fs::recursive_directory_iterator(assets))
+      if (e.is_regular_file() && (e.path().extension() == ".gltf" || e.path().extension() == ".glb"))
+        files.push_back(e.path());
+  if (files.empty()) {
+    std::cerr << "curvify_write_samples: no .gltf or .glb under " << assets << "\n";
+    return 1;
+  }
+  std::sort(files.begin(), files.end());
   int failures = 0;
   for (const auto& file : files) {
     const fs::path folder = out / fs::relative(file.parent_path(), assets);

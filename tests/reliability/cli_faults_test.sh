@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Fault tests of the converter's command line (tools/curvify), one case a run:
-#   cli_faults_test.sh CURVIFY RELIABILITY_TESTS CASE
+#   cli_faults_test.sh CURVIFY CLI_CHECKS CASE
 # CASE: kill9 (kill -9 mid-write leaves the old file or the whole new one), unwritable (a
 # read-only output folder), full_disk (a 1 MiB tmpfs), missing_input, batch_report (failures
 # are recorded and the batch goes on), sigint and sigterm (a batch stops after the current
 # file, removes temporary files, writes the report so far, exits 130/143), signal_twice (a
 # second signal stops at once, keeps the old output of the file in progress, leaves no
 # temporary file, also mid-write).
-# RELIABILITY_TESTS is the curvify_reliability_tests binary: its CliSupport.FileReads test
-# tells whether a file reads completely. Exit 0 pass, 1 fail, 77 skipped (reason printed).
+# CLI_CHECKS is the curvify_cli_checks program (cli_checks.cpp): its CliSupport.FileReads
+# tells whether a file reads completely, CliSupport.ReportCounts what a report lists.
+# Exit 0 pass, 1 fail, 77 skipped (reason printed).
 set -uo pipefail
 
 curvify=$1

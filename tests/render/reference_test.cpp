@@ -12,6 +12,7 @@
 
 #include "curvify/convert.h"
 #include "curvify/io.h"
+#include "test_data.h"
 #include "test_scenes.h"
 
 namespace curvify::testing {
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 
 struct Sample {
   const char* name;
-  const char* path;  // under CURVIFY_SHARED_ASSETS/glTF-Sample-Assets/Models
+  const char* path;  // under tests/data/glTF-Sample-Assets/Models
   Geometry geometry;
   double radius;     // source units
   Shading shading;
@@ -35,8 +36,8 @@ TEST_P(Reference, MatchesTheStoredImage) {
   const Sample& sample = GetParam();
   std::string why;
   if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3 context: " << why;
-  const fs::path file = fs::path(CURVIFY_SHARED_ASSETS) / "glTF-Sample-Assets" / "Models" / sample.path;
-  if (!fs::exists(file)) GTEST_SKIP() << "sample asset missing: " << file;
+  const fs::path file = test_data::curated() / "glTF-Sample-Assets" / "Models" / sample.path;
+  ASSERT_TRUE(fs::exists(file)) << file;
 
   Scene scene = read_scene(file);
   ConvertOptions options;
@@ -75,9 +76,9 @@ TEST_P(Reference, MatchesTheStoredImage) {
 INSTANTIATE_TEST_SUITE_P(
     Samples, Reference,
     ::testing::Values(
-        Sample{"duck_euclidean", "Duck/glTF-Binary/Duck.glb", Geometry::euclidean, 100, Shading::lit},
-        Sample{"duck_hyperbolic", "Duck/glTF-Binary/Duck.glb", Geometry::hyperbolic, 60, Shading::lit},
-        Sample{"duck_elliptic", "Duck/glTF-Binary/Duck.glb", Geometry::elliptic, 60, Shading::lit},
+        Sample{"cesium_man_euclidean", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::euclidean, 2, Shading::lit},
+        Sample{"cesium_man_hyperbolic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::hyperbolic, 2, Shading::lit},
+        Sample{"cesium_man_elliptic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::elliptic, 4, Shading::lit},
         Sample{"vertex_colors_hyperbolic", "BoxVertexColors/glTF/BoxVertexColors.gltf",
                Geometry::hyperbolic, 1, Shading::unlit},
         Sample{"primitive_modes_spherical", "MeshPrimitiveModes/glTF/MeshPrimitiveModes.gltf",
@@ -85,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(
         Sample{"lamp_hyperbolic", "LightsPunctualLamp/glTF/LightsPunctualLamp.gltf",
                Geometry::hyperbolic, 1, Shading::lit},
         Sample{"spheres_elliptic_normals",
-               "MetalRoughSpheresNoTextures/glTF/MetalRoughSpheresNoTextures.gltf",
+               "MetalRoughSpheresNoTextures/glTF-Binary/MetalRoughSpheresNoTextures.glb",
                Geometry::elliptic, 10, Shading::normals}),
     [](const auto& info) { return std::string(info.param.name); });
 

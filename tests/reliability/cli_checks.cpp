@@ -1,5 +1,7 @@
-// Helpers for cli_faults_test.sh, not tests of their own (they skip unless it sets their
-// variables): whether a file reads completely, and whether a --report says what it should.
+// curvify_cli_checks: the checks cli_faults_test.sh calls (a program of their own, not
+// registered with CTest): whether a file reads completely (CliSupport.FileReads), and whether
+// a --report says what it should (CliSupport.ReportCounts). Each needs its variables; run
+// without them it fails.
 #include <cstdlib>
 
 #include "reliability_support.h"
@@ -9,7 +11,7 @@ namespace {
 
 TEST(CliSupport, FileReads) {
   const char* file = std::getenv("CURVIFY_CHECK_FILE");
-  if (file == nullptr) GTEST_SKIP() << "used by cli_faults_test.sh only";
+  ASSERT_NE(file, nullptr) << "set CURVIFY_CHECK_FILE (cli_faults_test.sh does)";
   EXPECT_EQ(read_error(file), "");
 }
 
@@ -18,7 +20,7 @@ TEST(CliSupport, FileReads) {
 // must have a one-line error naming its input.
 TEST(CliSupport, ReportCounts) {
   const char* file = std::getenv("CURVIFY_CHECK_REPORT");
-  if (file == nullptr) GTEST_SKIP() << "used by cli_faults_test.sh only";
+  ASSERT_NE(file, nullptr) << "set CURVIFY_CHECK_REPORT (cli_faults_test.sh does)";
   const auto bytes = read_bytes(file);
   json report;
   ASSERT_NO_THROW(report = json::parse(bytes.begin(), bytes.end())) << file;

@@ -1,0 +1,8 @@
+# The repository itself: the curated test data keeps its rules (licences, size, every file
+# used, the features it must cover) and every link in README.md and docs/ resolves inside the
+# repository.
+find_package(nlohmann_json REQUIRED)
+curvify_add_test(NAME curvify_repo_tests
+  SOURCES test_data_test.cpp
+  LIBS curvify::io nlohmann_json::nlohmann_json)
+target_include_directories(curvify_repo_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
