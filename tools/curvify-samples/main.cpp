@@ -1,5 +1,5 @@
 // curvify-samples: writes the project's sample scenes (Euclidean glTF) into a folder.
-//   curvify-samples OUTPUT_DIR [NAME...] [--gltf]
+//   curvify-samples OUTPUT_DIR [NAME...] [--features] [--gltf]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -11,36 +11,57 @@
 #include "curvify/io.h"
 #include "scene_builder.h"
 
+namespace {
+
+constexpr int kOk = 0, kUsage = 1, kOutput = 3;
+
+bool is_feature_scene(const std::string& name) {
+  const auto& f = curvify::samples::feature_scene_names;
+  return std::find(f.begin(), f.end(), name) != f.end();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "curvify-samples 0.1.0: writes the project's Euclidean sample scenes (lattice, lego, museum, "
-      "space; docs/samples.md) as .glb, or .gltf with --gltf, into OUTPUT_DIR and prints each path.\n"
+      "space) or, with --features, its feature scenes (vehicle, instanced, morphed, skinned; "
+      "docs/samples.md) as .glb, or .gltf with --gltf, into OUTPUT_DIR and prints each path.\n"
       "Exit codes: 0 ok, 1 usage, 3 a sample could not be written."};
   app.set_version_flag("--version", "curvify-samples 0.1.0");
   std::filesystem::path out_dir;
-  std::vector<std::string> names;
-  bool gltf = false;
+  std::vector<std::string> names, known;
+  for (const char* n : curvify::samples::sample_names) known.emplace_back(n);
+  for (const char* n : curvify::samples::feature_scene_names) known.emplace_back(n);
+  bool gltf = false, features = false;
   app.add_option("output", out_dir, "Folder to write into (created if missing)")->required();
-  app.add_option("names", names, "Samples to write (default: all)")
-      ->check(CLI::IsMember(std::vector<std::string>(curvify::samples::sample_names.begin(),
-                                                     curvify::samples::sample_names.end())));
+  app.add_option("names", names, "Scenes to write, samples or feature scenes (default: the four samples)")
+      ->check(CLI::IsMember(known));
+  app.add_flag("--features", features, "Write the feature scenes (all four, unless NAMEs are given)");
   app.add_flag("--gltf", gltf, "Write .gltf with a .bin beside it instead of .glb");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
+    return app.exit(e) == 0 ? kOk : kUsage;
   }
-  if (names.empty()) names.assign(curvify::samples::sample_names.begin(), curvify::samples::sample_names.end());
+  if (names.empty()) {
+    if (features)
+      names.assign(curvify::samples::feature_scene_names.begin(), curvify::samples::feature_scene_names.end());
+    else
+      names.assign(curvify::samples::sample_names.begin(), curvify::samples::sample_names.end());
+  }
   try {
     std::filesystem::create_directories(out_dir);
     for (const auto& name : names) {
       const auto file = out_dir / (name + (gltf ? ".gltf" : ".glb"));
-      curvify::write_scene(curvify::samples::make_sample(name), file);
+      curvify::write_scene(is_feature_scene(name) ? curvify::samples::make_feature_scene(name)
+                                                  : curvify::samples::make_sample(name),
+                           file);
       std::printf("%s\n", file.string().c_str());
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "curvify-samples: %s\n", e.what());
-    return 3;
+    return kOutput;
   }
-  return 0;
+  return kOk;
 }

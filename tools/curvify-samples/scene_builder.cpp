@@ -71,8 +71,7 @@ SceneBuilder::SceneBuilder(const std::string& scene_name) {
 }
 
 int SceneBuilder::checker_texture(const std::string& name, int cells, std::array<int, 3> a,
-                                  std::array<int, 3> b) {
-  const int size = 64;
+                                  std::array<int, 3> b, int size) {
   std::vector<std::uint8_t> rgb(std::size_t(size * size * 3));
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {

@@ -16,8 +16,10 @@ class SceneBuilder {
  public:
   explicit SceneBuilder(const std::string& scene_name);
 
-  // A checkerboard texture of `cells` x `cells` squares in colours a and b (sRGB 0..255).
-  int checker_texture(const std::string& name, int cells, std::array<int, 3> a, std::array<int, 3> b);
+  // A checkerboard texture of `cells` x `cells` squares in colours a and b (sRGB 0..255),
+  // `size` x `size` pixels.
+  int checker_texture(const std::string& name, int cells, std::array<int, 3> a, std::array<int, 3> b,
+                      int size = 64);
   // A metallic-roughness material; texture -1 for none. Emissive components above 1 are
   // written as a factor in [0, 1] times KHR_materials_emissive_strength (glTF limits the factor).
   int material(const std::string& name, Rgba base_color, double metallic, double roughness,
@@ -54,5 +56,13 @@ class SceneBuilder {
 // "museum", "space". Throws Error for an unknown name.
 Scene make_sample(const std::string& name);
 extern const std::array<const char*, 4> sample_names;
+
+// Feature scenes (feature_scenes.cpp), by name: "vehicle" (a mesh of three primitives in a
+// node hierarchy, a mesh used by two nodes, an animation, a camera, a light), "instanced"
+// (EXT_mesh_gpu_instancing), "morphed" (morph targets and a weights animation), "skinned"
+// (a skin with two joints). Small scenes for tests and fuzz seeds; throws Error for an
+// unknown name.
+Scene make_feature_scene(const std::string& name);
+extern const std::array<const char*, 4> feature_scene_names;
 
 }  // namespace curvify::samples
