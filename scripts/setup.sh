@@ -15,8 +15,8 @@ packages=(
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev xvfb xauth
   # command line, formatting, threads; man pages from --help
   libcli11-dev libfmt-dev libtbb-dev help2man
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (jq reads the reports in shell tests, as docs/pipelines.md shows)
+  libgtest-dev libgmock-dev libbenchmark-dev jq
 )
 # Node.js runs the Khronos glTF validator (npm package); keep an existing install.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

@@ -4,7 +4,12 @@ curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp
 target_compile_definitions(inspect_tests PRIVATE CURVIFY_INSPECT_BIN="$<TARGET_FILE:curvify-inspect>")
 add_dependencies(inspect_tests curvify-inspect)
 
-# Every shared asset in every geometry and placement, inspected and validated.
-add_test(NAME conformance
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${PROJECT_BINARY_DIR} ${CURVIFY_SHARED_ASSETS})
-set_tests_properties(conformance PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+# The conformance sweep (conformance.sh): every model and variant of tests/data and the
+# feature scenes, in hyperbolic, elliptic and spherical space, converted twice, inspected and
+# validated. It runs in the normal and in the sanitizer build (scripts/test.sh --sanitize).
+add_test(NAME conformance COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(conformance PROPERTIES TIMEOUT 1800)
+# The same over ../shared/assets where it exists (label shared_assets).
+curvify_add_shared_assets_test(NAME shared_assets_conformance
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/conformance.sh ${PROJECT_BINARY_DIR} ${CURVIFY_SHARED_ASSETS}
+  TIMEOUT 2400)
