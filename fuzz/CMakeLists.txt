@@ -23,9 +23,11 @@ foreach(name ${CURVIFY_FUZZERS})
 endforeach()
 target_link_libraries(curvify_fuzz_convert PRIVATE curvify::convert)
 
-# Builds the seed corpora from ../shared/assets at run time (scripts/fuzz.sh).
+# Builds the seed corpora at run time (scripts/fuzz.sh) from tests/data and the feature
+# scenes of curvify-samples.
 add_executable(curvify_fuzz_seeds make_seeds.cpp)
-target_link_libraries(curvify_fuzz_seeds PRIVATE nlohmann_json::nlohmann_json curvify_warnings)
+target_link_libraries(curvify_fuzz_seeds PRIVATE curvify_samples curvify::io nlohmann_json::nlohmann_json
+                      curvify_warnings)
 
 list(TRANSFORM CURVIFY_FUZZERS PREPEND curvify_fuzz_ OUTPUT_VARIABLE fuzz_targets)
 add_custom_target(curvify_fuzzers DEPENDS curvify_fuzz_seeds ${fuzz_targets})

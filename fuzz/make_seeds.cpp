@@ -1,5 +1,8 @@
 // curvify_fuzz_seeds ASSETS OUT [MAX_LEN]: seed corpora for the fuzzers, made at run time
-// from ../shared/assets (nothing of the assets is committed). Writes OUT/<target>/ for
+// from the models in ASSETS (scripts/fuzz.sh: the repository's tests/data) and from the
+// feature scenes of curvify-samples (a mesh of several primitives in a node hierarchy,
+// instancing, morph targets, a skin; written as .gltf, .glb and Draco-compressed .gltf).
+// Writes OUT/<target>/ for
 //   gltf     every .gltf, its external buffers inlined as data: URIs and its external images
 //            replaced by a PNG signature (the fuzzers' input folder holds only the input)
 //   glb      every .glb
@@ -17,6 +20,9 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "curvify/io.h"
+#include "scene_builder.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -71,6 +77,28 @@ const std::vector<std::vector<std::string>> kLayouts = {
     {"TEXCOORD_0", "NORMAL", "TANGENT", "POSITION"},
 };
 
+// Every regular file under root, sorted, with the seed name it gets (prefix + its path).
+std::vector<std::pair<fs::path, std::string>> files_under(const fs::path& root, const std::string& prefix) {
+  std::vector<std::pair<fs::path, std::string>> files;
+  for (const auto& e : fs::recursive_directory_iterator(root))
+    if (e.is_regular_file()) files.push_back({e.path(), prefix + seed_name(e.path().lexically_relative(root))});
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The feature scenes into folder: NAME.gltf (+ .bin, images), NAME.glb, NAME-draco.gltf.
+void write_feature_scenes(const fs::path& folder) {
+  fs::create_directories(folder);
+  curvify::WriteOptions draco;
+  draco.draco.enabled = true;
+  for (const char* name : curvify::samples::feature_scene_names) {
+    const curvify::Scene scene = curvify::samples::make_feature_scene(name);
+    curvify::write_scene(scene, folder / (std::string(name) + ".gltf"));
+    curvify::write_scene(scene, folder / (std::string(name) + ".glb"));
+    curvify::write_scene(scene, folder / (std::string(name) + "-draco.gltf"), draco);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,14 +110,19 @@ int main(int argc, char** argv) {
   const std::size_t max_len = argc > 3 ? std::stoul(argv[3]) : 65536;
   std::error_code ec;
   if (!fs::is_directory(assets, ec)) {
-    std::fprintf(stderr, "curvify_fuzz_seeds: %s is not a folder; no asset seeds\n", assets.c_str());
-    return 0;
+    std::fprintf(stderr, "curvify_fuzz_seeds: %s is not a folder\n", assets.c_str());
+    return 1;
   }
   for (const char* t : {"gltf", "glb", "obj", "mtl", "draco", "convert"}) fs::create_directories(out / t);
-  std::vector<fs::path> files;
-  for (const auto& e : fs::recursive_directory_iterator(assets))
-    if (e.is_regular_file()) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
+  const fs::path scenes = out / "feature-scenes";
+  try {
+    write_feature_scenes(scenes);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "curvify_fuzz_seeds: %s\n", e.what());
+    return 1;
+  }
+  auto files = files_under(assets, "");
+  for (auto& f : files_under(scenes, "features_")) files.push_back(std::move(f));
   int counts[6] = {};
   auto keep = [&](int kind, const char* folder, const std::string& name, const std::string& bytes) {
     if (bytes.empty() || bytes.size() > max_len) return;
@@ -100,9 +133,8 @@ int main(int argc, char** argv) {
       ++counts[5];
     }
   };
-  for (const fs::path& file : files) {
+  for (const auto& [file, name] : files) {
     const std::string ext = file.extension().string();
-    const std::string name = seed_name(file.lexically_relative(assets));
     if (ext == ".glb" || ext == ".obj" || ext == ".mtl") {
       if (fs::file_size(file) > max_len) continue;
       const int kind = ext == ".glb" ? 1 : ext == ".obj" ? 2 : 3;
@@ -166,6 +198,7 @@ int main(int argc, char** argv) {
           image["uri"] = "data:image/png;base64,iVBORw0KGgo=";
     keep(0, "gltf", name, j.dump(1));
   }
+  fs::remove_all(scenes, ec);
   std::printf("curvify_fuzz_seeds: %d gltf, %d glb, %d obj, %d mtl, %d draco, %d convert seeds in %s\n",
               counts[0], counts[1], counts[2], counts[3], counts[4], counts[5], out.c_str());
   return 0;

@@ -3,8 +3,8 @@
 #   scripts/fuzz.sh [SECONDS]
 # The fuzzers live in build-sanitize/ (clang, ASan+UBSan, the same build as
 # scripts/test.sh --sanitize, so after that only fuzz/ is compiled). Seeds: the small files of
-# ../shared/assets (converted at run time by curvify_fuzz_seeds), fuzz/corpus/ and every past
-# finding in tests/reliability/inputs/. What the fuzzers learn is kept in
+# tests/data and the feature scenes of curvify-samples (made at run time by
+# curvify_fuzz_seeds), fuzz/corpus/ and every past finding in tests/reliability/inputs/. What the fuzzers learn is kept in
 # build-sanitize/fuzz-corpus/ for the next run.
 # Exit code 0 when no target found anything; 1 otherwise, with each crashing input saved in
 # build-sanitize/fuzz-findings/<target>/ and the command that reproduces it printed.
@@ -31,7 +31,7 @@ cmake --build "$build_dir" -j "$jobs" --target curvify_fuzzers
 
 seeds="$build_dir/fuzz-seeds"
 rm -rf "$seeds"
-"$build_dir/fuzz/curvify_fuzz_seeds" ../shared/assets "$seeds" 65536
+"$build_dir/fuzz/curvify_fuzz_seeds" tests/data "$seeds" 65536
 
 # Each fuzzer writes its inputs under here; removed at the end (crashes leave files behind).
 export CURVIFY_FUZZ_TMP
