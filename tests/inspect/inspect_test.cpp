@@ -173,7 +173,8 @@ TEST(Inspect, JsonReport) {
   EXPECT_TRUE(j.at("distortion").contains("max_deviation"));
 }
 
-// The tool: exit 0 on a good file, 2 on a corrupted one, 3 on a file that is not curved.
+// The tool: exit 0 on a good file, 2 on a corrupted one, 3 on a file that is not curved
+// (docs/exit-codes.md).
 class InspectTool : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -211,6 +212,16 @@ TEST_F(InspectTool, ExitCodes) {
     ++records;
   }
   EXPECT_EQ(records, 2);
+}
+
+// Usage errors exit 1, like every curvify tool (docs/exit-codes.md), not CLI11's own codes
+// (106 for a missing argument, 109 for an unknown option).
+TEST_F(InspectTool, UsageErrorsExitOne) {
+  EXPECT_EQ(run(""), 1);
+  EXPECT_EQ(run("--no-such-option x.glb"), 1);
+  EXPECT_EQ(run("--float-tolerance abc x.glb"), 1);
+  EXPECT_EQ(run("--help"), 0);
+  EXPECT_EQ(run("--version"), 0);
 }
 
 }  // namespace

@@ -11,14 +11,18 @@ curvify_add_test(NAME curvify_memory_budget_tests
   SOURCES memory_budget_test.cpp
   LIBS curvify_convert_checks)
 
+set(man_tools)
+foreach(tool curvify curvify-view curvify-inspect curvify-samples)
+  if(TARGET ${tool})
+    list(APPEND man_tools $<TARGET_FILE:${tool}>)
+  endif()
+endforeach()
+
+# One exit-code scheme for all the tools (docs/exit-codes.md).
+add_test(NAME exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes_test.sh ${man_tools})
+
 # Man pages (cmake/man.cmake, where help2man is installed) name every option of --help.
 if(TARGET curvify_man_pages AND CURVIFY_HELP2MAN)
-  set(man_tools)
-  foreach(tool curvify curvify-view curvify-inspect curvify-samples)
-    if(TARGET ${tool})
-      list(APPEND man_tools $<TARGET_FILE:${tool}>)
-    endif()
-  endforeach()
   add_test(NAME man_pages
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_pages_test.sh ${PROJECT_BINARY_DIR}/man ${man_tools})
 endif()

@@ -184,6 +184,14 @@ TEST_F(Cli, AllFailedExitsThree) {
   EXPECT_EQ(missing.code, 3) << missing.output;
 }
 
+// docs/exit-codes.md: an output that is not per input (the report) is code 4.
+TEST_F(Cli, UnwritableReportExitsFour) {
+  const ToolRun r = run("in/a.glb -o out.glb --report no-such-folder/report.json", dir_);
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("cannot write the report"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "out.glb"));
+}
+
 TEST_F(Cli, NeverOverwritesAnInput) {
   const std::string before = bytes(dir_ / "in" / "a.glb");
   ToolRun r = run("in/a.glb -o in/a.glb", dir_);

@@ -1,6 +1,6 @@
 // curvify-inspect FILE... [--json]: checks converted files against docs/format.md and
-// reports their distortion. Exit codes: 0 every check holds, 1 usage, 2 a check failed,
-// 3 a file could not be read or is not a curved-space file.
+// reports their distortion. Exit codes (docs/exit-codes.md): 0 every check holds, 1 usage,
+// 2 a check failed, 3 a file could not be read or is not a curved-space file.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -12,9 +12,14 @@
 #include "curvify/inspect.h"
 #include "curvify/io.h"
 
+namespace {
+constexpr int kOk = 0, kUsage = 1, kCheckFailed = 2, kUnreadable = 3;
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Checks curved-space glTF files (CURVIFY_curved_space) and reports distortion.\n"
-               "Exit codes: 0 all checks pass, 1 usage, 2 a check failed, 3 unreadable or not curved.",
+               "Exit codes (docs/exit-codes.md): 0 all checks pass, 1 usage, 2 a check failed, "
+               "3 unreadable or not curved.",
                "curvify-inspect"};
   std::vector<std::string> files;
   bool json = false, allow_external = false;
@@ -26,9 +31,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--allow-external-uris", allow_external, "resolve URIs outside the file's folder");
   app.set_version_flag("--version", "curvify-inspect 0.1.0");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11's own codes (106, 109, ...) are not ours: help and version are 0, the rest usage.
+    return app.exit(e) == 0 ? kOk : kUsage;
+  }
 
-  int status = 0;
+  int status = kOk;
   for (const auto& file : files) {
     try {
       curvify::ReadOptions read;
@@ -37,14 +47,14 @@ int main(int argc, char** argv) {
       const curvify::InspectReport report = curvify::inspect_scene(scene, options);
       const std::string text = json ? curvify::report_to_json(report) + "\n" : curvify::report_to_text(report);
       std::fputs(text.c_str(), stdout);
-      if (!report.passed()) status = std::max(status, 2);
+      if (!report.passed()) status = std::max(status, kCheckFailed);
     } catch (const std::exception& e) {
       if (json) {
         const nlohmann::ordered_json record = {{"file", file}, {"passed", false}, {"error", e.what()}};
         std::printf("%s\n", record.dump().c_str());
       }
       std::fprintf(stderr, "curvify-inspect: %s\n", e.what());
-      status = 3;
+      status = kUnreadable;
     }
   }
   return status;

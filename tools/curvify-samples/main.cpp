@@ -13,7 +13,8 @@
 
 namespace {
 
-constexpr int kOk = 0, kUsage = 1, kOutput = 3;
+// Exit codes (docs/exit-codes.md, the same for every curvify tool).
+constexpr int kOk = 0, kUsage = 1, kOutput = 4;
 
 bool is_feature_scene(const std::string& name) {
   const auto& f = curvify::samples::feature_scene_names;
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
       "curvify-samples 0.1.0: writes the project's Euclidean sample scenes (lattice, lego, museum, "
       "space) or, with --features, its feature scenes (vehicle, instanced, morphed, skinned; "
       "docs/samples.md) as .glb, or .gltf with --gltf, into OUTPUT_DIR and prints each path.\n"
-      "Exit codes: 0 ok, 1 usage, 3 a sample could not be written."};
+      "Exit codes (docs/exit-codes.md): 0 ok, 1 usage, 4 a file could not be written."};
   app.set_version_flag("--version", "curvify-samples 0.1.0");
   std::filesystem::path out_dir;
   std::vector<std::string> names, known;

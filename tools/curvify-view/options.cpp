@@ -72,8 +72,8 @@ Options parse_options(int argc, char** argv) {
   CLI::App app{
       "curvify-view: renders a curved-space glTF (from curvify) to an image, the way the "
       "paper's pipeline draws it.\n"
-      "Exit codes: 0 ok, 1 usage, 2 input (unreadable, not curved, no such camera), "
-      "3 no OpenGL, 4 cannot write the output."};
+      "Exit codes (docs/exit-codes.md): 0 ok, 1 usage, 3 input (unreadable, not curved, no "
+      "such camera), 4 cannot write the output, 5 no OpenGL."};
   app.set_version_flag("--version", std::string("curvify-view 0.1.0"));
   std::string size = "512x512", background, shading = "lit", eye, target, up, geometry_name,
               aov, compare;

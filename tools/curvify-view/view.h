@@ -13,13 +13,13 @@
 
 namespace curvify::view {
 
-// Exit codes (also in --help and docs/viewer.md).
+// Exit codes: the scheme every curvify tool shares (docs/exit-codes.md; also in --help).
 enum Exit : int {
   kOk = 0,
   kUsage = 1,     // bad options or combinations
-  kInput = 2,     // cannot read the input, not a curved file, no such camera, conversion failed
-  kNoGl = 3,      // no OpenGL 3.3 context (EGL, or a window)
+  kInput = 3,     // cannot read the input, not a curved file, no such camera, conversion failed
   kOutput = 4,    // cannot write an output image
+  kNoGl = 5,      // no OpenGL 3.3 context (EGL, or a window)
 };
 
 // An error with its exit code; main prints "curvify-view: <message>" and exits with it.

@@ -433,7 +433,7 @@ int run_batch(const BatchOptions& o, std::vector<Job> jobs) {
     b.console.message(std::to_string(ok) + " of " + std::to_string(jobs.size()) +
                       " files converted");
   }
-  if (!b.write_report() && !signo) code = kAllFailed;
+  if (!b.write_report() && !signo) code = kOutput;
   return code;
 }
 

@@ -12,9 +12,10 @@
 
 namespace curvify::tool {
 
-// After SIGINT or SIGTERM the tool exits with 128 + the signal's number (130, 143), as shells
+// The exit codes of docs/exit-codes.md (one scheme for every curvify tool). After SIGINT,
+// SIGTERM or SIGHUP the tool exits with 128 + the signal's number (130, 143, 129), as shells
 // report a process that a signal ended.
-enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3, kSignalBase = 128 };
+enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3, kOutput = 4, kSignalBase = 128 };
 
 struct BatchOptions {
   std::vector<std::filesystem::path> inputs;  // files and folders, as given

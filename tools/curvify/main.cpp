@@ -1,7 +1,8 @@
 // curvify: converts Euclidean glTF/GLB/OBJ scenes into elliptic, spherical or hyperbolic space
 // (docs/cli.md). Options go into BatchOptions, bad combinations are refused with one line,
-// then the batch runs. Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all failed or I/O,
-// 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.
+// then the batch runs. Exit codes (docs/exit-codes.md): 0 ok, 1 usage, 2 some inputs failed,
+// 3 every input failed, 4 the report could not be written, 130/143/129 stopped by
+// SIGINT/SIGTERM/SIGHUP.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -40,8 +41,9 @@ int main(int argc, char** argv) {
   block_stop_signals();  // before any thread: the batch's watcher thread takes them
   CLI::App app{"curvify " CURVIFY_VERSION
                ": puts Euclidean glTF/GLB/OBJ scenes into curved space (docs/cli.md).\n"
-               "Exit codes: 0 ok, 1 usage, 2 some inputs failed, 3 all inputs failed or I/O "
-               "error, 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP.\n"
+               "Exit codes (docs/exit-codes.md): 0 ok, 1 usage, 2 some inputs failed, 3 every "
+               "input failed, 4 the report could not be written, 130/143/129 stopped by "
+               "SIGINT/SIGTERM/SIGHUP.\n"
                "SIGINT, SIGTERM or SIGHUP: the files in progress finish, no new one starts, "
                "the report lists the rest as cancelled; a second signal stops at once (the "
                "files in progress are not written, temporary files are removed).",
