@@ -13,6 +13,7 @@ add_library(curvify_io
   src/uri.cpp
   src/obj_reader.cpp
   src/atomic_file.cpp
+  src/referenced_files.cpp
   # CGAL is costly to compile (~40 s, 1.4 GB a translation unit): it lives in this one file.
   src/polygon_triangulation.cpp)
 add_library(curvify::io ALIAS curvify_io)

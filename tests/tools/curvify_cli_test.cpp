@@ -196,18 +196,67 @@ TEST_F(Cli, NeverOverwritesAnInput) {
   const std::string before = bytes(dir_ / "in" / "a.glb");
   ToolRun r = run("in/a.glb -o in/a.glb", dir_);
   EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_NE(r.output.find("overwrite"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it is an input"), std::string::npos) << r.output;
   EXPECT_EQ(bytes(dir_ / "in" / "a.glb"), before);
-  // .gltf next to an input would write its .bin and images there.
-  r = run("in/sub/c.glb -o in/sub/c2.gltf", dir_);
-  EXPECT_EQ(r.code, 3) << r.output;
-  EXPECT_FALSE(fs::exists(dir_ / "in" / "sub" / "c2.gltf"));
-  // A batch written into its own input folder: the outputs that would replace inputs fail,
-  // the inputs stay as they were.
+  // A batch written into its own input folder: the output that would replace an input (b.gltf)
+  // fails, the other (c.glb -> c.gltf, c.bin) is written; the inputs stay as they were.
   const std::string b_before = bytes(dir_ / "in" / "sub" / "b.gltf");
+  const std::string b_bin = bytes(dir_ / "in" / "sub" / "b.bin");
   r = run("in/sub -o in/sub --format gltf", dir_);
-  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_EQ(bytes(dir_ / "in" / "sub" / "b.gltf"), b_before);
+  EXPECT_EQ(bytes(dir_ / "in" / "sub" / "b.bin"), b_bin);
+  EXPECT_TRUE(fs::exists(dir_ / "in" / "sub" / "c.gltf"));
+}
+
+// A .gltf output beside its input is fine when no file collides: its side files are named
+// after the output (issue 16: `curvify in/scene.gltf -o in/scene-h.gltf`).
+TEST_F(Cli, GltfBesideItsInputWhenNothingCollides) {
+  const std::string b_before = bytes(dir_ / "in" / "sub" / "b.gltf");
+  const std::string b_bin = bytes(dir_ / "in" / "sub" / "b.bin");
+  ToolRun r = run("in/sub/b.gltf -o in/sub/b-h.gltf", dir_);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "in" / "sub" / "b-h.bin"));
+  EXPECT_EQ(bytes(dir_ / "in" / "sub" / "b.gltf"), b_before);
+  EXPECT_EQ(bytes(dir_ / "in" / "sub" / "b.bin"), b_bin);
+  EXPECT_NO_THROW(read_scene(dir_ / "in" / "sub" / "b-h.gltf"));
+  // Run again: the previous output is replaced, not taken for an input.
+  r = run("in/sub/b.gltf -o in/sub/b-h.gltf", dir_);
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+// An actual collision: the output's .bin or images would replace a file an input reads.
+TEST_F(Cli, RefusesToReplaceAFileAnInputReads) {
+  // x.gltf reads y.bin (written as y.gltf, then renamed).
+  fs::rename(dir_ / "in" / "sub" / "b.gltf", dir_ / "in" / "sub" / "x.gltf");
+  fs::rename(dir_ / "in" / "sub" / "b.bin", dir_ / "in" / "sub" / "y.bin");
+  {
+    std::string json = bytes(dir_ / "in" / "sub" / "x.gltf");
+    json.replace(json.find("\"b.bin\""), 7, "\"y.bin\"");
+    std::ofstream(dir_ / "in" / "sub" / "x.gltf", std::ios::binary) << json;
+  }
+  ASSERT_NO_THROW(read_scene(dir_ / "in" / "sub" / "x.gltf"));
+  const std::string y_bin = bytes(dir_ / "in" / "sub" / "y.bin");
+  ToolRun r = run("in/sub/x.gltf -o in/sub/y.gltf", dir_);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("y.bin"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("reads"), std::string::npos) << r.output;
+  EXPECT_EQ(bytes(dir_ / "in" / "sub" / "y.bin"), y_bin);
+  EXPECT_FALSE(fs::exists(dir_ / "in" / "sub" / "y.gltf"));
+  // An image an input reads, named like the output's images (<stem>_<i>.<ext>).
+  fs::rename(dir_ / "in" / "sub" / "y.bin", dir_ / "in" / "sub" / "z_0.png");
+  {
+    std::string json = bytes(dir_ / "in" / "sub" / "x.gltf");
+    json.replace(json.find("\"y.bin\""), 7, "\"z_0.png\"");
+    std::ofstream(dir_ / "in" / "sub" / "x.gltf", std::ios::binary) << json;
+  }
+  r = run("in/sub/x.gltf -o in/sub/z.gltf", dir_);
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("z_0.png"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "in" / "sub" / "z.gltf"));
+  // .glb writes no side files: nothing collides.
+  r = run("in/sub/x.gltf -o in/sub/z.glb", dir_);
+  EXPECT_EQ(r.code, 0) << r.output;
 }
 
 TEST_F(Cli, ShardsAreDisjointAndCoverTheBatch) {

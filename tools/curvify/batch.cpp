@@ -52,6 +52,67 @@ fs::path common_ancestor(const std::vector<fs::path>& dirs) {
   return common;
 }
 
+// The files a job writes: the output, and for .gltf its <stem>.bin; its images are
+// <stem>_<digits>.<ext> (the glTF writer's names, docs/io.md), which no other output of the
+// run can take (an image extension is never .bin, .gltf or .glb).
+bool is_image_of(const fs::path& file, const fs::path& gltf_output) {
+  if (file.parent_path() != gltf_output.parent_path()) return false;
+  const std::string name = lower(file.filename().string());
+  const std::string prefix = lower(gltf_output.stem().string()) + "_";
+  if (name.rfind(prefix, 0) != 0) return false;
+  std::size_t i = prefix.size();
+  const std::size_t digits = i;
+  while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) ++i;
+  return i > digits && i < name.size() && name[i] == '.';
+}
+
+// Refuses (job.error) every job that would write over a file the run reads: an input, or a
+// file an input reads (its .bin, images, .mtl, textures: curvify::referenced_files). Only the
+// inputs in a folder that receives an output, or above one, are opened for that.
+void refuse_collisions(std::vector<Job>& jobs) {
+  std::set<fs::path> output_dirs;
+  for (const Job& j : jobs) output_dirs.insert(normal(j.output).parent_path());
+  auto near_outputs = [&](const fs::path& dir) {
+    for (const fs::path& out : output_dirs) {
+      const fs::path rel = out.lexically_relative(dir);
+      if (!rel.empty() && *rel.begin() != "..") return true;
+    }
+    return false;
+  };
+  std::map<fs::path, fs::path> read;  // file the run reads -> the input that reads it
+  for (const Job& j : jobs) read.emplace(normal(j.input), normal(j.input));
+  for (const Job& j : jobs) {
+    const fs::path input = normal(j.input);
+    if (!near_outputs(input.parent_path())) continue;
+    for (const fs::path& f : referenced_files(input)) read.emplace(normal(f), input);
+  }
+  auto collision = [&](const fs::path& written) -> std::string {
+    const auto it = read.find(written);
+    if (it == read.end()) return {};
+    return it->first == it->second ? "it is an input"
+                                   : "it is a file that the input " + it->second.string() + " reads";
+  };
+  for (Job& j : jobs) {
+    if (!j.error.empty()) continue;
+    const fs::path out = normal(j.output);
+    std::vector<fs::path> written = {out};
+    const bool gltf = lower(out.extension().string()) == ".gltf";
+    if (gltf) written.push_back(out.parent_path() / (out.stem().string() + ".bin"));
+    for (const fs::path& w : written)
+      if (const std::string why = collision(w); !why.empty()) {
+        j.error = j.input.string() + ": refusing to write " + w.string() + ": " + why;
+        break;
+      }
+    if (!j.error.empty() || !gltf) continue;
+    for (const auto& [file, input] : read)
+      if (is_image_of(file, out)) {
+        j.error = j.input.string() + ": refusing to write " + out.string() + ": its images take names like " +
+                  file.filename().string() + ", " + collision(file) + "; choose another output name";
+        break;
+      }
+  }
+}
+
 }  // namespace
 
 std::vector<Job> plan_jobs(const BatchOptions& o) {
@@ -120,21 +181,7 @@ std::vector<Job> plan_jobs(const BatchOptions& o) {
       jobs.push_back(std::move(job));
     }
   }
-  // Never overwrite an input: not the file itself, and no .gltf (which writes a .bin and images
-  // beside it) into a folder that holds an input.
-  std::set<fs::path> inputs, input_dirs;
-  for (const Job& j : jobs) inputs.insert(normal(j.input)), input_dirs.insert(normal(j.input).parent_path());
-  for (Job& j : jobs) {
-    if (!j.error.empty()) continue;
-    const fs::path out = normal(j.output);
-    if (inputs.count(out))
-      j.error = j.input.string() + ": refusing to overwrite the input " + out.string();
-    else if (lower(out.extension().string()) == ".gltf" && input_dirs.count(out.parent_path()))
-      j.error = j.input.string() + ": refusing to write .gltf into " +
-                out.parent_path().string() +
-                ", which holds an input (its .bin and images could overwrite input files); "
-                "choose another folder or .glb";
-  }
+  refuse_collisions(jobs);
   // Shard: every N-th job of the full, ordered list.
   std::vector<Job> mine;
   for (std::size_t i = 0; i < jobs.size(); ++i)

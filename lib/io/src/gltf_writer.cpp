@@ -144,32 +144,6 @@ tinygltf::Model copy_without_image_bytes(const tinygltf::Model& m) {
   return out;
 }
 
-bool safe_file_name(const std::string& name) {
-  if (name.empty() || name.size() > 200 || name[0] == '.') return false;
-  for (const char ch : name) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c == 0x7F || ch == '/' || ch == '\\' || ch == ':' || ch == '*' || ch == '?' ||
-        ch == '"' || ch == '<' || ch == '>' || ch == '|')
-      return false;
-  }
-  return true;
-}
-
-std::string uri_file_name(const std::string& uri) {
-  std::string decoded;
-  for (std::size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(static_cast<unsigned char>(uri[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(uri[i + 2]))) {
-      decoded.push_back(char(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
-      i += 2;
-    } else {
-      decoded.push_back(uri[i] == '\\' ? '/' : uri[i]);
-    }
-  }
-  const auto slash = decoded.find_last_of('/');
-  return slash == std::string::npos ? decoded : decoded.substr(slash + 1);
-}
-
 class GltfWriter {
  public:
   GltfWriter(const Scene& scene, const fs::path& file, const WriteOptions& options)
@@ -386,14 +360,13 @@ void GltfWriter::lay_out_accessors() {
   }
 }
 
+// .gltf: each image is written as "<output stem>_<index>.<ext>" beside the output, so that
+// every file a write creates is named after its output: two outputs with different names never
+// write the same file, and a tool can tell in advance which names an output may take
+// (docs/io.md). The extension follows the MIME type and is never .bin, .gltf or .glb.
 void GltfWriter::lay_out_images() {
   const auto& m = scene_.document;
   image_files_.assign(m.images.size(), "");
-  std::map<std::string, std::size_t> taken;  // lower-case file name -> image using it
-  if (!binary_) {
-    taken[lower(file_.filename().string())] = SIZE_MAX;
-    taken[lower(file_.stem().string() + ".bin")] = SIZE_MAX;
-  }
   for (std::size_t i = 0; i < m.images.size(); ++i) {
     const auto& image = m.images[i];
     auto& out = out_.images[i];
@@ -417,19 +390,10 @@ void GltfWriter::lay_out_images() {
       out.bufferView = int(add_view(ViewBytes::borrow(image.image), 0, 0));
       continue;
     }
-    std::string name = image.uri.empty() ? std::string() : uri_file_name(image.uri);
-    auto same_bytes = [&](std::size_t other) { return other != SIZE_MAX && m.images[other].image == image.image; };
-    auto it = taken.find(lower(name));
-    if (!safe_file_name(name) || (it != taken.end() && !same_bytes(it->second))) {
-      const std::string ext = io::extension_for_mime_type(mime);
-      name = "image" + std::to_string(i) + "." + ext;
-      for (int k = 1; taken.count(lower(name)); ++k)
-        name = "image" + std::to_string(i) + "_" + std::to_string(k) + "." + ext;
-    }
-    if (!taken.count(lower(name))) {
-      taken[lower(name)] = i;
-      image_files_[i] = name;
-    }
+    std::string ext = io::extension_for_mime_type(mime);
+    if (ext == "bin") ext = "dat";  // unknown type: not the name of another output's .bin
+    const std::string name = file_.stem().string() + "_" + std::to_string(i) + "." + ext;
+    image_files_[i] = name;
     out.uri = io::encode_uri_file_name(name);
     out.bufferView = -1;
     out.mimeType = mime;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "curvify/scene.h"
 
@@ -29,6 +30,13 @@ Scene read_scene(const std::filesystem::path& file, const ReadOptions& options =
 Scene read_gltf(const std::filesystem::path& file, const ReadOptions& options = {});
 // read_scene for OBJ + MTL: one mesh and node per `o`/`g` group, one primitive per material.
 Scene read_obj(const std::filesystem::path& file, const ReadOptions& options = {});
+
+// The external files that reading `file` would open besides it: a glTF's buffers and images
+// that are not data: URIs, an OBJ's material libraries and the textures they name, resolved
+// against the file's folder (lexically normalized). Unreadable or malformed parts are skipped:
+// this is no validation (read_scene is), it tells a tool which files belong to an input, so
+// that no output overwrites one of them.
+std::vector<std::filesystem::path> referenced_files(const std::filesystem::path& file);
 
 // KHR_draco_mesh_compression on write (off by default; lossy for the quantized attributes).
 struct DracoOptions {
