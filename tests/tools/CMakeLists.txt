@@ -18,6 +18,11 @@ foreach(tool curvify curvify-view curvify-inspect curvify-samples)
   endif()
 endforeach()
 
+# The jq lines of docs/pipelines.md on real reports.
+add_test(NAME pipelines_doc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipelines_doc_test.sh
+         $<TARGET_FILE:curvify> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pipelines_doc PROPERTIES SKIP_RETURN_CODE 77)
+
 # One exit-code scheme for all the tools (docs/exit-codes.md).
 add_test(NAME exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes_test.sh ${man_tools})
 
