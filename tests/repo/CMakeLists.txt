@@ -3,6 +3,6 @@
 # repository.
 find_package(nlohmann_json REQUIRED)
 curvify_add_test(NAME curvify_repo_tests
-  SOURCES test_data_test.cpp
+  SOURCES test_data_test.cpp doc_links_test.cpp
   LIBS curvify::io nlohmann_json::nlohmann_json)
 target_include_directories(curvify_repo_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)

@@ -1,5 +1,5 @@
 // curvify convert: turns a Euclidean scene into a curved-space scene in place, following
-// docs/format.md (the CURVIFY_curved_space extension) and ../shared/docs/math.md.
+// docs/format.md (the CURVIFY_curved_space extension) and docs/math.md.
 //
 // Stages, in order (each in its own source file):
 //   placement.cpp   node scale baked into meshes (object) or world transforms baked and the
