@@ -160,10 +160,10 @@ else
   done <"$work/converted.txt"
 fi
 
-for entry in "${!known[@]}"; do
-  [ -n "${known_seen[$entry]:-}" ] ||
+while IFS= read -r entry; do
+  [ -z "$entry" ] || [ -n "${known_seen[$entry]:-}" ] ||
     echo "conformance: note: '$entry' in tests/inspect/known_failures.txt passes now; remove it"
-done
+done < <(printf '%s\n' "${!known[@]}" | sort)
 conversions=$(wc -l <"$work/converted.txt")
 echo "conformance: $conversions conversions checked, ${#known_seen[@]} known failures, $failures failures, $((SECONDS - start)) s"
 [ "$failures" -eq 0 ]
