@@ -161,7 +161,8 @@ TEST(GltfReader, ImagesKeepTheirBytesAndGetAMimeType) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("images[2]: uri 'gone.png': file not found"), std::string::npos) << warnings[0];
 
-  // .glb: images go into buffer views with their mimeType; .gltf: next to the file.
+  // .glb: images go into buffer views with their mimeType; .gltf: next to the file, named
+  // after it (<stem>_<index>.<ext>, docs/io.md).
   write_scene(s, dir / "out.glb");
   const json g = json_of(dir / "out.glb");
   EXPECT_EQ(g["images"][0]["mimeType"], "image/png");
@@ -170,10 +171,11 @@ TEST(GltfReader, ImagesKeepTheirBytesAndGetAMimeType) {
   fs::create_directories(dir / "o");
   write_scene(s, dir / "o" / "out.gltf");
   const json t = json_of(dir / "o" / "out.gltf");
-  EXPECT_EQ(t["images"][0]["uri"], "tex%20one.png");
-  EXPECT_EQ(read_bytes(dir / "o" / "tex one.png"), png);
-  EXPECT_EQ(t["images"][1]["uri"], "image1.jpg");
-  EXPECT_EQ(read_bytes(dir / "o" / "image1.jpg"), jpeg);
+  EXPECT_EQ(t["images"][0]["uri"], "out_0.png");
+  EXPECT_EQ(read_bytes(dir / "o" / "out_0.png"), png);
+  EXPECT_EQ(t["images"][1]["uri"], "out_1.jpg");
+  EXPECT_EQ(read_bytes(dir / "o" / "out_1.jpg"), jpeg);
+  EXPECT_FALSE(fs::exists(dir / "o" / "tex one.png"));
   const Scene back = read_scene(dir / "o" / "out.gltf");
   EXPECT_EQ(back.document.images[0].image, png);
   EXPECT_EQ(back.document.images[1].image, jpeg);

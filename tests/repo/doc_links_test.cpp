@@ -115,7 +115,7 @@ TEST(DocLinks, EveryLinkResolvesInsideTheRepository) {
   EXPECT_GT(links, 50u) << "the link pattern finds too few links; is it still right?";
 }
 
-// "docs/NAME.md" cited in a comment or a document names a file that exists.
+// A "docs/<name>.md" cited in a comment or a document names a file that exists.
 TEST(DocLinks, CitedDocumentsExist) {
   static const std::regex cited(R"(docs/([A-Za-z0-9_-]+\.md))");
   std::set<std::string> missing;
