@@ -30,6 +30,25 @@ function(curvify_add_shared_assets_test)
                        ENVIRONMENT "CURVIFY_ASSETS=${CURVIFY_SHARED_ASSETS}")
 endfunction()
 
+# curvify_test_paths(target [NAME tool-target ...]): the source tree and the test data, and
+# for each NAME=tool pair the tool's executable, as compile definitions relative to the
+# target's folder (CURVIFY_SOURCE_DIR_REL, CURVIFY_TEST_DATA_REL, <NAME>_REL), which
+# tests/test_paths.h turns into absolute paths at run time: no absolute path in a test's
+# compile command, so every clone of the same layout compiles its tests from the cache.
+function(curvify_test_paths target)
+  file(RELATIVE_PATH source_rel "${CMAKE_CURRENT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(${target} PRIVATE CURVIFY_SOURCE_DIR_REL="${source_rel}"
+                             CURVIFY_TEST_DATA_REL="${source_rel}/tests/data")
+  foreach(pair ${ARGN})
+    string(REPLACE "=" ";" parts "${pair}")
+    list(GET parts 0 name)
+    list(GET parts 1 tool)
+    target_compile_definitions(${target} PRIVATE
+      ${name}_REL="$<PATH:RELATIVE_PATH,$<TARGET_FILE:${tool}>,${CMAKE_CURRENT_BINARY_DIR}>")
+    add_dependencies(${target} ${tool})
+  endforeach()
+endfunction()
+
 # curvify_add_test(NAME name SOURCES ... LIBS ... [ENVIRONMENT VAR=value ...]): one GoogleTest
 # binary per module; ENVIRONMENT is set for each of its tests.
 function(curvify_add_test)
@@ -37,9 +56,7 @@ function(curvify_add_test)
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main curvify_warnings)
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
-  target_compile_definitions(${T_NAME} PRIVATE
-    CURVIFY_TEST_DATA="${CURVIFY_TEST_DATA}"
-    CURVIFY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  curvify_test_paths(${T_NAME})
   if(T_ENVIRONMENT)
     gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${T_ENVIRONMENT}")
   else()

@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "test_paths.h"
+
 namespace curvify::test_data {
 
 // The curated set in the repository (a compile definition set by tests/CMakeLists.txt).

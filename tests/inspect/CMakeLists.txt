@@ -1,7 +1,7 @@
 find_package(nlohmann_json REQUIRED)
 curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp
                  LIBS curvify_inspect curvify_convert curvify_io curvify_samples nlohmann_json::nlohmann_json)
-target_compile_definitions(inspect_tests PRIVATE CURVIFY_INSPECT_BIN="$<TARGET_FILE:curvify-inspect>")
+curvify_test_paths(inspect_tests CURVIFY_INSPECT_BIN=curvify-inspect)
 add_dependencies(inspect_tests curvify-inspect)
 
 # The conformance sweep (conformance.sh): every model and variant of tests/data and the

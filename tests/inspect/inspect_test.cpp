@@ -14,6 +14,7 @@
 #include "curvify/inspect.h"
 #include "curvify/io.h"
 #include "scene_builder.h"
+#include "test_paths.h"
 
 namespace curvify {
 namespace {

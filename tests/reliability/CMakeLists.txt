@@ -24,7 +24,7 @@ add_executable(curvify_cli_checks cli_checks.cpp)
 target_link_libraries(curvify_cli_checks PRIVATE curvify::io nlohmann_json::nlohmann_json GTest::gtest_main
                       curvify_warnings)
 target_include_directories(curvify_cli_checks PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/io)
-target_compile_definitions(curvify_cli_checks PRIVATE CURVIFY_TEST_DATA="${CURVIFY_TEST_DATA}")
+curvify_test_paths(curvify_cli_checks)
 
 # The converter's command line under faults, one CTest test a case (cli_faults_test.sh): kill -9
 # mid-write, a read-only output folder, a full disk (1 MiB tmpfs), missing inputs, batch

@@ -8,6 +8,7 @@
 
 #include "fuzz_support.h"
 #include "reliability_support.h"
+#include "test_paths.h"
 
 namespace curvify::fuzz {
 int gltf_one(const std::uint8_t*, std::size_t);

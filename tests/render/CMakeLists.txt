@@ -20,7 +20,7 @@ if(TARGET curvify-view AND TARGET curvify_io)
   curvify_add_test(NAME view_cli_tests
     SOURCES cli_test.cpp test_scenes.cpp
     LIBS curvify_render curvify_io curvify_scene curvify_tinygltf OpenImageIO::OpenImageIO)
-  target_compile_definitions(view_cli_tests PRIVATE CURVIFY_VIEW_EXE="$<TARGET_FILE:curvify-view>")
+  curvify_test_paths(view_cli_tests CURVIFY_VIEW_EXE=curvify-view)
   add_dependencies(view_cli_tests curvify-view)
 endif()
 

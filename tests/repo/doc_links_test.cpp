@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 #include <vector>
+#include "test_paths.h"
 
 namespace curvify::test {
 namespace {

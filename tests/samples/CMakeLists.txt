@@ -7,6 +7,5 @@ endif()
 curvify_add_test(NAME samples_tests
   SOURCES samples_test.cpp feature_scenes_test.cpp
   LIBS curvify_io curvify_scene)
-target_compile_definitions(samples_tests PRIVATE
-  CURVIFY_SAMPLES_TOOL="$<TARGET_FILE:curvify-samples>")
+curvify_test_paths(samples_tests CURVIFY_SAMPLES_TOOL=curvify-samples)
 add_dependencies(samples_tests curvify-samples)

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "curvify/io.h"
+#include "test_paths.h"
 
 namespace curvify::test {
 namespace {

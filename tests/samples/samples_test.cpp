@@ -12,6 +12,7 @@
 #include <string>
 
 #include "curvify/io.h"
+#include "test_paths.h"
 
 namespace curvify::test {
 namespace {

@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 curvify_add_test(NAME curvify_cli_tests
   SOURCES curvify_cli_test.cpp
   LIBS curvify_convert_checks curvify_io nlohmann_json::nlohmann_json)
-target_compile_definitions(curvify_cli_tests PRIVATE CURVIFY_TOOL="$<TARGET_FILE:curvify>")
+curvify_test_paths(curvify_cli_tests CURVIFY_TOOL=curvify)
 add_dependencies(curvify_cli_tests curvify)
 
 # ConvertOptions::max_memory (the converter's side of --max-memory).

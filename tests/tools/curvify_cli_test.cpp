@@ -14,6 +14,7 @@
 
 #include "../convert/convert_checks.h"
 #include "curvify/io.h"
+#include "test_paths.h"
 
 namespace curvify::test {
 namespace {
