@@ -13,16 +13,15 @@
 
 namespace curvify::test_data {
 
-// The curated set in the repository (a compile definition set by tests/CMakeLists.txt).
-inline std::filesystem::path curated() { return CURVIFY_TEST_DATA; }
+// The curated set in the repository (its path: tests/test_paths.h).
+inline std::filesystem::path curated() {
+  return CURVIFY_TEST_DATA;
+}
 
 // The root the asset tests iterate: $CURVIFY_ASSETS when set and not empty, else curated().
 inline std::filesystem::path root() {
   const char* env = std::getenv("CURVIFY_ASSETS");
   return env != nullptr && *env != '\0' ? std::filesystem::path(env) : curated();
 }
-
-// Whether root() is the curated set (tests that name a particular curated model use it).
-inline bool is_curated() { return root() == curated(); }
 
 }  // namespace curvify::test_data

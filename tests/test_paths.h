@@ -12,7 +12,8 @@ namespace curvify::test_paths {
 
 // The folder of the running test binary.
 inline const std::filesystem::path& binary_dir() {
-  static const std::filesystem::path dir = std::filesystem::canonical("/proc/self/exe").parent_path();
+  static const std::filesystem::path dir =
+      std::filesystem::canonical("/proc/self/exe").parent_path();
   return dir;
 }
 

@@ -60,8 +60,11 @@ std::string anchor_of(const std::string& heading) {
   std::string a;
   for (const char ch : heading) {
     const auto c = static_cast<unsigned char>(ch);
-    if (std::isalnum(c) || c >= 0x80 || ch == '-' || ch == '_') a.push_back(char(std::tolower(c)));
-    else if (ch == ' ') a.push_back('-');
+    if (std::isalnum(c) || c >= 0x80 || ch == '-' || ch == '_') {
+      a.push_back(char(std::tolower(c)));
+    } else if (ch == ' ') {
+      a.push_back('-');
+    }
   }
   return a;
 }
@@ -105,7 +108,8 @@ TEST(DocLinks, EveryLinkResolvesInsideTheRepository) {
       const std::string path = target.substr(0, hash);
       const std::string fragment = hash == std::string::npos ? "" : target.substr(hash + 1);
       const fs::path resolved = path.empty() ? doc : (doc.parent_path() / path).lexically_normal();
-      EXPECT_TRUE(inside_repository(resolved)) << name << ": " << target << " leaves the repository";
+      EXPECT_TRUE(inside_repository(resolved))
+          << name << ": " << target << " leaves the repository";
       EXPECT_TRUE(fs::exists(resolved)) << name << ": " << target << " does not exist";
       if (!fragment.empty() && resolved.extension() == ".md" && fs::exists(resolved)) {
         EXPECT_TRUE(anchors_of(resolved).count(fragment))
@@ -147,7 +151,8 @@ TEST(Scripts, AreExecutable) {
     if (e.path().extension() != ".sh") continue;
     ++scripts;
     const auto perms = fs::status(e.path()).permissions();
-    EXPECT_NE(perms & fs::perms::owner_exec, fs::perms::none) << e.path().filename() << " has no run bit";
+    EXPECT_NE(perms & fs::perms::owner_exec, fs::perms::none)
+        << e.path().filename() << " has no run bit";
   }
   EXPECT_GT(scripts, 5u);
 }

@@ -20,8 +20,8 @@ namespace curvify::test {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using gltf_test::json_of;
+using nlohmann::json;
 
 const fs::path kData = test_data::curated();
 const fs::path kModels = kData / "glTF-Sample-Assets" / "Models";
@@ -43,7 +43,9 @@ std::vector<fs::path> sorted(fs::directory_iterator it) {
   return v;
 }
 
-std::vector<fs::path> model_folders() { return sorted(fs::directory_iterator(kModels)); }
+std::vector<fs::path> model_folders() {
+  return sorted(fs::directory_iterator(kModels));
+}
 
 // Every .gltf/.glb of the curated set.
 std::vector<fs::path> gltf_files() {
@@ -89,7 +91,8 @@ TEST(TestData, EveryModelHasItsLicenceAndAReadmeLine) {
       EXPECT_TRUE(kAccepted.count(spdx)) << "licence " << spdx << " is not accepted for test data";
       EXPECT_TRUE(fs::is_regular_file(kData / "LICENSES" / (spdx + ".txt"))) << spdx;
     }
-    EXPECT_NE(readme.find("`" + name + "`"), std::string::npos) << "no line in tests/data/README.md";
+    EXPECT_NE(readme.find("`" + name + "`"), std::string::npos)
+        << "no line in tests/data/README.md";
   }
   // The OBJ sources: a licence file (or the author's statement) each, and a README line.
   for (const char* source : {"obj/tinyobjloader/LICENSE", "obj/assimp/LICENSE",

@@ -34,13 +34,15 @@ class FeatureScenes : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("curvify-feature-scenes-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     for (const char* run : {"a", "b"}) {
-      const std::string command = "'" + std::string(CURVIFY_SAMPLES_TOOL) + "' '" + (dir_ / run).string() +
-                                  "' --features > '" + (dir_.string() + ".log") + "' 2>&1";
+      const std::string command = "'" + std::string(CURVIFY_SAMPLES_TOOL) + "' '" +
+                                  (dir_ / run).string() + "' --features > '" +
+                                  (dir_.string() + ".log") + "' 2>&1";
       const int status = std::system(command.c_str());
       exit_code_ = std::max(exit_code_, WIFEXITED(status) ? WEXITSTATUS(status) : 99);
     }
-    const std::string gltf = "'" + std::string(CURVIFY_SAMPLES_TOOL) + "' '" + (dir_ / "gltf").string() +
-                             "' vehicle --gltf >> '" + (dir_.string() + ".log") + "' 2>&1";
+    const std::string gltf = "'" + std::string(CURVIFY_SAMPLES_TOOL) + "' '" +
+                             (dir_ / "gltf").string() + "' vehicle --gltf >> '" +
+                             (dir_.string() + ".log") + "' 2>&1";
     const int status = std::system(gltf.c_str());
     exit_code_ = std::max(exit_code_, WIFEXITED(status) ? WEXITSTATUS(status) : 99);
   }
@@ -103,7 +105,8 @@ TEST_F(FeatureScenes, VehicleHasSeveralPrimitivesANodeTreeAndASharedMesh) {
   EXPECT_EQ(shared_mesh_nodes, 2);
   EXPECT_EQ(deepest, 2) << "grandchildren of the root";
   ASSERT_EQ(d.animations.size(), 1u);
-  for (const auto& c : d.animations[0].channels) EXPECT_EQ(users[d.nodes[std::size_t(c.target_node)].mesh], 2);
+  for (const auto& c : d.animations[0].channels)
+    EXPECT_EQ(users[d.nodes[std::size_t(c.target_node)].mesh], 2);
   EXPECT_FALSE(d.cameras.empty());
   EXPECT_FALSE(d.lights.empty());
   EXPECT_FALSE(d.images.empty());
@@ -146,7 +149,8 @@ TEST_F(FeatureScenes, SkinnedHasASkinOfTwoJointsAndABendingJoint) {
   EXPECT_GE(d.skins[0].inverseBindMatrices, 0);
   ASSERT_EQ(d.meshes.size(), 1u);
   EXPECT_EQ(d.meshes[0].primitives.size(), 3u);
-  for (const auto& p : d.meshes[0].primitives) EXPECT_TRUE(p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0"));
+  for (const auto& p : d.meshes[0].primitives)
+    EXPECT_TRUE(p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0"));
   ASSERT_EQ(d.animations.size(), 1u);
   EXPECT_EQ(d.animations[0].channels.at(0).target_node, d.skins[0].joints[1]);
 }

@@ -12,7 +12,8 @@
 
 namespace curvify::samples {
 
-const std::array<const char*, 4> feature_scene_names = {"vehicle", "instanced", "morphed", "skinned"};
+const std::array<const char*, 4> feature_scene_names = {"vehicle", "instanced", "morphed",
+                                                        "skinned"};
 
 namespace {
 
@@ -81,10 +82,13 @@ Scene make_vehicle() {
   const int wheel = b.sphere_mesh("vehicle_wheel", 0.3, 4, 8, rubber);
 
   const int root = b.node("z_up", -1, {0, 0, 0}, axis_angle({1, 0, 0}, -std::numbers::pi / 2));
-  const int chassis = b.node("chassis", body, {0, 0, 0.6}, axis_angle({1, 0, 0}, std::numbers::pi / 2), {1, 1, 1}, root);
+  const int chassis = b.node("chassis", body, {0, 0, 0.6},
+                             axis_angle({1, 0, 0}, std::numbers::pi / 2), {1, 1, 1}, root);
   const Vec3d axle = {0, 0, 1};
-  const int front = b.node("wheel_front", wheel, {0.8, -0.35, 0.55}, axis_angle(axle, 0.3), {1, 1, 0.5}, chassis);
-  const int back = b.node("wheel_back", wheel, {-0.8, -0.35, 0.55}, axis_angle(axle, -0.3), {1, 1, 0.5}, chassis);
+  const int front =
+      b.node("wheel_front", wheel, {0.8, -0.35, 0.55}, axis_angle(axle, 0.3), {1, 1, 0.5}, chassis);
+  const int back = b.node("wheel_back", wheel, {-0.8, -0.35, 0.55}, axis_angle(axle, -0.3),
+                          {1, 1, 0.5}, chassis);
   b.camera("chase", {-4, 2.5, 3}, {0, 0.3, 0}, 50, 100);
   b.point_light("headlight", {2, 1.5, 1}, {1, 0.95, 0.8}, 20);
 
@@ -118,7 +122,8 @@ Scene make_instanced() {
       scales.insert(scales.end(), {s, s, s});
     }
   tinygltf::Value::Object attributes;
-  attributes["TRANSLATION"] = tinygltf::Value(add_floats(b.scene(), TINYGLTF_TYPE_VEC3, translations));
+  attributes["TRANSLATION"] =
+      tinygltf::Value(add_floats(b.scene(), TINYGLTF_TYPE_VEC3, translations));
   attributes["ROTATION"] = tinygltf::Value(add_floats(b.scene(), TINYGLTF_TYPE_VEC4, rotations));
   attributes["SCALE"] = tinygltf::Value(add_floats(b.scene(), TINYGLTF_TYPE_VEC3, scales));
   tinygltf::Value::Object instancing;
@@ -157,7 +162,8 @@ Scene make_morphed() {
   const int node = b.node("blob", mesh, {0, 0.5, 0});
   tinygltf::Animation breathe;
   breathe.name = "breathe";
-  add_channel(scene, breathe, node, "weights", {0, 1, 2}, TINYGLTF_TYPE_SCALAR, {0, 0, 1, 0.5, 0, 1});
+  add_channel(scene, breathe, node, "weights", {0, 1, 2}, TINYGLTF_TYPE_SCALAR,
+              {0, 0, 1, 0.5, 0, 1});
   scene.document.animations.push_back(breathe);
   b.camera("front", {0, 1, 3}, {0, 0.5, 0}, 45, 100);
   return std::move(b.scene());

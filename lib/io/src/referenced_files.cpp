@@ -56,7 +56,8 @@ void add_gltf_references(const fs::path& file, std::set<fs::path>& out) {
       const std::string uri = item["uri"].get<std::string>();
       if (uri.empty() || io::is_data_uri(uri)) continue;
       try {
-        out.insert(io::resolve_uri(uri, file.parent_path(), true, file.string()).lexically_normal());
+        out.insert(
+            io::resolve_uri(uri, file.parent_path(), true, file.string()).lexically_normal());
       } catch (const Error&) {
         // Not a file reference (another scheme): nothing to protect.
       }
