@@ -7,8 +7,11 @@ set(CURVIFY_TEST_DATA "${PROJECT_SOURCE_DIR}/tests/data")
 # A larger folder of the same layout, where it exists beside the checkout, adds coverage:
 # the asset tests run once more over it (label `shared_assets`, curvify_add_shared_assets_test).
 # Without it those runs are not registered at all, so a bare clone has no skipped test for them.
+# Not in the sanitizer build: there the curated set is the coverage (the conversion
+# invariants over ../shared/assets alone took 15 min under ASan on the CI machine, about as
+# long as the rest of that suite).
 get_filename_component(CURVIFY_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" ABSOLUTE)
-if(IS_DIRECTORY "${CURVIFY_SHARED_ASSETS}/glTF-Sample-Assets")
+if(IS_DIRECTORY "${CURVIFY_SHARED_ASSETS}/glTF-Sample-Assets" AND NOT CURVIFY_SANITIZE)
   set(CURVIFY_HAVE_SHARED_ASSETS ON)
   message(STATUS "curvify: ${CURVIFY_SHARED_ASSETS} found: tests labelled shared_assets run over it too")
 else()
