@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--float-tolerance", options.float_tolerance,
                  "allowance of the manifold and placement checks, relative to coordinate size")
       ->capture_default_str();
+  std::string reference;
+  app.add_option("--reference", reference,
+                 "the Euclidean input FILE was converted from: also check that its closed meshes "
+                 "stay closed (one FILE only)");
   app.add_flag("--allow-external-uris", allow_external, "resolve URIs outside the file's folder");
   app.set_version_flag("--version", "curvify-inspect 0.1.0");
   try {
@@ -37,8 +41,24 @@ int main(int argc, char** argv) {
     // CLI11's own codes (106, 109, ...) are not ours: help and version are 0, the rest usage.
     return app.exit(e) == 0 ? kOk : kUsage;
   }
+  if (!reference.empty() && files.size() != 1) {
+    std::fprintf(stderr, "curvify-inspect: --reference needs exactly one FILE (see --help)\n");
+    return kUsage;
+  }
 
   int status = kOk;
+  curvify::Scene reference_scene;
+  if (!reference.empty()) {
+    try {
+      curvify::ReadOptions read;
+      read.allow_external_uris = allow_external;
+      reference_scene = curvify::read_scene(reference, read);
+      options.reference = &reference_scene;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "curvify-inspect: %s\n", e.what());
+      return kUnreadable;
+    }
+  }
   for (const auto& file : files) {
     try {
       curvify::ReadOptions read;
