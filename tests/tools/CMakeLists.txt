@@ -36,5 +36,5 @@ endif()
 curvify_add_test(NAME curvify_draco_output_tests
   SOURCES draco_output_test.cpp
   LIBS curvify_inspect curvify_io nlohmann_json::nlohmann_json)
-target_compile_definitions(curvify_draco_output_tests PRIVATE CURVIFY_TOOL="$<TARGET_FILE:curvify>")
+curvify_test_paths(curvify_draco_output_tests CURVIFY_TOOL=curvify)
 add_dependencies(curvify_draco_output_tests curvify)

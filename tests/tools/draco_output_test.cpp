@@ -12,6 +12,7 @@
 
 #include "curvify/inspect.h"
 #include "curvify/io.h"
+#include "test_paths.h"
 
 namespace curvify {
 namespace {
