@@ -15,6 +15,7 @@
 #include "curvify/inspect.h"
 #include "curvify/io.h"
 #include "scene_builder.h"
+#include "test_paths.h"
 
 namespace curvify {
 namespace {
@@ -250,7 +251,8 @@ TEST(Inspect, JsonReport) {
   EXPECT_TRUE(j.at("distortion").contains("max_deviation"));
 }
 
-// The tool: exit 0 on a good file, 2 on a corrupted one, 3 on a file that is not curved.
+// The tool: exit 0 on a good file, 2 on a corrupted one, 3 on a file that is not curved
+// (docs/exit-codes.md).
 class InspectTool : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -300,6 +302,16 @@ TEST_F(InspectTool, ReferenceChecksClosedMeshes) {
   EXPECT_NE(text.find("closed_meshes"), std::string::npos) << text;
   EXPECT_EQ(run(good + " " + good + " --reference " + flat), 1) << "one FILE with --reference";
   EXPECT_EQ(run(good + " --reference " + (dir_ / "missing.glb").string()), 3);
+}
+
+// Usage errors exit 1, like every curvify tool (docs/exit-codes.md), not CLI11's own codes
+// (106 for a missing argument, 109 for an unknown option).
+TEST_F(InspectTool, UsageErrorsExitOne) {
+  EXPECT_EQ(run(""), 1);
+  EXPECT_EQ(run("--no-such-option x.glb"), 1);
+  EXPECT_EQ(run("--float-tolerance abc x.glb"), 1);
+  EXPECT_EQ(run("--help"), 0);
+  EXPECT_EQ(run("--version"), 0);
 }
 
 }  // namespace
