@@ -75,7 +75,8 @@ std::vector<std::uint8_t> read_file(const fs::path& file, std::uint64_t max_byte
   return bytes;
 }
 
-MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what) {
+MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what,
+                       Access access) {
   // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
   Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
@@ -95,6 +96,7 @@ MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std:
   if (p == MAP_FAILED) throw Error(what + ": cannot map: " + errno_text());
   data_ = static_cast<const std::uint8_t*>(p);
   size_ = std::size_t(size);
+  if (access == Access::sequential) ::madvise(p, size_, MADV_SEQUENTIAL);
 }
 
 MappedFile::~MappedFile() {

@@ -26,12 +26,22 @@ std::vector<std::uint8_t> read_file(const std::filesystem::path& file, std::uint
 // same refusals as read_file. Empty files map to an empty span.
 class MappedFile {
  public:
+  // How the caller will read the bytes: a parser that reads a text front to back (OBJ) says
+  // so, and the kernel reads ahead further and drops pages behind it sooner (MADV_SEQUENTIAL);
+  // a glTF buffer is read where its accessors point.
+  enum class Access { as_needed, sequential };
+
   MappedFile() = default;
-  MappedFile(const std::filesystem::path& file, std::uint64_t max_bytes, const std::string& what);
+  MappedFile(const std::filesystem::path& file, std::uint64_t max_bytes, const std::string& what,
+             Access access = Access::as_needed);
   ~MappedFile();
   MappedFile(MappedFile&& other) noexcept;
   MappedFile& operator=(MappedFile&& other) noexcept;
   std::span<const std::uint8_t> bytes() const { return {data_, size_}; }
+  std::string_view text() const {
+    return data_ == nullptr ? std::string_view()
+                            : std::string_view(reinterpret_cast<const char*>(data_), size_);
+  }
 
  private:
   const std::uint8_t* data_ = nullptr;

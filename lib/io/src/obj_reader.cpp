@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -33,11 +32,6 @@
 #include <optional>
 #include <string_view>
 #include <unordered_map>
-
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "curvify/io.h"
 #include "io_internal.h"
@@ -67,53 +61,6 @@ std::optional<std::vector<std::uint8_t>> read_optional_file(const fs::path& file
   if (!fs::is_regular_file(file, error)) return std::nullopt;
   return io::read_file(file, max_bytes, what);
 }
-
-// The OBJ text, mapped rather than read: no copy, no zero-filled buffer (for a 200 MB file
-// those cost more than parsing it).
-class MappedFile {
- public:
-  MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what) {
-    // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
-    fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd_ < 0) {
-      if (errno == ENOENT) throw Error(what + ": file not found");
-      throw Error(what + ": cannot open: " + std::strerror(errno));
-    }
-    // The destructor does not run when the constructor throws: close the file first.
-    auto fail = [&](const std::string& why) {
-      ::close(fd_);
-      fd_ = -1;
-      throw Error(what + ": " + why);
-    };
-    struct stat st {};
-    if (::fstat(fd_, &st) != 0) fail(std::string("cannot stat: ") + std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) fail("is a directory, not a file");
-    if (!S_ISREG(st.st_mode)) fail("is not a regular file");
-    size_ = std::size_t(st.st_size);
-    if (std::uint64_t(st.st_size) > max_bytes) {
-      fail("file is " + std::to_string(size_) + " bytes, more than the limit of " +
-           std::to_string(max_bytes));
-    }
-    if (size_ == 0) return;
-    void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-    if (data == MAP_FAILED) fail(std::string("cannot map: ") + std::strerror(errno));
-    data_ = static_cast<const char*>(data);
-    ::madvise(data, size_, MADV_SEQUENTIAL);
-  }
-  ~MappedFile() {
-    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
-    if (fd_ >= 0) ::close(fd_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-
-  std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
-
- private:
-  int fd_ = -1;
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
 
 // ---- tokens -------------------------------------------------------------------------------
 
@@ -365,7 +312,10 @@ void add_extension_used(tinygltf::Model& document, const std::string& name, bool
 
 Scene ObjReader::read() {
   {
-    const MappedFile text(file_, options_.max_bytes, name_);
+    // Mapped rather than read: no copy, no zero-filled buffer (for a 200 MB file those cost
+    // more than parsing it).
+    const io::MappedFile text(file_, options_.max_bytes, name_,
+                              io::MappedFile::Access::sequential);
     reserve(text.text());
     parse(text.text());
   }
