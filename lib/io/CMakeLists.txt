@@ -11,7 +11,9 @@ add_library(curvify_io
   src/draco_header.cpp
   src/json_value.cpp
   src/uri.cpp
-  src/obj_reader.cpp
+  src/obj/obj_parse.cpp
+  src/obj/mtl.cpp
+  src/obj/obj_scene.cpp
   src/atomic_file.cpp
   # CGAL is costly to compile (~40 s, 1.4 GB a translation unit): it lives in this one file.
   src/polygon_triangulation.cpp)
