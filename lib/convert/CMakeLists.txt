@@ -4,6 +4,8 @@ find_package(OpenMesh REQUIRED)
 add_library(curvify_convert
   src/convert.cpp
   src/placement.cpp
+  src/skins.cpp
+  src/animations.cpp
   src/meshes.cpp
   src/refine/build.cpp
   src/refine/cut.cpp

@@ -4,7 +4,10 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(curvify_io
   src/read.cpp
-  src/gltf_reader.cpp
+  src/gltf/read_gltf.cpp
+  src/gltf/container.cpp
+  src/gltf/json_checks.cpp
+  src/gltf/document.cpp
   src/gltf_writer.cpp
   src/accessor_layout.cpp
   src/draco_codec.cpp

@@ -87,8 +87,8 @@ void place_nodes(Converter& c);           // object or world: node TRS, units, d
 void fit_radius(Converter& c);            // radius from options (fit or given)
 void compute_curved_world(Converter& c);  // extras.cpp
 void convert_meshes(Converter& c);        // bake, refine, port (meshes.cpp)
-void convert_skins(Converter& c);         // inverse bind matrices (placement.cpp)
-void convert_animations(Converter& c);    // channels (placement.cpp)
+void convert_skins(Converter& c);         // inverse bind matrices (skins.cpp)
+void convert_animations(Converter& c);    // channels (animations.cpp)
 void convert_cameras_and_lights(Converter& c);  // extras.cpp
 void write_node_extensions(Converter& c);       // extras.cpp
 void write_root_extension(Converter& c);        // extras.cpp

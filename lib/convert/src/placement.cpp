@@ -1,18 +1,20 @@
 // Placement (docs/format.md, section 5): object placement bakes node scale (and the shear a
 // non-uniformly scaled parent gives a rotated child) into meshes and keeps node translations
 // and rotations, which become isometries T(exp(t/R)) Rot(r); world placement bakes world
-// transforms into meshes and flattens the hierarchy. Skins and animations are adjusted so that
-// the Euclidean fallback looks and moves exactly as before wherever that is possible.
+// transforms into meshes and flattens the hierarchy. Before either, EXT_mesh_gpu_instancing is
+// expanded into nodes and the Euclidean transforms are computed. Skins (skins.cpp) and
+// animations (animations.cpp) are then adjusted so that the Euclidean fallback looks and moves
+// exactly as before wherever that is possible.
 //
 // Object placement, for node n with local T_n R_n S_n (S_n diagonal for TRS, R_n^T A for a
 // matrix node) and parent bake B_p: the bake is B_n = R_n^T B_p R_n S_n, the new translation
 // t'_n = B_p t_n, the rotation is kept. Then W'_n B_n = W_n for the new rigid world W'_n.
+#include "placement.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
-
-#include "converter.h"
 
 namespace curvify::convert_detail {
 
@@ -32,27 +34,6 @@ Quat quat_of(const std::vector<double>& v) {
   return {q.x / n, q.y / n, q.z / n, q.w / n};
 }
 
-std::string node_name(const tinygltf::Model& doc, int i) {
-  std::string s = "nodes[" + std::to_string(i) + "]";
-  if (!doc.nodes[i].name.empty()) s += " '" + doc.nodes[i].name + "'";
-  return s;
-}
-
-bool is_multiple_of_identity(const Mat3& m) {
-  const double s = m.m[0][0];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      if (std::abs(m.m[i][j] - (i == j ? s : 0.0)) > 1e-12 * std::max(1.0, std::abs(s)))
-        return false;
-  return true;
-}
-
-// Key for deduplicating meshes and skins by their bake (bitwise).
-std::array<double, 12> bake_key(const Affine& a) {
-  return {a.a.m[0][0], a.a.m[0][1], a.a.m[0][2], a.a.m[1][0], a.a.m[1][1], a.a.m[1][2],
-          a.a.m[2][0], a.a.m[2][1], a.a.m[2][2], a.t.x,       a.t.y,       a.t.z};
-}
-
 bool is_finite(const Affine& a) {
   for (const auto& row : a.a.m)
     for (const double v : row)
@@ -60,8 +41,23 @@ bool is_finite(const Affine& a) {
   return std::isfinite(a.t.x) && std::isfinite(a.t.y) && std::isfinite(a.t.z);
 }
 
-// Float data the converter writes (inverse bind matrices, animation keys): a finite source can
-// exceed float's range once node transforms are baked in; stop rather than write infinities.
+bool has_light(const tinygltf::Node& n) {
+  return n.extensions.count("KHR_lights_punctual") > 0;
+}
+
+}  // namespace
+
+std::string node_name(const tinygltf::Model& doc, int i) {
+  std::string s = "nodes[" + std::to_string(i) + "]";
+  if (!doc.nodes[i].name.empty()) s += " '" + doc.nodes[i].name + "'";
+  return s;
+}
+
+std::array<double, 12> bake_key(const Affine& a) {
+  return {a.a.m[0][0], a.a.m[0][1], a.a.m[0][2], a.a.m[1][0], a.a.m[1][1], a.a.m[1][2],
+          a.a.m[2][0], a.a.m[2][1], a.a.m[2][2], a.t.x,       a.t.y,       a.t.z};
+}
+
 void require_finite(const Converter& c, const std::vector<float>& values, int per_element,
                     const std::string& where) {
   for (std::size_t k = 0; k < values.size(); ++k)
@@ -70,10 +66,6 @@ void require_finite(const Converter& c, const std::vector<float>& values, int pe
              " exceeds float's range once the node transforms are baked in (values too large "
              "to convert)");
 }
-
-bool has_light(const tinygltf::Node& n) { return n.extensions.count("KHR_lights_punctual") > 0; }
-
-}  // namespace
 
 void expand_instancing(Converter& c) {
   auto& doc = c.doc;
@@ -96,8 +88,9 @@ void expand_instancing(Converter& c) {
       parts[k] = &c.scene.accessor(acc);
       c.replaced.insert(acc);
       if (parts[k]->components() != components[k])
-        c.fail(where + ": attribute " + names[k] + " (accessors[" + std::to_string(acc) + "]) has " +
-               std::to_string(parts[k]->components()) + " components, not " + std::to_string(components[k]));
+        c.fail(where + ": attribute " + names[k] + " (accessors[" + std::to_string(acc) +
+               "]) has " + std::to_string(parts[k]->components()) + " components, not " +
+               std::to_string(components[k]));
       if (have_count && parts[k]->count != count)
         c.fail(where + ": attribute " + names[k] + " has " + std::to_string(parts[k]->count) +
                " elements, not " + std::to_string(count));
@@ -108,7 +101,8 @@ void expand_instancing(Converter& c) {
       tinygltf::Node child;
       child.name = doc.nodes[i].name + "#" + std::to_string(k);
       child.mesh = mesh;
-      if (parts[0]) child.translation = {parts[0]->get(k, 0), parts[0]->get(k, 1), parts[0]->get(k, 2)};
+      if (parts[0])
+        child.translation = {parts[0]->get(k, 0), parts[0]->get(k, 1), parts[0]->get(k, 2)};
       if (parts[1])
         child.rotation = {parts[1]->get(k, 0), parts[1]->get(k, 1), parts[1]->get(k, 2),
                           parts[1]->get(k, 3)};
@@ -276,6 +270,44 @@ void place_object(Converter& c) {
     if (!mesh_used[m]) c.units.push_back({int(m), Affine{}, {}});
 }
 
+namespace {
+
+// World placement's flat hierarchy: every node a root (kept skeleton nodes keep their kept
+// children); each scene lists its whole former tree (preorder). `n` is the node count before
+// place_world split meshes off nodes (mesh_node[i]: the node that took node i's mesh, or -1);
+// keep[i]: node i is a joint or a joint's ancestor.
+void flatten_hierarchy(Converter& c, std::size_t n, const std::vector<char>& keep,
+                       const std::vector<int>& mesh_node) {
+  auto& doc = c.doc;
+  std::vector<std::vector<int>> children(doc.nodes.size());
+  for (std::size_t i = 0; i < n; ++i) children[i] = doc.nodes[i].children;
+  for (std::size_t i = 0; i < doc.nodes.size(); ++i) {
+    auto& ch = doc.nodes[i].children;
+    if (i < n && keep[i])
+      std::erase_if(ch, [&](int x) { return !(x >= 0 && std::size_t(x) < n && keep[x]); });
+    else
+      ch.clear();
+  }
+  for (auto& scene : doc.scenes) {
+    std::vector<int> flat, stack(scene.nodes.rbegin(), scene.nodes.rend());
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      if (i < 0 || std::size_t(i) >= doc.nodes.size()) continue;
+      const bool owned = std::size_t(i) < n && keep[i] && c.parent[i] >= 0;
+      if (!owned) flat.push_back(i);
+      if (std::size_t(i) < mesh_node.size() && mesh_node[i] >= 0) flat.push_back(mesh_node[i]);
+      if (std::size_t(i) < children.size())
+        for (auto it = children[i].rbegin(); it != children[i].rend(); ++it) stack.push_back(*it);
+    }
+    scene.nodes = flat;
+  }
+  for (std::size_t i = 0; i < c.parent.size(); ++i)
+    if (!(i < n && keep[i])) c.parent[i] = -1;
+}
+
+}  // namespace
+
 void place_world(Converter& c) {
   auto& doc = c.doc;
   const std::size_t n = doc.nodes.size();
@@ -345,33 +377,7 @@ void place_world(Converter& c) {
   }
   for (std::size_t m = 0; m < mesh_used.size() && m < doc.meshes.size(); ++m)
     if (!mesh_used[m]) c.units.push_back({int(m), Affine{}, {}});
-  // Flatten: every node a root (kept skeleton nodes keep their kept children); each scene lists
-  // its whole former tree (preorder).
-  std::vector<std::vector<int>> children(doc.nodes.size());
-  for (std::size_t i = 0; i < n; ++i) children[i] = doc.nodes[i].children;
-  for (std::size_t i = 0; i < doc.nodes.size(); ++i) {
-    auto& ch = doc.nodes[i].children;
-    if (i < n && keep[i])
-      std::erase_if(ch, [&](int x) { return !(x >= 0 && std::size_t(x) < n && keep[x]); });
-    else
-      ch.clear();
-  }
-  for (auto& scene : doc.scenes) {
-    std::vector<int> flat, stack(scene.nodes.rbegin(), scene.nodes.rend());
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      if (i < 0 || std::size_t(i) >= doc.nodes.size()) continue;
-      const bool owned = std::size_t(i) < n && keep[i] && c.parent[i] >= 0;
-      if (!owned) flat.push_back(i);
-      if (std::size_t(i) < mesh_node.size() && mesh_node[i] >= 0) flat.push_back(mesh_node[i]);
-      if (std::size_t(i) < children.size())
-        for (auto it = children[i].rbegin(); it != children[i].rend(); ++it) stack.push_back(*it);
-    }
-    scene.nodes = flat;
-  }
-  for (std::size_t i = 0; i < c.parent.size(); ++i)
-    if (!(i < n && keep[i])) c.parent[i] = -1;
+  flatten_hierarchy(c, n, keep, mesh_node);
   // Remember the split for weights channels (convert_animations).
   for (auto& a : doc.animations)
     for (auto& ch : a.channels)
@@ -387,179 +393,6 @@ void place_nodes(Converter& c) {
     place_object(c);
   else
     place_world(c);
-}
-
-void convert_skins(Converter& c) {
-  auto& doc = c.doc;
-  std::map<std::pair<int, std::array<double, 12>>, int> done;
-  std::vector<char> skin_used(doc.skins.size(), 0);
-  for (const MeshUnit& u : c.units) {
-    for (const int node : u.nodes) {
-      const int s = doc.nodes[node].skin;
-      if (s < 0) continue;
-      if (std::size_t(s) >= doc.skins.size())
-        c.fail(node_name(doc, node) + ": skin " + std::to_string(s) + " is out of range");
-      const auto key = std::make_pair(s, bake_key(u.bake));
-      if (auto it = done.find(key); it != done.end()) {
-        doc.nodes[node].skin = it->second;
-        continue;
-      }
-      int target = s;
-      if (skin_used[s]) {
-        doc.skins.push_back(doc.skins[s]);
-        target = int(doc.skins.size() - 1);
-      }
-      skin_used[s] = 1;
-      done.emplace(key, target);
-      doc.nodes[node].skin = target;
-      const std::string where = "skins[" + std::to_string(s) + "]";
-      tinygltf::Skin& skin = doc.skins[target];
-      Affine unbake;
-      if (!invert(u.bake, unbake)) {
-        c.warn(where + ": the baked transform of its mesh is singular; inverse bind matrices "
-                       "left unchanged (the fallback may deform differently)");
-        continue;
-      }
-      const std::size_t joints = skin.joints.size();
-      std::vector<float> values(joints * 16);
-      const AccessorData* ibm =
-          skin.inverseBindMatrices >= 0 ? &c.scene.accessor(skin.inverseBindMatrices) : nullptr;
-      if (ibm && ibm->count < joints)
-        c.fail(where + ": inverseBindMatrices has " + std::to_string(ibm->count) +
-               " matrices for " + std::to_string(joints) + " joints");
-      bool changed = false;
-      for (std::size_t j = 0; j < joints; ++j) {
-        const int jn = skin.joints[j];
-        if (jn < 0 || std::size_t(jn) >= c.nodes.size())
-          c.fail(where + ": joint " + std::to_string(jn) + " is out of range");
-        Mat4 m = Mat4::identity();
-        if (ibm)
-          for (int k = 0; k < 16; ++k) m.m[k] = ibm->get(j, k);
-        Affine new_world_inv;
-        invert(c.nodes[jn].new_world, new_world_inv);  // rigid: always invertible
-        const Affine adjusted = new_world_inv * c.world[jn] * Affine::from_mat4(m) * unbake;
-        const Mat4 out = adjusted.to_mat4();
-        for (int k = 0; k < 16; ++k) {
-          values[j * 16 + k] = float(out.m[k]);
-          if (values[j * 16 + k] != float(m.m[k])) changed = true;
-        }
-      }
-      require_finite(c, values, 16, where + ": inverse bind matrix");
-      if (changed)
-        skin.inverseBindMatrices = c.replace_accessor(
-            skin.inverseBindMatrices, AccessorData::from_floats(TINYGLTF_TYPE_MAT4, values),
-            "inverseBindMatrices");
-    }
-  }
-  for (std::size_t s = 0; s < skin_used.size(); ++s)
-    if (skin_used[s])
-      c.warn("skins[" + std::to_string(s) +
-             "]: the skinned mesh is ported in its bind pose; skinning applies to the Euclidean "
-             "fallback only");
-}
-
-void convert_animations(Converter& c) {
-  auto& doc = c.doc;
-  for (std::size_t ai = 0; ai < doc.animations.size(); ++ai) {
-    tinygltf::Animation& anim = doc.animations[ai];
-    const std::string where = "animations[" + std::to_string(ai) + "]";
-    std::size_t dropped = 0, scaled = 0, sheared = 0;
-    std::vector<tinygltf::AnimationChannel> kept;
-    std::map<std::pair<int, std::array<double, 12>>, int> sampler_for;
-    for (auto& ch : anim.channels) {
-      if (ch.target_node < 0 || std::size_t(ch.target_node) >= c.nodes.size() ||
-          ch.sampler < 0 || std::size_t(ch.sampler) >= anim.samplers.size())
-        c.fail(where + ": a channel's node or sampler is out of range");
-      const NodePlacement& np = c.nodes[ch.target_node];
-      if (ch.target_path == "weights") {
-        kept.push_back(ch);
-        continue;
-      }
-      if (np.flattened) {
-        ++dropped;
-        for (const int acc : {anim.samplers[ch.sampler].input, anim.samplers[ch.sampler].output})
-          if (acc >= 0) c.replaced.insert(acc);
-        continue;
-      }
-      // Object placement: the new translation is B_parent t; scale keys lose the baked scale.
-      Affine map;
-      bool transform = false;
-      if (ch.target_path == "translation" && !np.parent_bake.is_identity()) {
-        map.a = np.parent_bake;
-        transform = true;
-      } else if (ch.target_path == "rotation" && !is_multiple_of_identity(np.parent_bake)) {
-        ++sheared;
-      } else if (ch.target_path == "scale") {
-        ++scaled;
-        const Vec3 s = np.static_scale;
-        if (!(s == Vec3{1, 1, 1})) {
-          map.a = Mat3::diagonal({s.x != 0 ? 1 / s.x : 1, s.y != 0 ? 1 / s.y : 1,
-                                  s.z != 0 ? 1 / s.z : 1});
-          transform = true;
-        }
-      }
-      if (transform) {
-        const auto key = std::make_pair(ch.sampler, bake_key(map));
-        auto it = sampler_for.find(key);
-        if (it == sampler_for.end()) {
-          tinygltf::AnimationSampler sampler = anim.samplers[ch.sampler];
-          const AccessorData& in = c.scene.accessor(sampler.output);
-          if (in.components() != 3)
-            c.fail(where + ": a " + ch.target_path + " sampler output is not VEC3");
-          std::vector<float> values(in.count * 3);
-          for (std::size_t k = 0; k < in.count; ++k) {
-            const Vec3 v = map.a * Vec3{in.get(k, 0), in.get(k, 1), in.get(k, 2)};
-            values[k * 3] = float(v.x), values[k * 3 + 1] = float(v.y),
-            values[k * 3 + 2] = float(v.z);
-          }
-          require_finite(c, values, 3, where + ": " + ch.target_path + " key");
-          // A new sampler (the old one may serve other channels; unused ones go below).
-          sampler.output = c.replace_accessor(
-              sampler.output, AccessorData::from_floats(TINYGLTF_TYPE_VEC3, values));
-          anim.samplers.push_back(sampler);
-          const int index = int(anim.samplers.size() - 1);
-          it = sampler_for.emplace(key, index).first;
-        }
-        ch.sampler = it->second;
-      }
-      kept.push_back(ch);
-    }
-    anim.channels = std::move(kept);
-    if (dropped)
-      c.warn(where + ": " + std::to_string(dropped) +
-             " translation/rotation/scale channels removed: world placement flattens and bakes "
-             "the nodes they move (use object placement to keep them)");
-    if (scaled)
-      c.warn(where + ": " + std::to_string(scaled) +
-             " scale channels kept for the Euclidean fallback only: scale is not an isometry");
-    if (sheared)
-      c.warn(where + ": " + std::to_string(sheared) +
-             " rotation channels under a non-uniformly scaled parent: the fallback is exact only "
-             "in the rest pose");
-  }
-  // Drop samplers no channel uses and animations left without channels.
-  std::vector<tinygltf::Animation> animations;
-  for (auto& anim : doc.animations) {
-    if (anim.channels.empty()) {
-      for (const auto& s : anim.samplers) c.replaced.insert(s.input), c.replaced.insert(s.output);
-      continue;
-    }
-    std::vector<int> remap(anim.samplers.size(), -1);
-    std::vector<tinygltf::AnimationSampler> samplers;
-    for (auto& ch : anim.channels) {
-      if (remap[ch.sampler] < 0) {
-        remap[ch.sampler] = int(samplers.size());
-        samplers.push_back(anim.samplers[ch.sampler]);
-      }
-      ch.sampler = remap[ch.sampler];
-    }
-    for (std::size_t s = 0; s < anim.samplers.size(); ++s)
-      if (remap[s] < 0)
-        c.replaced.insert(anim.samplers[s].input), c.replaced.insert(anim.samplers[s].output);
-    anim.samplers = std::move(samplers);
-    animations.push_back(std::move(anim));
-  }
-  doc.animations = std::move(animations);
 }
 
 }  // namespace curvify::convert_detail

@@ -3,7 +3,8 @@
 //
 // Stages, in order (each in its own source file):
 //   placement.cpp   node scale baked into meshes (object) or world transforms baked and the
-//                   hierarchy flattened (world); nodes become isometries; skins, animations
+//                   hierarchy flattened (world); nodes become isometries; skins.cpp and
+//                   animations.cpp adjust skins and animations to the placed nodes
 //   refine.cpp      adaptive refinement (a face array with neighbour links, shared edges in a
 //                   map); uniform.cpp and lines.cpp for the uniform mode and line primitives;
 //                   connectivity.cpp the welded connectivity analysis (OpenMesh)
