@@ -3,9 +3,9 @@
 
 #include <map>
 #include <optional>
-#include <tuple>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "convert_internal.h"
@@ -21,10 +21,10 @@ struct MeshUnit {
 };
 
 struct NodePlacement {
-  Vec3 translation;    // new fallback TRS (no scale)
+  Vec3 translation;  // new fallback TRS (no scale)
   Quat rotation;
-  Affine new_world;    // the new fallback world matrix (rigid)
-  Mat3 parent_bake;    // object placement: the bake B of the parent (translation keys map by it)
+  Affine new_world;  // the new fallback world matrix (rigid)
+  Mat3 parent_bake;  // object placement: the bake B of the parent (translation keys map by it)
   Vec3 static_scale{1, 1, 1};  // the scale that was baked (TRS nodes), for scale channels
   bool flattened = false;      // world placement
 };
@@ -83,16 +83,15 @@ struct Converter {
 // Stages.
 void expand_instancing(Converter& c);
 void compute_transforms(Converter& c);
-void place_nodes(Converter& c);           // object or world: node TRS, units, duplication
-void fit_radius(Converter& c);            // radius from options (fit or given)
-void compute_curved_world(Converter& c);  // extras.cpp
-void convert_meshes(Converter& c);        // bake, refine, port (meshes.cpp)
-void convert_skins(Converter& c);         // inverse bind matrices (skins.cpp)
-void convert_animations(Converter& c);    // channels (animations.cpp)
+void place_nodes(Converter& c);                 // object or world: node TRS, units, duplication
+void fit_radius(Converter& c);                  // radius from options (fit or given)
+void compute_curved_world(Converter& c);        // extras.cpp
+void convert_meshes(Converter& c);              // bake, refine, port (meshes.cpp)
+void convert_skins(Converter& c);               // inverse bind matrices (skins.cpp)
+void convert_animations(Converter& c);          // channels (animations.cpp)
 void convert_cameras_and_lights(Converter& c);  // extras.cpp
 void write_node_extensions(Converter& c);       // extras.cpp
 void write_root_extension(Converter& c);        // extras.cpp
 void remove_unused_accessors(Converter& c);     // convert.cpp
-
 
 }  // namespace curvify::convert_detail

@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 class Fd {
  public:
@@ -153,8 +155,8 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   if (fs::is_directory(target_, ec))
     throw Error(target_.string() + ": cannot write: it is a directory");
   // A hidden name in the same folder, unique per process and call.
-  temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) +
-                    "." + std::to_string(temp_counter++));
+  temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) + "." +
+                    std::to_string(temp_counter++));
   int open_errno = 0;
   {
     std::lock_guard lock(temporaries_mutex);

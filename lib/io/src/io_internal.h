@@ -140,13 +140,13 @@ struct DracoCounts {
 std::optional<DracoCounts> read_draco_counts(std::span<const std::uint8_t> data);
 
 struct DracoAttributeInput {
-  std::string name;           // POSITION, NORMAL, TEXCOORD_0, ..., _CUSTOM
-  const AccessorData* data;   // the vertex data
+  std::string name;          // POSITION, NORMAL, TEXCOORD_0, ..., _CUSTOM
+  const AccessorData* data;  // the vertex data
 };
 struct DracoEncoded {
-  std::vector<std::uint8_t> bytes;         // the compressed bufferView
-  std::vector<int> attribute_ids;          // Draco unique id per input attribute
-  std::vector<AccessorData> decoded;       // what a decoder gets back, per input attribute
+  std::vector<std::uint8_t> bytes;    // the compressed bufferView
+  std::vector<int> attribute_ids;     // Draco unique id per input attribute
+  std::vector<AccessorData> decoded;  // what a decoder gets back, per input attribute
   std::size_t decoded_index_count = 0;
   std::uint32_t decoded_min_index = 0;
   std::uint32_t decoded_max_index = 0;

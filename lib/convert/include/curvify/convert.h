@@ -29,7 +29,6 @@
 
 namespace curvify {
 
-
 // Adaptive: split edges where the deviation (math.md, "Adaptive refinement") exceeds the
 // tolerance. Compact: adaptive, then take out the vertices inside input triangles that the
 // tolerance does not need, by retriangulating their ring or merging them with a neighbour
@@ -127,9 +126,9 @@ Vec3 blend_position(const Vec3& p0, const Vec3& p1, const Vec3& p2, double w1, d
 // The limits refine_triangles and refine_lines work to.
 struct RefineParams {
   Geometry geometry = Geometry::hyperbolic;
-  double radius = 1;                                              // source units
-  double tolerance = 1e-3;                                        // source units, > 0
-  double max_edge = std::numeric_limits<double>::infinity();      // source units
+  double radius = 1;                                                    // source units
+  double tolerance = 1e-3;                                              // source units, > 0
+  double max_edge = std::numeric_limits<double>::infinity();            // source units
   std::size_t max_triangles = std::numeric_limits<std::size_t>::max();  // for all patches
   // Adaptive mode: a triangle with the vertices of an earlier one (a copy, a reversed copy)
   // takes that triangle's refinement. False refines it like any face, through the shared-edge
@@ -154,7 +153,7 @@ struct RefinedPatch {
 // The output of refine_triangles: one RefinedPatch per input patch, in order.
 struct RefineResult {
   std::vector<RefinedPatch> patches;
-  double max_deviation = 0;  // source units, over every output triangle
+  double max_deviation = 0;                 // source units, over every output triangle
   std::size_t precision_limited_edges = 0;  // edges that float32 could not split further
   // What the input held besides a plain 2-manifold (all refined, none dropped).
   std::size_t nonmanifold_edges = 0;  // welded edges with 3 or more faces
