@@ -3,6 +3,8 @@
 add_library(curvify_convert
   src/convert.cpp
   src/placement.cpp
+  src/skins.cpp
+  src/animations.cpp
   src/meshes.cpp
   src/refine/build.cpp
   src/refine/cut.cpp

@@ -4,14 +4,19 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(curvify_io
   src/read.cpp
-  src/gltf_reader.cpp
+  src/gltf/read_gltf.cpp
+  src/gltf/container.cpp
+  src/gltf/json_checks.cpp
+  src/gltf/document.cpp
   src/gltf_writer.cpp
   src/accessor_layout.cpp
   src/draco_codec.cpp
   src/draco_header.cpp
   src/json_value.cpp
   src/uri.cpp
-  src/obj_reader.cpp
+  src/obj/obj_parse.cpp
+  src/obj/mtl.cpp
+  src/obj/obj_scene.cpp
   src/atomic_file.cpp
   src/referenced_files.cpp
   # CGAL is costly to compile (~40 s, 1.4 GB a translation unit): it lives in this one file.

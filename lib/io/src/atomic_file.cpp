@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 class Fd {
  public:
@@ -75,7 +77,8 @@ std::vector<std::uint8_t> read_file(const fs::path& file, std::uint64_t max_byte
   return bytes;
 }
 
-MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what) {
+MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std::string& what,
+                       Access access) {
   // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
   Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
@@ -95,6 +98,7 @@ MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std:
   if (p == MAP_FAILED) throw Error(what + ": cannot map: " + errno_text());
   data_ = static_cast<const std::uint8_t*>(p);
   size_ = std::size_t(size);
+  if (access == Access::sequential) ::madvise(p, size_, MADV_SEQUENTIAL);
 }
 
 MappedFile::~MappedFile() {
@@ -151,8 +155,8 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   if (fs::is_directory(target_, ec))
     throw Error(target_.string() + ": cannot write: it is a directory");
   // A hidden name in the same folder, unique per process and call.
-  temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) +
-                    "." + std::to_string(temp_counter++));
+  temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) + "." +
+                    std::to_string(temp_counter++));
   int open_errno = 0;
   {
     std::lock_guard lock(temporaries_mutex);
