@@ -230,6 +230,67 @@ TEST(Perspective, NearAndFarMapToMinusOneAndOne) {
   EXPECT_NEAR(ndc_depth(Geometry::elliptic, S, 3.0), 1.0, 1e-13);
 }
 
+// A hyperbolic far plane far beyond sinh's range (a file camera with zfar 10000 at R = 2 is
+// 5000 curved units): the matrix stays finite, still maps near to -1, orders depth, and is the
+// infinite-far limit a = -e^2n, b = -2 sinh(n) e^n. The direct sinh forms gave inf / inf = NaN.
+TEST(Perspective, HyperbolicFarPlaneBeyondOverflow) {
+  const Geometry g = Geometry::hyperbolic;
+  for (double far : {800.0, 5000.0, 1e300}) {
+    SCOPED_TRACE(far);
+    const Mat4 P = perspective(g, 1.0, 1.5, 0.05, far);
+    for (double v : P.m) EXPECT_TRUE(std::isfinite(v));
+    EXPECT_NEAR(P(2, 2), -std::exp(0.1), 1e-14);
+    EXPECT_NEAR(P(2, 3), -2 * std::sinh(0.05) * std::exp(0.05), 1e-15);
+    EXPECT_NEAR(ndc_depth(g, P, 0.05), -1.0, 1e-14);
+    EXPECT_LT(ndc_depth(g, P, 1.0), ndc_depth(g, P, 2.0));
+    EXPECT_LT(ndc_depth(g, P, 2.0), 1.0);
+  }
+  // Near and far close together and moderately far out: the same matrix as the sinh forms.
+  for (auto [n, f] : {std::pair{0.1, 0.1 + 1e-9}, std::pair{0.5, 0.7}, std::pair{3.0, 40.0}}) {
+    SCOPED_TRACE(f);
+    const Mat4 P = perspective(g, 1.0, 1.0, n, f);
+    const double a = -std::sinh(n + f) / std::sinh(f - n);
+    const double b = -2.0 * std::sinh(n) * std::sinh(f) / std::sinh(f - n);
+    EXPECT_NEAR(P(2, 2) / a, 1.0, f - n < 1e-6 ? 1e-6 : 1e-13);
+    EXPECT_NEAR(P(2, 3) / b, 1.0, f - n < 1e-6 ? 1e-6 : 1e-13);
+  }
+}
+
+// The reversed [0, 1] form: near at 1, far at 0, decreasing in between; the same clip x, y, w
+// as perspective(); hyperbolic: finite past sinh's range and, at 12 curvature radii on the axis,
+// distances 1e-6 apart still get different float depths (the standard form: the same one).
+TEST(Perspective, ReversedMapsNearToOneAndFarToZero) {
+  auto depth = [](Geometry g, const Mat4& P, double t) {
+    const Vec4 c = P * exp_map(g, {0, 0, -t}).v;
+    return c.z / c.w;
+  };
+  for (Geometry g : test::kAllGeometries) {
+    SCOPED_TRACE(geometry_name(g));
+    const Mat4 P = perspective_reversed(g, 1.0, 1.5, 0.1, 2.5);
+    const Mat4 S = perspective(g, 1.0, 1.5, 0.1, 2.5);
+    EXPECT_NEAR(depth(g, P, 0.1), 1.0, 1e-14);
+    EXPECT_NEAR(depth(g, P, 2.5), 0.0, 1e-14);
+    EXPECT_GT(depth(g, P, 1.0), depth(g, P, 1.1));
+    for (int i : {0, 1}) EXPECT_EQ(P(i, i), S(i, i));
+    EXPECT_EQ(P(3, 2), -1.0);
+    EXPECT_EQ(P(3, 3), 0.0);
+  }
+  const Geometry h = Geometry::hyperbolic;
+  for (double far : {800.0, 1e300}) {
+    const Mat4 P = perspective_reversed(h, 1.0, 1.0, 0.01, far);
+    for (double v : P.m) EXPECT_TRUE(std::isfinite(v)) << far;
+    EXPECT_NEAR(depth(h, P, 0.01), 1.0, 1e-13);
+  }
+  const Mat4 P = perspective_reversed(h, 1.0, 1.0, 0.01, 1e300);
+  const Mat4 S = perspective(h, 1.0, 1.0, 0.01, 1e300);
+  auto window_depth = [&](const Mat4& M, double t, bool reversed) {
+    const float d = float(depth(h, M, t));
+    return reversed ? d : 0.5f * d + 0.5f;
+  };
+  EXPECT_NE(window_depth(P, 12.0, true), window_depth(P, 12.0 + 1e-6, true));
+  EXPECT_EQ(window_depth(S, 12.0, false), window_depth(S, 12.0 + 1e-6, false));
+}
+
 TEST(Plane, ThroughThreeKnownPoints) {
   // The coordinate plane z = 0 through g and two points on the x and y axes.
   const Vec4 ns = plane_through(Geometry::spherical, origin(), {{1, 0, 0, 0}}, {{0, 1, 0, 0}});

@@ -1,4 +1,5 @@
-// Camera: view matrix (Eq. 26 transposed), perspective (Eq. 28 transposed), look-at frame.
+// Camera: view matrix (Eq. 26 transposed), perspective (Eq. 28 transposed) and its reversed
+// [0, 1] form, look-at frame.
 #include <array>
 
 #include "internal.h"
@@ -20,10 +21,16 @@ Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_cur
       a = -(n + f) / (f - n);
       b = -2.0 * n * f / (f - n);
       break;
-    case Geometry::hyperbolic:
-      a = -std::sinh(n + f) / std::sinh(f - n);
-      b = -2.0 * std::sinh(n) * std::sinh(f) / std::sinh(f - n);
+    case Geometry::hyperbolic: {
+      // sinh(n + f) / sinh(f - n) and sinh(f) / sinh(f - n) with numerator and denominator
+      // divided by e^f / 2: sinh overflows past 710 (a far plane of zfar 10000 at R = 2 gave
+      // inf / inf = NaN), these forms do not, and expm1 keeps f - n -> 0 exact. As f -> inf
+      // they tend to the infinite far plane a = -e^2n, b = -2 sinh(n) e^n.
+      const double span = std::expm1(-2.0 * (f - n));  // -(1 - e^-2(f-n)), never 0 for f > n
+      a = -std::exp(2.0 * n) * std::expm1(-2.0 * (n + f)) / span;
+      b = -2.0 * std::sinh(n) * std::exp(n) * std::expm1(-2.0 * f) / span;
       break;
+    }
     case Geometry::elliptic:
     case Geometry::spherical:
       a = -std::sin(n + f) / std::sin(f - n);
@@ -35,6 +42,40 @@ Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_cur
   P(1, 1) = 1.0 / sy;
   P(2, 2) = a;
   P(2, 3) = b;
+  P(3, 2) = -1.0;
+  return P;
+}
+
+Mat4 perspective_reversed(Geometry g, double fovy_radians, double aspect, double near_curved,
+                          double far_curved) {
+  const double n = near_curved, f = far_curved;
+  const double sy = std::tan(0.5 * fovy_radians), sx = aspect * sy;
+  // On the axis, depth = -A + B q(t) with q = c / s (1/t, coth t, cot t); q(n) -> 1, q(f) -> 0:
+  // B = 1 / (q(n) - q(f)) = s(n) s(f) / s(f - n), A = B q(f) = s(n) c(f) / s(f - n).
+  double A = 0, B = 0;
+  switch (g) {
+    case Geometry::euclidean:
+      A = n / (f - n);
+      B = n * f / (f - n);
+      break;
+    case Geometry::hyperbolic: {
+      // Divided by e^f / 2, as in perspective(): finite for any far plane.
+      const double span = std::expm1(-2.0 * (f - n));
+      B = std::sinh(n) * std::exp(n) * std::expm1(-2.0 * f) / span;
+      A = -std::sinh(n) * std::exp(n) * (1.0 + std::exp(-2.0 * f)) / span;
+      break;
+    }
+    case Geometry::elliptic:
+    case Geometry::spherical:
+      A = std::sin(n) * std::cos(f) / std::sin(f - n);
+      B = std::sin(n) * std::sin(f) / std::sin(f - n);
+      break;
+  }
+  Mat4 P;
+  P(0, 0) = 1.0 / sx;
+  P(1, 1) = 1.0 / sy;
+  P(2, 2) = A;
+  P(2, 3) = B;
   P(3, 2) = -1.0;
   return P;
 }

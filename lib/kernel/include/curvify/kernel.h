@@ -263,10 +263,24 @@ Mat4 view_matrix(Geometry g, const Isometry& camera);
 // y_clip = y / sy, z_clip = a z + b w, w_clip = -z, with sy = tan(fovy / 2), sx = aspect * sy;
 // a, b put the point at geodesic distance near_curved on the axis at depth -1 and far_curved at
 // +1 (Euclidean a = -(n+f)/(f-n), b = -2nf/(f-n); hyperbolic sinh in place of the lengths;
-// spherical and elliptic sin). Preconditions: 0 < fovy < pi, aspect > 0,
-// 0 < near < far (spherical and elliptic: far - near < pi and far < pi).
+// spherical and elliptic sin). Hyperbolic: overflow-free for any far plane (far = 1e300 gives
+// the infinite-far matrix a = -e^2n, b = -2 sinh(n) e^n). Preconditions: 0 < fovy < pi,
+// aspect > 0, 0 < near < far (spherical and elliptic: far - near < pi and far < pi;
+// hyperbolic: near below 350, where e^2n overflows).
 Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_curved,
                  double far_curved);
+
+// The perspective for a floating-point depth buffer with the clip range [0, 1]
+// (glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE)) and depth reversed: the point at near_curved on
+// the axis at depth 1, far_curved at 0 (depth test GREATER, cleared to 0). Along the axis the
+// depth is -A + B c(t) / s(t) (c / s = 1/t, coth t, cot t); hyperbolic, it falls like e^-2t
+// toward the far plane, where float keeps its relative precision, so distance is resolved to
+// about 2^-24 cosh^2 rho curved units at any distance, rho the point's geodesic distance from
+// the view axis (the standard form: 2^-24 sinh^2 t / (sinh(n) e^n)). Compose it with the view in
+// double: the clip z of a far point is a small difference of large camera-space coordinates.
+// Same clip x, y and w as perspective(); same preconditions.
+Mat4 perspective_reversed(Geometry g, double fovy_radians, double aspect, double near_curved,
+                          double far_curved);
 
 // A camera isometry at eye looking at target: columns right, up, back, eye, orthonormal in the
 // metric (Gram-Schmidt with metric_dot), back = -direction(eye, target) normalized, up the
