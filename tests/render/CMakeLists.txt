@@ -12,7 +12,7 @@ if(CURVIFY_SANITIZE)
   set(render_test_environment ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 endif()
 curvify_add_test(NAME render_tests
-  SOURCES render_test.cpp material_test.cpp test_scenes.cpp
+  SOURCES render_test.cpp material_test.cpp distance_test.cpp test_scenes.cpp
   LIBS curvify_render curvify_samples
   ${render_test_environment})
 

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -185,6 +186,100 @@ TEST_F(ViewCli, OrbitWritesNumberedFrames) {
                     " --size 48x48 --samples 1 --frames 3 --orbit");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+}
+
+// An image read back as 8-bit channels (RGB or RGBA).
+struct Pixels {
+  int width = 0, height = 0, channels = 0;
+  std::vector<unsigned char> data;
+  const unsigned char* at(int x, int y) const {
+    return &data[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels)];
+  }
+};
+Pixels read_pixels(const fs::path& file) {
+  Pixels p;
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) return p;
+  p.width = in->spec().width, p.height = in->spec().height, p.channels = in->spec().nchannels;
+  p.data.resize(std::size_t(p.width) * std::size_t(p.height) * std::size_t(p.channels));
+  in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT8, p.data.data());
+  return p;
+}
+// Pixels that differ from the background (the top-left corner's colour) by more than 8 levels.
+std::vector<bool> silhouette(const Pixels& p) {
+  std::vector<bool> mask(std::size_t(p.width) * std::size_t(p.height));
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x) {
+      int diff = 0;
+      for (int c = 0; c < 3; ++c)
+        diff = std::max(diff, std::abs(int(p.at(x, y)[c]) - int(p.data[std::size_t(c)])));
+      mask[std::size_t(y) * std::size_t(p.width) + std::size_t(x)] = diff > 8;
+    }
+  return mask;
+}
+
+// A converted file's camera renders in every geometry: the image through `--camera` shows the
+// model, and matches the one through --eye/--target/--fov at the camera's place (the camera
+// looks at the origin, whose geodesic from the eye is the image of the straight line, so both
+// views are the same). R = 3 keeps the eye (3.3 units out) inside the injective radius; a second
+// camera's znear of 5 units lies past the equator of the compact spaces and is capped there.
+TEST_F(ViewCli, FileCamerasRenderInEveryGeometry) {
+  SKIP_WITHOUT_GL();
+  Scene s = plain_model(PlainModel::bracket);
+  add_camera(s, {0.6, 1.2, 3.0}, {0, 0, 0}, 0.7, 0.1, 100);
+  add_camera(s, {0.6, 1.2, 3.0}, {0, 0, 0}, 0.7, 5.0, 0);
+  const fs::path in = dir_ / "bracket.gltf";
+  write_scene(s, in);
+  for (const char* g : {"euclidean", "hyperbolic", "elliptic", "spherical"}) {
+    SCOPED_TRACE(g);
+    const std::string common =
+        in.string() + " --geometry " + g + " --radius 3 --size 64x64 --samples 1 ";
+    const fs::path by_camera = dir_ / (std::string(g) + "-camera.png");
+    const fs::path by_eye = dir_ / (std::string(g) + "-eye.png");
+    Result r = run_view(common + "--camera 0 -o " + by_camera.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+    if (std::string(g) == "elliptic" || std::string(g) == "spherical") {
+      r = run_view(common + "--camera 1 -o " + (dir_ / "far-near.png").string());
+      ASSERT_EQ(r.code, 0) << r.output;
+      EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+    }
+    r = run_view(common + "--eye 0.6,1.2,3 --target 0,0,0 --fov " +
+                 std::to_string(0.7 * 180 / std::numbers::pi) + " --near 0.1 --far 100 -o " +
+                 by_eye.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::vector<bool> a = silhouette(read_pixels(by_camera)),
+                            b = silhouette(read_pixels(by_eye));
+    ASSERT_EQ(a.size(), 64u * 64u);
+    ASSERT_EQ(b.size(), a.size());
+    int both = 0, either = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) both += a[i] && b[i], either += a[i] || b[i];
+    EXPECT_GT(both, 64 * 64 / 20) << "the model fills part of the view";
+    EXPECT_GT(double(both) / either, 0.95) << "the camera sees what its eye and target see";
+  }
+}
+
+// A file camera whose far plane lies far beyond the radius (zfar 10000 at R = 2: 5000 curved
+// units) draws in hyperbolic space; a camera looking away from everything warns that the frame
+// draws nothing (exit 0: an empty view is not an error).
+TEST_F(ViewCli, FarPlaneBeyondOverflowDrawsAndEmptyFramesWarn) {
+  SKIP_WITHOUT_GL();
+  Scene s = plain_model(PlainModel::box);
+  add_camera(s, {0, 0.5, 3}, {0, 0, 0}, 0.8, 0.05, 10000);
+  add_camera(s, {0, 0.5, 3}, {0, 0.5, 6}, 0.8, 0.05, 10000);  // looking away
+  const fs::path in = dir_ / "box.gltf";
+  write_scene(s, in);
+  const std::string common =
+      in.string() + " --geometry hyperbolic --radius 2 --size 48x48 --samples 1 ";
+  Result r = run_view(common + "--camera 0 -o " + (dir_ / "far.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+  int covered = 0;
+  for (bool b : silhouette(read_pixels(dir_ / "far.png"))) covered += b;
+  EXPECT_GT(covered, 48 * 48 / 10);
+  r = run_view(common + "--camera 1 -o " + (dir_ / "away.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("draws nothing"), std::string::npos) << r.output;
 }
 
 TEST_F(ViewCli, GeometryConvertsInProcessAndCompareMakesAGrid) {

@@ -1,5 +1,6 @@
 #include "test_scenes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -175,6 +176,125 @@ double angular_radius(Geometry g, double r, double d) {
 
 double pixels_of_angle(double alpha, double yfov, int height) {
   return std::tan(alpha) / std::tan(yfov / 2) * height / 2;
+}
+
+namespace {
+
+// Appends an axis-aligned box (flat normals, 4 vertices a face, counter-clockwise outside).
+void append_box(const Vec3& lo, const Vec3& hi, std::vector<float>& p, std::vector<float>& n,
+                std::vector<std::uint32_t>& idx) {
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const Vec3 centre = (lo + hi) * 0.5, half = (hi - lo) * 0.5;
+  for (int a = 0; a < 3; ++a)
+    for (double side : {-1.0, 1.0}) {
+      const Vec3 normal = axes[a] * side;
+      const Vec3 u = axes[(a + 1) % 3] * side, v = axes[(a + 2) % 3];  // u x v = normal
+      const auto base = std::uint32_t(p.size() / 3);
+      for (const auto& [su, sv] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+        const Vec3 x{centre.x + half.x * (normal.x + su * u.x + sv * v.x),
+                     centre.y + half.y * (normal.y + su * u.y + sv * v.y),
+                     centre.z + half.z * (normal.z + su * u.z + sv * v.z)};
+        p.insert(p.end(), {float(x.x), float(x.y), float(x.z)});
+        n.insert(n.end(), {float(normal.x), float(normal.y), float(normal.z)});
+      }
+      idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+}
+
+// The quaternion of a rotation matrix given by its columns (Shepperd's method).
+Quat quaternion_of(const Vec3& x, const Vec3& y, const Vec3& z) {
+  const double m[3][3] = {{x.x, y.x, z.x}, {x.y, y.y, z.y}, {x.z, y.z, z.z}};
+  const double trace = m[0][0] + m[1][1] + m[2][2];
+  if (trace > 0) {
+    const double s = 2 * std::sqrt(1 + trace);
+    return {(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, s / 4};
+  }
+  if (m[0][0] > m[1][1] && m[0][0] > m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
+    return {s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s};
+  }
+  if (m[1][1] > m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
+    return {(m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s};
+  }
+  const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
+  return {(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4, (m[1][0] - m[0][1]) / s};
+}
+
+}  // namespace
+
+const char* plain_model_name(PlainModel model) {
+  switch (model) {
+    case PlainModel::box:
+      return "box";
+    case PlainModel::sphere:
+      return "sphere";
+    case PlainModel::bracket:
+      return "bracket";
+  }
+  return "model";
+}
+
+Scene plain_model(PlainModel model, bool with_material) {
+  std::vector<float> p, n;
+  std::vector<std::uint32_t> idx;
+  if (model == PlainModel::box) {
+    append_box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5}, p, n, idx);
+  } else if (model == PlainModel::bracket) {
+    append_box({-0.9, -0.5, -0.5}, {0.9, -0.2, 0.5}, p, n, idx);
+    append_box({-0.9, -0.2, -0.5}, {-0.6, 0.7, 0.5}, p, n, idx);
+  } else {
+    const int stacks = 24, slices = 48;
+    for (int i = 0; i <= stacks; ++i)
+      for (int j = 0; j <= slices; ++j) {
+        const double th = std::numbers::pi * i / stacks, ph = 2 * std::numbers::pi * j / slices;
+        const Vec3 u{std::sin(th) * std::sin(ph), std::cos(th), std::sin(th) * std::cos(ph)};
+        p.insert(p.end(), {float(0.6 * u.x), float(0.6 * u.y), float(0.6 * u.z)});
+        n.insert(n.end(), {float(u.x), float(u.y), float(u.z)});
+      }
+    idx = grid_indices(stacks, slices);
+  }
+  Scene s;
+  s.document.asset.version = "2.0";
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, p));
+  prim.attributes["NORMAL"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, n));
+  prim.indices = s.add_accessor(AccessorData::from_indices(idx));
+  if (with_material) {
+    tinygltf::Material m;
+    m.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};
+    m.pbrMetallicRoughness.metallicFactor = 0;
+    m.pbrMetallicRoughness.roughnessFactor = 0.5;
+    s.document.materials.push_back(m);
+    prim.material = 0;
+  }
+  s.document.meshes.emplace_back().primitives.push_back(prim);
+  s.document.nodes.emplace_back().mesh = 0;
+  s.document.scenes.emplace_back().nodes.push_back(0);
+  s.document.defaultScene = 0;
+  return s;
+}
+
+int add_camera(Scene& s, const Vec3& eye, const Vec3& target, double yfov, double znear,
+               double zfar) {
+  tinygltf::Camera cam;
+  cam.type = "perspective";
+  cam.perspective.yfov = yfov;
+  cam.perspective.znear = znear;
+  cam.perspective.zfar = zfar;
+  s.document.cameras.push_back(cam);
+  const Vec3 back = normalize(eye - target);
+  const Vec3 right = normalize(cross(Vec3{0, 1, 0}, back));
+  const Vec3 up = cross(back, right);
+  const Quat q = quaternion_of(right, up, back);
+  tinygltf::Node node;
+  node.camera = int(s.document.cameras.size() - 1);
+  node.translation = {eye.x, eye.y, eye.z};
+  node.rotation = {q.x, q.y, q.z, q.w};
+  s.document.nodes.push_back(node);
+  s.document.scenes[0].nodes.push_back(int(s.document.nodes.size() - 1));
+  return node.camera;
 }
 
 bool gl_available(std::string& why) {

@@ -55,6 +55,19 @@ double angular_radius(Geometry g, double r, double d);
 // The image-plane radius in pixels of a cone of half angle alpha around the view axis.
 double pixels_of_angle(double alpha, double yfov, int height);
 
+// Plain Euclidean models for the command-line tests (source units, centred at the origin, one
+// primitive with POSITION and flat or smooth NORMAL): a unit box, a sphere of radius 0.6, and an
+// L-shaped bracket (a CAD-like part of two boxes). White (roughness 0.5), or without a material
+// (the glTF default: white, metallic 1, roughness 1).
+enum class PlainModel { box, sphere, bracket };
+Scene plain_model(PlainModel model, bool with_material = true);
+const char* plain_model_name(PlainModel model);
+
+// A perspective camera node at `eye` (source units) looking at `target` with up +y; zfar 0:
+// infinite. Returns the camera's index.
+int add_camera(Scene& s, const Vec3& eye, const Vec3& target, double yfov, double znear,
+               double zfar);
+
 // True when EGL gives an OpenGL 3.3 context; else `why` says why (tests skip).
 bool gl_available(std::string& why);
 

@@ -50,6 +50,10 @@ std::filesystem::path numbered(const std::filesystem::path& out, int k) {
   return out.parent_path() / (out.stem().string() + digits + out.extension().string());
 }
 
+constexpr const char* kNothingDrawn =
+    "no part of the scene lies in view between the near and far planes (check --camera, "
+    "--eye/--target, --near/--far)";
+
 // Source coordinates (source units) of a curved point: the inverse of the exponential mapping.
 Vec3 source_point(const PosedScene& posed, const Point4& p) {
   return log_map(posed.geometry, p) * posed.radius;
@@ -75,6 +79,9 @@ int render_compare(const Options& o, const Scene& source, const RenderSettings& 
     const View view = choose_view(shared, scenes[i], posed, scene_bounds(scenes[i], posed));
     Renderer renderer(scenes[i], warn);
     images.push_back(renderer.render(posed, view, settings));
+    if (images.back().nothing_drawn)
+      warn(o.output.string() + ": the " + std::string(geometry_name(posed.geometry)) +
+           " cell draws nothing: " + kNothingDrawn);
     char label[96];
     std::snprintf(label, sizeof label, "%s  R=%.3g", std::string(geometry_name(posed.geometry)).c_str(),
                   posed.radius);
@@ -95,6 +102,7 @@ int render_frames(const Options& o, const Scene& scene, const RenderSettings& se
   std::string ext = o.output.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   const bool gif = ext == ".gif";
+  int empty = 0, first_empty = -1;
   for (int k = 0; k < n; ++k) {
     // Animations play along the sequence; the camera follows its path.
     const PosedScene posed = k == 0 ? first : pose_scene(scene, o.time + k / o.fps, {});
@@ -102,6 +110,7 @@ int render_frames(const Options& o, const Scene& scene, const RenderSettings& se
                       : o.fly ? fly_view(posed, start, bounds, k, n)
                               : start;
     Image image = renderer.render(posed, view, settings);
+    if (image.nothing_drawn && empty++ == 0) first_empty = k;
     if (o.frames == 0) {
       write(image, o.output);
     } else if (gif) {
@@ -117,6 +126,12 @@ int render_frames(const Options& o, const Scene& scene, const RenderSettings& se
       throw Failure{kOutput, e.what()};
     }
   }
+  if (empty && o.frames == 0)
+    warn(o.output.string() + ": the frame draws nothing: " + kNothingDrawn);
+  else if (empty)
+    warn(o.output.string() + ": " + std::to_string(empty) + " of " + std::to_string(n) +
+         " frames draw nothing (the first: frame " + std::to_string(first_empty) +
+         "): " + kNothingDrawn);
   return kOk;
 }
 

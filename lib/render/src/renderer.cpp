@@ -1,6 +1,8 @@
 // Stage 4: drawing a frame. Per draw the camera-relative matrix V * C * F is composed in double
 // and only then rounded to float (docs/math.md, Precision); lights go to camera space the same
-// way. Passes per geometry:
+// way, and per draw on to the primitive's stored frame with the eye, where the fragment shader
+// works (shaders.cpp). Hyperbolic fragments write their depth from the geodesic distance.
+// Passes per geometry:
 //   euclidean, hyperbolic  one pass;
 //   elliptic               p and -p in one depth range (points are diameters: every object is
 //                          seen twice, in front and behind; Sect. 7);
@@ -11,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string_view>
 
 #include "curvify/render.h"
 #include "gl.h"
@@ -87,6 +91,20 @@ struct Framebuffer {
   }
 };
 
+bool has_clip_control() {
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  if (major > 4 || (major == 4 && minor >= 5)) return true;
+  GLint count = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &count);
+  for (GLint i = 0; i < count; ++i) {
+    const char* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, GLuint(i)));
+    if (name && std::string_view(name) == "GL_ARB_clip_control") return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::optional<Shading> parse_shading(std::string_view name) {
@@ -112,15 +130,26 @@ struct Renderer::Impl {
   CurvedShader opaque, masked;  // without and with `discard` (alphaMode MASK)
   GpuScene gpu;
   Framebuffer multisampled, resolved, distance;
+  GLuint any_samples = 0;  // the query of Image::nothing_drawn
+  // Reversed [0, 1] depth needs glClipControl (OpenGL 4.5 or ARB_clip_control).
+  bool clip_control = false;
+  WarningSink warn;
+  bool warned_clip_control = false;
 
-  Impl(const Scene& s, const WarningSink& warn)
-      : scene(s), opaque(CurvedShader::build(false)), masked(CurvedShader::build(true)), gpu(s, warn) {}
+  Impl(const Scene& s, const WarningSink& w)
+      : scene(s),
+        opaque(CurvedShader::build(false)),
+        masked(CurvedShader::build(true)),
+        gpu(s, w),
+        clip_control(has_clip_control()),
+        warn(w) {}
   ~Impl() {
     multisampled.destroy();
     resolved.destroy();
     distance.destroy();
     opaque.destroy();
     masked.destroy();
+    if (any_samples) glDeleteQueries(1, &any_samples);
   }
 
   void draw_frame(const PosedScene& posed, const View& view, const RenderSettings& settings,
@@ -132,10 +161,21 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   const Geometry g = posed.geometry;
   const double L = curvature_sign(g);
   const double R = posed.radius;
+  // Hyperbolic depth is reversed (perspective_reversed): the standard form's resolution falls
+  // like sinh^2 d (z-fighting from about 5 R with a small near plane).
+  const bool reversed = g == Geometry::hyperbolic && clip_control;
+  if (g == Geometry::hyperbolic && !clip_control && !warned_clip_control && warn) {
+    warn(
+        "OpenGL lacks glClipControl (4.5 or ARB_clip_control): hyperbolic depth resolution "
+        "falls with distance (z-fighting from about 5 curvature radii)");
+    warned_clip_control = true;
+  }
 
   glViewport(0, 0, width, height);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(reversed ? GL_GREATER : GL_LESS);
+  if (clip_control)
+    glClipControl(GL_LOWER_LEFT, reversed ? GL_ZERO_TO_ONE : GL_NEGATIVE_ONE_TO_ONE);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
@@ -150,55 +190,59 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     const float clear[4] = {b[0] * b[3], b[1] * b[3], b[2] * b[3], b[3]};
     glClearBufferfv(GL_COLOR, 0, clear);
   }
-  glClearDepth(1);
+  glClearDepth(reversed ? 0 : 1);
   glClear(GL_DEPTH_BUFFER_BIT);
 
   const Mat4 V = view_matrix(g, view.world_from_camera);
-  const std::array<float, 16> P = to_float(projection_matrix(g, view, double(width) / height));
+  const double aspect = double(width) / height;
+  const Mat4 P = reversed ? perspective_reversed(g, view.yfov, aspect, view.near, view.far)
+                          : projection_matrix(g, view, aspect);
   const double max_path = view.far + (g == Geometry::spherical ? kPi : 0);
 
-  // Lights in camera space; without any, a headlight at the eye that gives the subject (at the
-  // focus distance) unit irradiance.
-  std::vector<float> position, direction, radiance, cone, range;
-  auto add_light = [&](const Vec4& p, const Vec4& d, std::array<double, 3> rgb, double cos_outer,
-                       double cos_inner, double range_curved) {
-    range.push_back(float(range_curved));
-    for (double c : {p.x, p.y, p.z, p.w}) position.push_back(float(c));
-    for (double c : {d.x, d.y, d.z, d.w}) direction.push_back(float(c));
-    for (double c : rgb) radiance.push_back(float(c));
-    cone.push_back(float(cos_outer));
-    cone.push_back(float(cos_inner));
+  // Lights in camera space (double); each draw carries them on to its stored frame. Without
+  // any, a headlight at the eye that gives the subject (at the focus distance) unit irradiance.
+  struct CameraLight {
+    Vec4 position, direction;
+    std::array<float, 3> radiance;
+    float cos_outer, cos_inner, range;  // cos_outer -2: a point light
   };
+  std::vector<CameraLight> lights;
   for (const Light& l : posed.lights) {
-    if (position.size() / 4 >= std::size_t(kMaxLights)) break;
+    if (lights.size() >= std::size_t(kMaxLights)) break;
     const double k = l.intensity / (R * R);  // attenuation is R^2 <Lv,Lv> in source units
     const bool spot = l.type == Light::Type::spot;
-    add_light((Isometry{V} * l.position).v, (Isometry{V} * l.direction).v,
-              {l.color[0] * k, l.color[1] * k, l.color[2] * k},
-              spot ? std::cos(l.outer_cone) : -2, spot ? std::cos(l.inner_cone) : -1, l.range / R);
+    lights.push_back({(Isometry{V} * l.position).v,
+                      (Isometry{V} * l.direction).v,
+                      {float(l.color[0] * k), float(l.color[1] * k), float(l.color[2] * k)},
+                      spot ? float(std::cos(l.outer_cone)) : -2.0f,
+                      spot ? float(std::cos(l.inner_cone)) : -1.0f,
+                      float(l.range / R)});
   }
-  if (position.empty()) {
-    const double a = attenuation(g, origin(), exp_map(g, Vec3{0, 0, -view.focus}));
-    add_light(origin().v, {0, 0, -1, 0}, {a, a, a}, -2, -1, 0);
+  if (lights.empty()) {
+    const float a = float(attenuation(g, origin(), exp_map(g, Vec3{0, 0, -view.focus})));
+    lights.push_back({origin().v, {0, 0, -1, 0}, {a, a, a}, -2.0f, -1.0f, 0.0f});
   }
-  const GLsizei lights = GLsizei(position.size() / 4);
+  const GLsizei light_count = GLsizei(lights.size());
+  std::vector<float> radiance, cone, range;
+  for (const CameraLight& l : lights) {
+    radiance.insert(radiance.end(), l.radiance.begin(), l.radiance.end());
+    cone.insert(cone.end(), {l.cos_outer, l.cos_inner});
+    range.push_back(l.range);
+  }
 
   // The frame's uniforms, in both program variants.
   for (const CurvedShader* program : {&opaque, &masked}) {
     const CurvedShader& s = *program;
     glUseProgram(s.program);
-    glUniformMatrix4fv(s.projection, 1, GL_FALSE, P.data());
     glUniform1f(s.curvature, float(L));
     glUniform1i(s.elliptic, g == Geometry::elliptic);
     glUniform1f(s.radius, float(R));
     glUniform1i(s.shading, mode);
     glUniform1f(s.depth_scale, float(1 / max_path));
-    glUniform1i(s.light_count, lights);
-    glUniform4fv(s.light_position, lights, position.data());
-    glUniform4fv(s.light_direction, lights, direction.data());
-    glUniform3fv(s.light_radiance, lights, radiance.data());
-    glUniform2fv(s.light_cone, lights, cone.data());
-    glUniform1fv(s.light_range, lights, range.data());
+    glUniform1i(s.light_count, light_count);
+    glUniform3fv(s.light_radiance, light_count, radiance.data());
+    glUniform2fv(s.light_cone, light_count, cone.data());
+    glUniform1fv(s.light_range, light_count, range.data());
     const float ambient = float(settings.ambient);
     glUniform3f(s.ambient, ambient, ambient, ambient);
     glUniform1f(s.exposure, float(settings.exposure));
@@ -207,14 +251,34 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   }
 
   const CurvedShader* current = nullptr;
+  std::vector<float> light_position(std::size_t(light_count) * 4),
+      light_direction(std::size_t(light_count) * 4);
   auto draw_one = [&](const Draw& d, const GpuPrimitive& prim, const Pass& pass) {
     const GpuMaterial& m = gpu.material(prim.material);
     const CurvedShader& s = m.alpha_mode == 1 ? masked : opaque;
     if (current != &s) glUseProgram(s.program);
     current = &s;
-    // The camera-relative matrix, composed in double: only it is rounded to float.
-    const std::array<float, 16> MV = to_float(V * d.world_from_stored.m, pass.anti);
+    // The camera-relative matrices, composed in double: only they are rounded to float.
+    const Mat4 camera_from_stored = V * d.world_from_stored.m;
+    const std::array<float, 16> MV = to_float(camera_from_stored, pass.anti);
+    const std::array<float, 16> clip = to_float(P * camera_from_stored, pass.anti);
     glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
+    glUniformMatrix4fv(s.clip, 1, GL_FALSE, clip.data());
+    glUniform1f(s.anti, float(pass.anti));
+    // The eye and the lights in the stored frame, where the fragment shader works.
+    const Isometry stored_from_camera = inverse(g, Isometry{camera_from_stored});
+    const Vec4 eye = (stored_from_camera * origin()).v;
+    glUniform4f(s.eye, float(eye.x), float(eye.y), float(eye.z), float(eye.w));
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const Vec4 lp = stored_from_camera.m * lights[i].position;
+      const Vec4 ld = stored_from_camera.m * lights[i].direction;
+      const float pf[4] = {float(lp.x), float(lp.y), float(lp.z), float(lp.w)};
+      const float df[4] = {float(ld.x), float(ld.y), float(ld.z), float(ld.w)};
+      std::copy_n(pf, 4, &light_position[i * 4]);
+      std::copy_n(df, 4, &light_direction[i * 4]);
+    }
+    glUniform4fv(s.light_position, light_count, light_position.data());
+    glUniform4fv(s.light_direction, light_count, light_direction.data());
     glUniform1f(s.path_offset, float(pass.path_offset));
     glUniform4fv(s.base_color, 1, m.base_color.data());
     glUniform3fv(s.emissive, 1, m.emissive.data());
@@ -290,6 +354,8 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   }
   glBindVertexArray(0);
   glDepthRange(0, 1);
+  glDepthFunc(GL_LESS);
+  if (clip_control) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
   glUseProgram(0);
   gl::check("drawing a frame");
 }
@@ -336,18 +402,21 @@ Image Renderer::render(const PosedScene& posed, const View& view, const RenderSe
   };
 
   const int mode = int(settings.shading);
+  if (!impl_->any_samples) glGenQueries(1, &impl_->any_samples);
   impl_->resolved.ensure(w, h, 1, GL_RGBA16F, true);
+  if (samples > 1) impl_->multisampled.ensure(w, h, samples, GL_RGBA16F, true);
+  glBindFramebuffer(GL_FRAMEBUFFER, samples > 1 ? impl_->multisampled.fbo : impl_->resolved.fbo);
+  glBeginQuery(GL_ANY_SAMPLES_PASSED, impl_->any_samples);
+  impl_->draw_frame(posed, view, settings, mode, w, h);
+  glEndQuery(GL_ANY_SAMPLES_PASSED);
   if (samples > 1) {
-    impl_->multisampled.ensure(w, h, samples, GL_RGBA16F, true);
-    glBindFramebuffer(GL_FRAMEBUFFER, impl_->multisampled.fbo);
-    impl_->draw_frame(posed, view, settings, mode, w, h);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->multisampled.fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, impl_->resolved.fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  } else {
-    glBindFramebuffer(GL_FRAMEBUFFER, impl_->resolved.fbo);
-    impl_->draw_frame(posed, view, settings, mode, w, h);
   }
+  GLuint any = 0;
+  glGetQueryObjectuiv(impl_->any_samples, GL_QUERY_RESULT, &any);
+  image.nothing_drawn = any == 0;
   glBindFramebuffer(GL_READ_FRAMEBUFFER, impl_->resolved.fbo);
   read_back(image.rgba, GL_RGBA, 4);
 

@@ -7,7 +7,10 @@
 // - dot products, normalization and directions use the metric <u,v> = u^T J v
 //   (Lorentzian in hyperbolic space) and direction = to - L <from,to> from;
 // - a point light's radiance is divided by the attenuation <Lv,Lv> (sin^2 d, sinh^2 d, d^2).
-// Everything is in camera space: the eye is the origin g = (0,0,0,1).
+// Clip positions are camera-relative (one float matrix composed in double); shading runs in the
+// primitive's stored frame, with the eye and the lights carried there in double: a point far from
+// the eye is as well conditioned there as the stored data, while in camera space its coordinates
+// grow like e^d and <p,p> cancels (hyperbolic lighting failed beyond about 8 R).
 #include "shaders.h"
 
 #include <string>
@@ -19,8 +22,8 @@ namespace curvify {
 namespace {
 
 const char* kVertexSource = R"(#version 330 core
-uniform mat4 model_view;   // anti * V * C * F, camera-relative
-uniform mat4 projection;
+uniform mat4 clip;         // P * anti * V * C * F, composed in double (camera-relative)
+uniform float anti;        // the drawn representative: anti * p (elliptic and spherical copies)
 
 layout(location = 0) in vec4 position4;
 layout(location = 1) in vec4 normal4;
@@ -30,7 +33,8 @@ layout(location = 4) in vec4 color0;
 layout(location = 5) in vec4 tangent4;    // _TANGENT4D
 layout(location = 6) in float handedness;  // TANGENT.w
 
-out vec4 v_position;  // camera space, drawn representative
+// In the primitive's stored frame, as drawn (times anti): shading happens there.
+out vec4 v_position;
 out vec4 v_normal;
 out vec4 v_tangent;
 out float v_handedness;
@@ -39,14 +43,14 @@ out vec2 v_uv1;
 out vec4 v_color;
 
 void main() {
-  v_position = model_view * position4;
-  v_normal = model_view * normal4;  // an isometry carries tangent vectors like points
-  v_tangent = model_view * tangent4;
+  v_position = anti * position4;
+  v_normal = anti * normal4;  // -p's tangent space carries -n: the same surface side
+  v_tangent = anti * tangent4;
   v_handedness = handedness;
   v_uv0 = texcoord0;
   v_uv1 = texcoord1;
   v_color = color0;
-  gl_Position = projection * v_position;
+  gl_Position = clip * position4;
 }
 )";
 
@@ -59,6 +63,9 @@ uniform float path_offset;  // curved units added to the eye path (spherical far
 uniform float radius;       // source units per curved unit
 uniform int shading;        // 0 lit, 1 unlit, 2 normals, 3 depth, 4 distance (AOV)
 uniform float depth_scale;
+uniform mat4 model_view;    // anti * V * C * F: stored frame -> camera (normals shading)
+uniform float anti;
+uniform vec4 eye;           // the eye in the stored frame: (V C F)^-1 g
 
 // The material's textures, one slot each (shaders.h, TextureSlot): base colour and emission
 // (sRGB), metallic-roughness, occlusion and normal (linear). Each has its texture coordinate set
@@ -82,7 +89,7 @@ uniform bool has_normals;
 uniform bool has_tangents;
 
 uniform int light_count;
-uniform vec4 light_position[MAX_LIGHTS];   // camera space
+uniform vec4 light_position[MAX_LIGHTS];   // stored frame, like the eye
 uniform vec4 light_direction[MAX_LIGHTS];  // spot axis, tangent at the light
 uniform vec3 light_radiance[MAX_LIGHTS];   // colour * intensity / R^2
 uniform vec2 light_cone[MAX_LIGHTS];       // cos outer, cos inner; x < -1.5 for point lights
@@ -101,8 +108,6 @@ in vec2 v_uv1;
 in vec4 v_color;
 
 out vec4 frag_color;
-
-const vec4 eye = vec4(0.0, 0.0, 0.0, 1.0);
 
 // <a, b> = a^T J b, J = diag(1, 1, 1, L); Euclidean vectors have w = 0.
 float mdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
@@ -124,13 +129,18 @@ vec4 direction(vec4 from, vec4 to) {
                           : to - curvature * mdot(from, to) * from;
 }
 
-// Geodesic length from the eye to the drawn point, curved units. Ratio forms: they need no
-// normalization of p (p and any positive multiple give the same value).
+// Geodesic length from the eye to the drawn point p (on the geometry), curved units, in the
+// stored frame: c = <p, eye> and s = |direction(p, eye)| are cos d and sin d (-cosh d and
+// sinh d). Hyperbolic: asinh(s) near the eye, acosh(cosh d) beyond d = 1.3 (s = <t, t> is a
+// difference of large squares where p is far from the stored origin; cosh d is one dot product):
+// the distance keeps float's relative precision at any distance.
 float eye_path(vec4 p) {
-  float r = length(p.xyz);
-  if (curvature > 0.0) return atan(r, p.w) + path_offset;
-  if (curvature < 0.0) return atanh(min(r / p.w, 0.99999994));
-  return r / p.w;
+  if (curvature == 0.0) return length(eye.xyz - p.xyz);
+  float c = mdot(p, eye);
+  vec4 t = eye - curvature * c * p;
+  float s = sqrt(max(mdot(t, t), 0.0));
+  if (curvature > 0.0) return atan(s, c) + path_offset;
+  return -c < 2.0 ? asinh(s) : acosh(-c);
 }
 
 // The 4D cross product: orthogonal (plain dot) to a, b and c.
@@ -140,7 +150,7 @@ vec4 cross4(vec4 a, vec4 b, vec4 c) {
 }
 // The metric-orthogonal complement of p, n and t in 4D (the bitangent direction): cross4 is
 // orthogonal in the plain dot product, and J^-1 = J for L = +-1 makes it so in the metric.
-// At the eye it is cross(n, t), glTF's bitangent before the handedness.
+// At the origin it is cross(n, t), glTF's bitangent before the handedness.
 vec4 metric_cross(vec4 p, vec4 n, vec4 t) {
   vec4 c = cross4(p, n, t);
   return vec4(c.xyz, curvature * c.w);
@@ -235,13 +245,13 @@ void main() {
 #endif
   if (alpha_mode == 0) base.a = 1.0;
 
-  float path = eye_path(v_position);
+  vec4 p = to_geometry(v_position);
+  float path = eye_path(p);
   if (shading == 4) {
     frag_color = vec4(path * radius);
     return;
   }
 
-  vec4 p = to_geometry(v_position);
   // Back along the viewing ray toward the eye (for every t in (0, pi), also past the equator).
   vec4 view = unit(direction(p, eye));
   vec4 n;
@@ -257,8 +267,8 @@ void main() {
   if (has_map[NORMAL] && shading != 3) n = mapped_normal(p, n);
 
   vec3 color;
-  if (shading == 2) {
-    color = n.xyz * 0.5 + 0.5;
+  if (shading == 2) {  // the camera-space normal: model_view = anti V C F, n drawn (anti n)
+    color = (anti * (model_view * n)).xyz * 0.5 + 0.5;
   } else if (shading == 3) {
     color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
   } else if (shading == 1 || unlit) {
@@ -322,7 +332,9 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   }
   auto at = [&](const char* name) { return glGetUniformLocation(s.program, name); };
   s.model_view = at("model_view");
-  s.projection = at("projection");
+  s.clip = at("clip");
+  s.anti = at("anti");
+  s.eye = at("eye");
   s.curvature = at("curvature");
   s.path_offset = at("path_offset");
   s.radius = at("radius");

@@ -27,8 +27,9 @@ struct CurvedShader {
   GLuint program = 0;
 
   // Vertex stage.
-  GLint model_view = -1;  // anti * V * C * F, composed in double on the CPU, sent as float
-  GLint projection = -1;  // the geometry's perspective (Eq. 28 transposed)
+  GLint clip = -1;        // P * anti * V * C * F, composed in double on the CPU, sent as float
+  GLint model_view = -1;  // anti * V * C * F (normals shading: stored frame -> camera)
+  GLint anti = -1;        // +1, or -1 for the antipodal / far copy (the drawn representative)
   // Geometry and pass.
   GLint curvature = -1;    // L: +1 elliptic and spherical, -1 hyperbolic, 0 Euclidean
   GLint elliptic = -1;     // antipodes identified
@@ -36,6 +37,9 @@ struct CurvedShader {
   GLint radius = -1;       // source units per curved unit
   GLint shading = -1;      // ShaderMode
   GLint depth_scale = -1;  // depth shading: grey = 1 - path * depth_scale (curved units)
+  // The eye in the primitive's stored frame, (V C F)^-1 g: shading runs in that frame, where the
+  // drawn points are as well conditioned as the stored data (camera space is not, far out).
+  GLint eye = -1;
   // Material.
   GLint base_color = -1, emissive = -1, metallic = -1, roughness = -1;
   // Texture slots (arrays of kTextureSlots): sampler units, flags, coordinate sets, and the
@@ -43,7 +47,7 @@ struct CurvedShader {
   GLint maps = -1, has_map = -1, map_uv = -1, map_transform = -1;
   GLint normal_scale = -1, occlusion_strength = -1;
   GLint alpha_mode = -1, alpha_cutoff = -1, unlit = -1, has_normals = -1, has_tangents = -1;
-  // Lights, in camera space.
+  // Lights, in the primitive's stored frame (like the eye).
   GLint light_count = -1, light_position = -1, light_direction = -1, light_radiance = -1,
         light_cone = -1, light_range = -1;
   GLint ambient = -1, exposure = -1, fog_distance = -1, fog_color = -1;

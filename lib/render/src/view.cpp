@@ -41,7 +41,7 @@ void fit_depth(Geometry g, double dist, double r, View& view) {
     view.far = kPi - view.near;
   } else {
     view.far = std::max(dist + 2 * r, 1.01 * view.near);
-    view.far = std::min(view.far, 700.0);  // sinh overflows past 710
+    view.far = std::min(view.far, 700.0);  // float camera coordinates overflow long before
   }
 }
 
@@ -115,6 +115,9 @@ View camera_view(const PosedScene& posed, const SceneCamera& camera, const Bound
   fit_depth(g, dist, bounds.radius, view);
   if (camera.znear > 0) view.near = camera.znear / posed.radius;
   if (camera.zfar > 0) view.far = camera.zfar / posed.radius;
+  // A near plane written for a Euclidean scale can lie past the equator of a small compact
+  // space, where the projection has no far side left: at most pi / 4 there (far pi - near).
+  if (compact(g)) view.near = std::min(view.near, kPi / 4);
   if (compact(g)) view.far = std::min(view.far, kPi - view.near);
   view.far = std::max(view.far, 1.01 * view.near);
   return view;

@@ -117,7 +117,8 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed);
 View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect);
 
 // The view through one of the scene's cameras; zfar 0 (infinite) takes a far plane that holds
-// the bounds.
+// the bounds. Elliptic and spherical: the near plane at most pi / 4 curved units (a znear meant
+// for a Euclidean scale may lie past the equator), the far plane at most pi - near.
 View camera_view(const PosedScene& posed, const SceneCamera& camera, const Bounds& bounds);
 
 // A view from eye toward target with up, given in the source's Euclidean coordinates and ported
@@ -189,6 +190,7 @@ struct Image {
   int height = 0;
   std::vector<float> rgba;   // width * height * 4
   std::vector<float> depth;  // width * height, or empty
+  bool nothing_drawn = false;  // no fragment of the scene reached the frame (all clipped or culled)
 
   const float* pixel(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
   float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
