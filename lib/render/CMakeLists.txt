@@ -17,6 +17,7 @@ add_library(curvify_render
   src/shaders.cpp
   src/gpu_scene.cpp
   src/renderer.cpp
+  src/look.cpp
   src/image.cpp)
 add_library(curvify::render ALIAS curvify_render)
 target_include_directories(curvify_render PUBLIC include PRIVATE src)

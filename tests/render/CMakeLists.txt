@@ -12,13 +12,13 @@ if(CURVIFY_SANITIZE)
   set(render_test_environment ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 endif()
 curvify_add_test(NAME render_tests
-  SOURCES render_test.cpp material_test.cpp distance_test.cpp test_scenes.cpp
+  SOURCES render_test.cpp material_test.cpp distance_test.cpp look_test.cpp test_scenes.cpp
   LIBS curvify_render curvify_samples
   ${render_test_environment})
 
 if(TARGET curvify-view AND TARGET curvify_io)
   curvify_add_test(NAME view_cli_tests
-    SOURCES cli_test.cpp test_scenes.cpp
+    SOURCES cli_test.cpp preview_test.cpp test_scenes.cpp
     LIBS curvify_render curvify_io curvify_scene curvify_tinygltf OpenImageIO::OpenImageIO)
   target_compile_definitions(view_cli_tests PRIVATE CURVIFY_VIEW_EXE="$<TARGET_FILE:curvify-view>")
   add_dependencies(view_cli_tests curvify-view)

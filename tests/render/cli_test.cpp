@@ -1,66 +1,18 @@
 // curvify-view as a pipeline sees it: exit codes and one-line messages for bad input, images
 // that OpenImageIO reads back, atomic writes, and the window under xvfb-run.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <OpenImageIO/imageio.h>
-
-#include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <numbers>
-#include <vector>
 
 #include "curvify/io.h"
-#include "test_scenes.h"
+#include "view_cli.h"
 
 namespace curvify::testing {
 namespace {
 
-namespace fs = std::filesystem;
-
-// Tests that render skip, with the reason, where no EGL context can be made.
-#define SKIP_WITHOUT_GL()                                                        \
-  do {                                                                           \
-    std::string why;                                                             \
-    if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3: " << why; \
-  } while (0)
-
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-// xvfb-run around the viewer. CURVIFY_SANITIZER_PRELOAD (set by scripts/test.sh --sanitize)
-// keeps Mesa's GLX driver loaded: libGL unloads it at exit, and LeakSanitizer, no longer able
-// to scan the driver's globals, would report the blocks they still point to as leaks.
-const char* const kXvfb = "xvfb-run -a -s '-screen 0 640x480x24' env LD_PRELOAD=\"${CURVIFY_SANITIZER_PRELOAD:-}\"";
-
-Result run_view(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " '" CURVIFY_VIEW_EXE "' " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), int(buffer.size()), pipe)) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-class ViewCli : public ::testing::Test {
+class ViewCli : public ViewCliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("curvify-view-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A hyperbolic sphere in front of the origin, with one camera at the origin.
   std::string curved_file() {
     Scene s = curved_scene(Geometry::hyperbolic, 1.0);
@@ -97,8 +49,6 @@ class ViewCli : public ::testing::Test {
     write_scene(s, file);
     return file.string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ViewCli, RendersACurvedFileToPng) {
@@ -172,8 +122,9 @@ TEST_F(ViewCli, NoOpenGlIsItsOwnError) {
 
 TEST_F(ViewCli, BadOptionsAreUsageErrors) {
   const std::string in = curved_file();
-  for (const char* bad : {"--size 12", "--shading shiny", "--eye 1,2,3", "--aov depth",
-                          "--geometry flat", "--background 1,2", "--orbit"}) {
+  for (const char* bad :
+       {"--size 12", "--shading shiny", "--eye 1,2,3", "--aov depth", "--geometry flat",
+        "--background 1,2", "--orbit", "--exposure 0", "--exposure bright"}) {
     const Result r = run_view(in + " -o " + (dir_ / "x.png").string() + " " + bad);
     EXPECT_EQ(r.code, 1) << bad << ": " << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
@@ -186,36 +137,6 @@ TEST_F(ViewCli, OrbitWritesNumberedFrames) {
                     " --size 48x48 --samples 1 --frames 3 --orbit");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
-}
-
-// An image read back as 8-bit channels (RGB or RGBA).
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  std::vector<unsigned char> data;
-  const unsigned char* at(int x, int y) const {
-    return &data[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * std::size_t(channels)];
-  }
-};
-Pixels read_pixels(const fs::path& file) {
-  Pixels p;
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) return p;
-  p.width = in->spec().width, p.height = in->spec().height, p.channels = in->spec().nchannels;
-  p.data.resize(std::size_t(p.width) * std::size_t(p.height) * std::size_t(p.channels));
-  in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::UINT8, p.data.data());
-  return p;
-}
-// Pixels that differ from the background (the top-left corner's colour) by more than 8 levels.
-std::vector<bool> silhouette(const Pixels& p) {
-  std::vector<bool> mask(std::size_t(p.width) * std::size_t(p.height));
-  for (int y = 0; y < p.height; ++y)
-    for (int x = 0; x < p.width; ++x) {
-      int diff = 0;
-      for (int c = 0; c < 3; ++c)
-        diff = std::max(diff, std::abs(int(p.at(x, y)[c]) - int(p.data[std::size_t(c)])));
-      mask[std::size_t(y) * std::size_t(p.width) + std::size_t(x)] = diff > 8;
-    }
-  return mask;
 }
 
 // A converted file's camera renders in every geometry: the image through `--camera` shows the
@@ -395,7 +316,8 @@ TEST_F(ViewWindow, ScreenshotKeyWritesTheOutput) {
   r = run_view(run + " --keys '.,p,esc'", xvfb);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot)) << r.output;
-  EXPECT_NE(r.output.find("screenshot written to"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("curvify-view: screenshot written to"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << "an informational line: " << r.output;
 }
 
 TEST_F(ViewCli, KeysNeedTheWindowAndKnownKeys) {

@@ -1,5 +1,6 @@
 // Regression images: a few sample assets converted in-process (no refinement, fixed radius) and
-// rendered small, compared with stored references through OpenImageIO's compare. Regenerate the
+// rendered small as curvify-view would (default view, auto exposure, ACES filmic), compared with
+// stored references through OpenImageIO's compare. Regenerate the
 // references after an intended change with CURVIFY_UPDATE_REFERENCES=1 (and look at them).
 #include <gtest/gtest.h>
 
@@ -50,7 +51,9 @@ TEST_P(Reference, MatchesTheStoredImage) {
   rs.width = rs.height = 128;
   rs.samples = 4;
   rs.shading = sample.shading;
+  rs.tone_map = ToneMap::aces_filmic;  // as curvify-view writes PNG: auto exposure, ACES filmic
   Renderer renderer(scene);
+  rs.exposure = auto_exposure(renderer, posed, view, rs);
   const Image image = renderer.render(posed, view, rs);
 
   const fs::path reference = fs::path(CURVIFY_SOURCE_DIR) / "tests" / "render" / "references" /

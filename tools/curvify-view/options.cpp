@@ -75,8 +75,8 @@ Options parse_options(int argc, char** argv) {
       "Exit codes: 0 ok, 1 usage, 2 input (unreadable, not curved, no such camera), "
       "3 no OpenGL, 4 cannot write the output."};
   app.set_version_flag("--version", std::string("curvify-view 0.1.0"));
-  std::string size = "512x512", background, shading = "lit", eye, target, up, geometry_name,
-              aov, compare;
+  std::string size = "512x512", background, shading = "lit", eye, target, up, geometry_name, aov,
+              compare, exposure = "auto";
   app.add_option("file", o.input, "Input .gltf/.glb (curved; or Euclidean with --geometry)")
       ->required();
   app.add_option("-o,--output", o.output,
@@ -86,7 +86,11 @@ Options parse_options(int argc, char** argv) {
   app.add_option("--samples", o.samples, "MSAA samples per pixel")->capture_default_str();
   app.add_option("--shading", shading, "lit | unlit | normals | depth")->capture_default_str();
   app.add_option("--ambient", o.ambient, "Ambient light, times the base colour")->capture_default_str();
-  app.add_option("--exposure", o.exposure, "Scales lit radiance")->capture_default_str();
+  app.add_option("--exposure", exposure,
+                 "auto, or a number: scales lit radiance before the ACES filmic tone map of "
+                 ".png/.jpg/.gif output (auto: the 95th percentile of the lit luminance maps to "
+                 "1; .exr stays linear and unscaled)")
+      ->capture_default_str();
   app.add_option("--fog", o.fog, "Fog: colour tends to the background as 1 - exp(-path/DIST), source units");
   app.add_option("--camera", o.camera, "The file's camera, by index or name");
   app.add_option("--eye", eye, "Eye X,Y,Z in source coordinates (ported with the file's mapping)");
@@ -119,7 +123,7 @@ Options parse_options(int argc, char** argv) {
                  "With --window: scripted key presses, one a frame, e.g. 'w*10,2,p': "
                  "w a s d q e (held for the frame), 1-4, +, -, p, esc, '.' (no key); "
                  "KEY*N repeats it N frames; moves then use a fixed 1/30 s step");
-  app.add_flag("-q,--quiet", o.quiet, "No warnings");
+  app.add_flag("-q,--quiet", o.quiet, "No warnings and no informational lines");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -140,6 +144,12 @@ Options parse_options(int argc, char** argv) {
     for (std::size_t i = 0; i < b.size(); ++i) o.background[i] = float(b[i]);
   }
   if (o.samples < 1 || o.samples > 64) throw Failure{kUsage, "--samples must be 1..64"};
+  if (exposure != "auto") {
+    const std::vector<double> e = numbers(exposure, "--exposure");
+    if (e.size() != 1 || !(e[0] > 0))
+      throw Failure{kUsage, "--exposure wants auto or a positive number, got '" + exposure + "'"};
+    o.exposure = e[0];
+  }
   const std::optional<Shading> s = parse_shading(shading);
   if (!s) throw Failure{kUsage, "--shading: '" + shading + "' is not lit, unlit, normals or depth"};
   o.shading = *s;

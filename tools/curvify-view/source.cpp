@@ -119,8 +119,10 @@ View choose_view(const Options& options, const Scene& scene, const PosedScene& p
   } else if (options.eye) {
     view = look_at_view(posed, *options.eye, *options.target, options.up.value_or(Vec3{0, 1, 0}),
                         yfov, bounds);
-  } else {
-    view = default_view(posed, bounds, yfov, aspect);
+  } else {  // without --fov, compact spaces widen the view to frame the scene
+    view =
+        default_view(posed, bounds,
+                     options.fov_degrees ? yfov : framing_fov(posed, bounds, yfov, aspect), aspect);
   }
   const double R = posed.radius;
   if (options.near) view.near = *options.near / R;

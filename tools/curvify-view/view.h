@@ -36,7 +36,7 @@ struct Options {
   int samples = 4;
   Shading shading = Shading::lit;
   double ambient = 0.03;
-  double exposure = 1;
+  std::optional<double> exposure;      // nullopt: auto (auto_exposure)
   double fog = 0;                      // source units, 0: none
   std::string camera;                  // index or name
   std::optional<Vec3> eye, target, up;
@@ -57,8 +57,11 @@ struct Options {
   // --keys: scripted key presses for --window, one entry a frame ("w", "1", "+", "p", "esc";
   // "" for a frame without a key), for demos and tests.
   std::vector<std::string> keys;
-  bool quiet = false;
+  bool quiet = false;  // no warnings and no informational lines
 };
+
+// True for outputs that hold linear radiance (.exr): no exposure, no tone map.
+bool linear_output(const std::filesystem::path& output);
 
 // "w*3,.,2" -> {"w", "w", "w", "", "2"}; throws Failure{kUsage} naming an unknown key.
 std::vector<std::string> parse_key_script(const std::string& script);
@@ -79,7 +82,8 @@ bool can_convert();  // built with curvify_convert
 View choose_view(const Options& options, const Scene& scene, const PosedScene& posed,
                  const Bounds& bounds);
 
-// Interactive window (GLFW). Returns the exit code.
-int run_window(const Options& options, Scene scene, const WarningSink& warn);
+// Interactive window (GLFW). `info` prints informational lines. Returns the exit code.
+int run_window(const Options& options, Scene scene, const WarningSink& warn,
+               const WarningSink& info);
 
 }  // namespace curvify::view

@@ -17,7 +17,7 @@
 namespace curvify::view {
 
 #ifndef CURVIFY_VIEW_WINDOW
-int run_window(const Options&, Scene, const WarningSink&) {
+int run_window(const Options&, Scene, const WarningSink&, const WarningSink&) {
   throw Failure{kNoGl, "--window: this build has no GLFW"};
 }
 #else
@@ -36,6 +36,7 @@ struct State {
   bool dragging = false;
   double mouse_x = 0, mouse_y = 0;
   int screenshots = 0;
+  bool measure_exposure = true;  // auto exposure: measured on the first frame and after a switch
 };
 
 // A --keys name as a GLFW key; GLFW_KEY_UNKNOWN for "" (a frame without a key).
@@ -78,9 +79,17 @@ void switch_geometry(State& st, const Options& o, Geometry g, double R, const Wa
   st.view = look_at_view(st.posed, eye_src, ahead_src, Vec3{0, 1, 0}, yfov, st.bounds);
   st.geometry = g;
   st.radius = st.posed.radius;
+  st.measure_exposure = true;
 }
 
-void screenshot(State& st, const Options& o, const RenderSettings& settings, const WarningSink& warn) {
+// The window's settings for an image file: EXR holds the linear radiance, unscaled.
+RenderSettings for_file(RenderSettings s, const std::filesystem::path& file) {
+  if (linear_output(file)) s.tone_map = ToneMap::linear, s.exposure = 1;
+  return s;
+}
+
+void screenshot(State& st, const Options& o, const RenderSettings& settings,
+                const WarningSink& warn, const WarningSink& info) {
   std::filesystem::path file = o.output;
   if (file.empty()) {
     char name[64];
@@ -88,8 +97,8 @@ void screenshot(State& st, const Options& o, const RenderSettings& settings, con
     file = name;
   }
   try {
-    write_image(st.renderer->render(st.posed, st.view, settings), file);
-    warn("screenshot written to " + file.string());
+    write_image(st.renderer->render(st.posed, st.view, for_file(settings, file)), file);
+    info("screenshot written to " + file.string());
   } catch (const Error& e) {
     warn(e.what());
   }
@@ -97,7 +106,7 @@ void screenshot(State& st, const Options& o, const RenderSettings& settings, con
 
 }  // namespace
 
-int run_window(const Options& o, Scene scene, const WarningSink& warn) {
+int run_window(const Options& o, Scene scene, const WarningSink& warn, const WarningSink& info) {
   if (!glfwInit()) throw Failure{kNoGl, "--window: cannot initialize GLFW (no display?)"};
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -131,8 +140,10 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn) {
     settings.background = o.background;
     settings.shading = o.shading;
     settings.ambient = o.ambient;
-    settings.exposure = o.exposure;
+    settings.exposure = o.exposure.value_or(1);
+    settings.tone_map = ToneMap::aces_filmic;  // the window is a display, like PNG output
     settings.fog_distance = o.fog;
+    const bool auto_exposed = !o.exposure && o.shading == Shading::lit;
 
     auto last = std::chrono::steady_clock::now();
     double title_timer = 0;
@@ -203,7 +214,11 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn) {
       glfwGetFramebufferSize(window, &fw, &fh);
       settings.width = std::max(fw, 1);
       settings.height = std::max(fh, 1);
-      if (pressed(GLFW_KEY_P)) screenshot(st, o, settings, warn);
+      if (auto_exposed && st.measure_exposure) {
+        settings.exposure = auto_exposure(*st.renderer, st.posed, st.view, settings);
+        st.measure_exposure = false;
+      }
+      if (pressed(GLFW_KEY_P)) screenshot(st, o, settings, warn, info);
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
       glEnable(GL_FRAMEBUFFER_SRGB);
       st.renderer->draw(st.posed, st.view, settings);
@@ -222,7 +237,8 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn) {
       if (o.exit_after && frames >= o.exit_after) {
         if (!o.output.empty()) {
           try {
-            write_image(st.renderer->render(st.posed, st.view, settings), o.output);
+            write_image(st.renderer->render(st.posed, st.view, for_file(settings, o.output)),
+                        o.output);
           } catch (const Error& e) {
             throw Failure{kOutput, e.what()};
           }

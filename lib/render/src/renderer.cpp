@@ -200,14 +200,16 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   const double max_path = view.far + (g == Geometry::spherical ? kPi : 0);
 
   // Lights in camera space (double); each draw carries them on to its stored frame. Without
-  // any, a headlight at the eye that gives the subject (at the focus distance) unit irradiance.
+  // lights of its own the scene gets the default rig (default_lights).
   struct CameraLight {
     Vec4 position, direction;
     std::array<float, 3> radiance;
     float cos_outer, cos_inner, range;  // cos_outer -2: a point light
   };
   std::vector<CameraLight> lights;
-  for (const Light& l : posed.lights) {
+  const std::vector<Light> rig =
+      posed.lights.empty() ? default_lights(posed, view) : std::vector<Light>{};
+  for (const Light& l : posed.lights.empty() ? rig : posed.lights) {
     if (lights.size() >= std::size_t(kMaxLights)) break;
     const double k = l.intensity / (R * R);  // attenuation is R^2 <Lv,Lv> in source units
     const bool spot = l.type == Light::Type::spot;
@@ -217,10 +219,6 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
                       spot ? float(std::cos(l.outer_cone)) : -2.0f,
                       spot ? float(std::cos(l.inner_cone)) : -1.0f,
                       float(l.range / R)});
-  }
-  if (lights.empty()) {
-    const float a = float(attenuation(g, origin(), exp_map(g, Vec3{0, 0, -view.focus})));
-    lights.push_back({origin().v, {0, 0, -1, 0}, {a, a, a}, -2.0f, -1.0f, 0.0f});
   }
   const GLsizei light_count = GLsizei(lights.size());
   std::vector<float> radiance, cone, range;
@@ -246,6 +244,7 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     const float ambient = float(settings.ambient);
     glUniform3f(s.ambient, ambient, ambient, ambient);
     glUniform1f(s.exposure, float(settings.exposure));
+    glUniform1i(s.tone_map, settings.tone_map == ToneMap::aces_filmic ? kAcesFilmic : kLinear);
     glUniform1f(s.fog_distance, float(settings.fog_distance > 0 ? settings.fog_distance / R : 0));
     glUniform4fv(s.fog_color, 1, settings.background.data());
   }

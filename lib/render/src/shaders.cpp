@@ -10,7 +10,8 @@
 // Clip positions are camera-relative (one float matrix composed in double); shading runs in the
 // primitive's stored frame, with the eye and the lights carried there in double: a point far from
 // the eye is as well conditioned there as the stored data, while in camera space its coordinates
-// grow like e^d and <p,p> cancels (hyperbolic lighting failed beyond about 8 R).
+// grow like e^d and <p,p> cancels (hyperbolic lighting failed beyond about 8 R). Lit colour is
+// scaled by the exposure and, for display output, tone mapped (ACES filmic) before it is written.
 #include "shaders.h"
 
 #include <string>
@@ -96,6 +97,7 @@ uniform vec2 light_cone[MAX_LIGHTS];       // cos outer, cos inner; x < -1.5 for
 uniform float light_range[MAX_LIGHTS];     // curved units; 0: unlimited
 uniform vec3 ambient;
 uniform float exposure;
+uniform int tone_map;        // 0 linear (exposure only), 1 ACES filmic (display)
 uniform float fog_distance;  // curved units; 0: none
 uniform vec4 fog_color;
 
@@ -141,6 +143,20 @@ float eye_path(vec4 p) {
   float s = sqrt(max(mdot(t, t), 0.0));
   if (curvature > 0.0) return atan(s, c) + path_offset;
   return -c < 2.0 ? asinh(s) : acosh(-c);
+}
+
+// ACES filmic: Stephen Hill's fit of the ACES reference rendering and output transforms
+// (sRGB primaries in and out), the curve three.js calls ACESFilmicToneMapping, including its
+// 1 / 0.6 scale. Input: exposed linear radiance; output: display-linear [0, 1].
+vec3 aces_filmic(vec3 c) {
+  const mat3 to_aces = mat3(0.59719, 0.07600, 0.02840, 0.35458, 0.90834, 0.13383,
+                            0.04823, 0.01566, 0.83777);
+  const mat3 from_aces = mat3(1.60475, -0.10208, -0.00327, -0.53108, 1.10813, -0.07276,
+                              -0.07367, -0.00605, 1.07602);
+  vec3 v = to_aces * (c / 0.6);
+  vec3 a = v * (v + 0.0245786) - 0.000090537;
+  vec3 b = v * (0.983729 * v + 0.4329510) + 0.238081;
+  return clamp(from_aces * (a / b), 0.0, 1.0);
 }
 
 // The 4D cross product: orthogonal (plain dot) to a, b and c.
@@ -284,6 +300,7 @@ void main() {
     }
     if (has_map[OCCLUSION]) ao = 1.0 + occlusion_strength * (MAP(OCCLUSION).r - 1.0);
     color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
+    if (tone_map == 1) color = aces_filmic(color);
   }
   if (fog_distance > 0.0) color = mix(fog_color.rgb, color, exp(-path / fog_distance));
   frag_color = vec4(color, base.a);
@@ -364,6 +381,7 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   s.elliptic = at("elliptic");
   s.ambient = at("ambient");
   s.exposure = at("exposure");
+  s.tone_map = at("tone_map");
   s.fog_distance = at("fog_distance");
   s.fog_color = at("fog_color");
   glUseProgram(s.program);

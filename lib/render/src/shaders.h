@@ -23,6 +23,9 @@ enum TextureSlot : int {
 // to every channel (the depth AOV pass).
 enum ShaderMode : int { kLit = 0, kUnlit = 1, kNormals = 2, kDepth = 3, kDistance = 4 };
 
+// The display transform of lit colour (docs/viewer.md, "Exposure and tone mapping").
+enum ToneMapMode : int { kLinear = 0, kAcesFilmic = 1 };
+
 struct CurvedShader {
   GLuint program = 0;
 
@@ -50,7 +53,7 @@ struct CurvedShader {
   // Lights, in the primitive's stored frame (like the eye).
   GLint light_count = -1, light_position = -1, light_direction = -1, light_radiance = -1,
         light_cone = -1, light_range = -1;
-  GLint ambient = -1, exposure = -1, fog_distance = -1, fog_color = -1;
+  GLint ambient = -1, exposure = -1, tone_map = -1, fog_distance = -1, fog_color = -1;
 
   // Compiles and links; throws Error with the GLSL log on failure. Only the alpha_mask variant
   // can discard fragments (alphaMode MASK): the other keeps the early depth test.

@@ -90,12 +90,23 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed) {
   return b;
 }
 
+double framing_fov(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect) {
+  if (!compact(posed.geometry)) return yfov;
+  // The half angle default_view frames with, and the one the bounds need: from the equator a
+  // ball of radius r has angular radius r (and more from anywhere else).
+  const double half = 0.5 * std::min(yfov, 2 * std::atan(std::tan(0.5 * yfov) * aspect));
+  const double need = 1.02 * 1.05 * bounds.radius;
+  if (need <= half) return yfov;
+  const double wide = aspect >= 1 ? need : std::atan(std::tan(need) / aspect);
+  return std::min(2 * wide, kMaxFramingFov);
+}
+
 View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect) {
   const Geometry g = posed.geometry;
   const double half = 0.5 * std::min(yfov, 2 * std::atan(std::tan(0.5 * yfov) * aspect));
   const double dist = framing_distance(g, bounds.radius * 1.05, half);
   // From the front (+z) and a little above, like a modelling tool's home view.
-  const Vec3 from_center = normalize(Vec3{0, 0.35, 1});
+  const Vec3 from_center = normalize(Vec3{0.5, 0.45, 1});
   const Point4 eye =
       exp_at(g, bounds.center, Tangent4{(transport_from_origin(g, bounds.center, from_center).v * dist)});
   const Tangent4 up = transport_from_origin(g, eye, Vec3{0, 1, 0});

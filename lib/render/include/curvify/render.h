@@ -100,7 +100,7 @@ struct View {
   double yfov = 0.8;      // vertical, radians
   double near = 0.01;     // curved units
   double far = 100;       // curved units; elliptic and spherical at most pi - near
-  double focus = 1;       // curved distance to the subject: the headlight lights it with 1
+  double focus = 1;       // curved distance to the subject: the default rig gives it irradiance 1
 };
 
 // A geodesic ball holding the scene's vertices (every draw, positions sampled).
@@ -115,6 +115,12 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed);
 // fills the field of view (asin(sinh r / sinh d) = fov / 2 and its elliptic and Euclidean
 // forms), near and far to fit.
 View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect);
+
+// The field of view default_view should frame the bounds with: yfov, or in elliptic and
+// spherical space, where a ball of radius r never looks smaller than r (from the equator), the
+// one that frames bounds too large for yfov, at most kMaxFramingFov.
+constexpr double kMaxFramingFov = 2.0944;  // 120 degrees
+double framing_fov(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect);
 
 // The view through one of the scene's cameras; zfar 0 (infinite) takes a far plane that holds
 // the bounds. Elliptic and spherical: the near plane at most pi / 4 curved units (a znear meant
@@ -167,6 +173,13 @@ enum class Shading { lit, unlit, normals, depth };
 std::optional<Shading> parse_shading(std::string_view name);
 std::string_view shading_name(Shading s);
 
+// How lit colour becomes the frame's colour (docs/viewer.md, "Exposure and tone mapping").
+// linear: radiance times the exposure (measurements, EXR); aces_filmic: the exposed radiance
+// through the ACES filmic curve (aces_filmic below), display-linear in [0, 1], for 8-bit output
+// and windows. Unlit materials, the background and fog colour, and the unlit, normals and depth
+// shadings are never exposed or tone mapped.
+enum class ToneMap { linear, aces_filmic };
+
 // Per-frame options of Renderer::render and Renderer::draw.
 struct RenderSettings {
   int width = 512;
@@ -175,7 +188,8 @@ struct RenderSettings {
   std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};  // linear RGBA
   Shading shading = Shading::lit;
   double ambient = 0.03;     // ambient light La, times the base colour
-  double exposure = 1;       // scales lit radiance
+  double exposure = 1;       // scales lit radiance (see auto_exposure)
+  ToneMap tone_map = ToneMap::linear;
   double fog_distance = 0;   // source units: colour mixes toward the background by
                              // 1 - exp(-path / fog_distance); 0: no fog
   bool depth_aov = false;    // also fill Image::depth
@@ -221,6 +235,36 @@ class Renderer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Light rig, exposure and tone mapping (docs/viewer.md gives every constant)
+
+// The lights a scene without lights of its own is drawn with, in curved world coordinates
+// (docs/viewer.md, "Light rig"): a key light (upper left) and a fill light (right), each at the
+// view's focus distance f from the subject S (the point f ahead of the eye), placed by isometries
+// from the camera frame: C * T(exp(0, 0, -f)) * exp(f u), u at angle spread * beta from the view
+// direction, beta the half-angle at S of the cap that the eye sees of the ball filling the view
+// (s(r) = sin(yfov / 2) s(f), cos beta = t(r) / t(f)); intensities R^2 a(f) E, giving S the
+// irradiance E (key 1, fill kFillShare). The ambient term is RenderSettings::ambient.
+constexpr double kKeySpread = 0.8, kFillSpread = 0.6, kFillShare = 0.15;
+std::vector<Light> default_lights(const PosedScene& posed, const View& view);
+
+// The ACES filmic tone map of one linear colour (the shader's curve, for tests and other
+// renderers that must match it): display-linear, each channel in [0, 1].
+std::array<double, 3> aces_filmic(const std::array<double, 3>& linear);
+
+// Auto exposure: renders `view` once more at low resolution (the longer side kMeterSize pixels,
+// one sample, linear, exposure 1, no fog), takes the luminance 0.2126 R + 0.7152 G + 0.0722 B of
+// every pixel at least half covered (alpha >= 0.5 over a transparent background), and returns
+// kExposureKey / Y, Y their kMeterPercentile-th percentile (nearest rank). 1 when nothing is
+// covered, Y is 0, or the shading is not lit.
+constexpr int kMeterSize = 64;
+constexpr double kMeterPercentile = 0.95;
+constexpr double kExposureKey = 1.0;
+double auto_exposure(Renderer& renderer, const PosedScene& posed, const View& view,
+                     const RenderSettings& settings);
+// The exposure rule applied to a rendered linear image (what auto_exposure does with its pass).
+double exposure_of(const Image& linear);
 
 // ---------------------------------------------------------------------------------------------
 // 5. Images
