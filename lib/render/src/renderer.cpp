@@ -1,7 +1,7 @@
 // Stage 4: drawing a frame. Per draw the camera-relative matrix V * C * F is composed in double
 // and only then rounded to float (docs/math.md, Precision); lights go to camera space the same
 // way, and per draw on to the primitive's stored frame with the eye, where the fragment shader
-// works (shaders.cpp). Hyperbolic fragments write their depth from the geodesic distance.
+// works (shaders.cpp). Hyperbolic frames use the reversed [0, 1] depth (perspective_reversed).
 // Passes per geometry:
 //   euclidean, hyperbolic  one pass;
 //   elliptic               p and -p in one depth range (points are diameters: every object is
@@ -13,7 +13,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <optional>
 #include <string_view>
 
 #include "curvify/render.h"

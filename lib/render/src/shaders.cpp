@@ -136,11 +136,11 @@ vec4 direction(vec4 from, vec4 to) {
 // sinh d). Hyperbolic: asinh(s) near the eye, acosh(cosh d) beyond d = 1.3 (s = <t, t> is a
 // difference of large squares where p is far from the stored origin; cosh d is one dot product):
 // the distance keeps float's relative precision at any distance.
-float eye_path(vec4 p) {
-  if (curvature == 0.0) return length(eye.xyz - p.xyz);
+// `to_eye` is direction(p, eye), which the caller has anyway (the view vector).
+float eye_path(vec4 p, vec4 to_eye) {
+  if (curvature == 0.0) return length(to_eye.xyz);
   float c = mdot(p, eye);
-  vec4 t = eye - curvature * c * p;
-  float s = sqrt(max(mdot(t, t), 0.0));
+  float s = sqrt(max(mdot(to_eye, to_eye), 0.0));
   if (curvature > 0.0) return atan(s, c) + path_offset;
   return -c < 2.0 ? asinh(s) : acosh(-c);
 }
@@ -262,14 +262,15 @@ void main() {
   if (alpha_mode == 0) base.a = 1.0;
 
   vec4 p = to_geometry(v_position);
-  float path = eye_path(p);
+  // Back along the viewing ray toward the eye (for every t in (0, pi), also past the equator).
+  vec4 to_eye = direction(p, eye);
+  // The eye path only where it is used (the AOV, depth shading, fog): it costs a few percent.
+  float path = shading >= 3 || fog_distance > 0.0 ? eye_path(p, to_eye) : 0.0;
   if (shading == 4) {
     frag_color = vec4(path * radius);
     return;
   }
-
-  // Back along the viewing ray toward the eye (for every t in (0, pi), also past the equator).
-  vec4 view = unit(direction(p, eye));
+  vec4 view = unit(to_eye);
   vec4 n;
   if (has_normals) {
     n = unit(to_tangent(p, v_normal));
