@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the gallery in docs/images/: scripts/gallery.sh [BUILD_DIR]
-# Makes the sample scenes, converts them with curvify and renders them with curvify-view:
+# Makes the sample scenes, converts them with curvify and renders them with curvify-view (default
+# auto exposure and tone map; one exposure per grid and per GIF):
 # comparison grids (Euclidean / elliptic / hyperbolic, as in the paper's figures 6-8), the
 # space scene forward and backward in elliptic space, one orbit GIF, and the images of
 # docs/choosing.md. Needs a build with the viewer (-DCURVIFY_BUILD_VIEWER=ON).
@@ -38,7 +39,7 @@ grid=(--compare "euclidean,elliptic,hyperbolic" --size 320x240)
 render lattice-compare.png "$work/lattice.glb" "${grid[@]}" --eye 3,2.2,5 --target 0,0,0
 render lego-compare.png "$work/lego.glb" "${grid[@]}" --eye 0,16,30 --target 0,0,0 --fov 55
 render museum-compare.png "$work/museum.glb" "${grid[@]}" --eye -11,1.8,2.5 --target 0,1.4,0 \
-  --fov 70 --exposure 0.45
+  --fov 70
 
 # --- Space in elliptic space, from the flyby camera's start: forward toward the sun, and
 # backward, where the antipodal image of the sun and the planets beyond it appears.

@@ -2,11 +2,19 @@
 // steady state over an orbiting frame sequence, euclidean, hyperbolic and elliptic side by side
 // in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
 //
-//   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N] [--save PREFIX]
+//   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N] [--save
+//   PREFIX]
+//                [--meter 0|1]
+//
+// Besides wall-clock seconds a frame it reports the process's CPU seconds a frame (llvmpipe's
+// threads included): on a machine shared with other work, the CPU time moves much less than the
+// wall clock. With --meter 1 (the default) it also times auto_exposure's low-resolution pass.
 //
 // The scene: a grid of UV spheres on a floor (a Euclidean scene of `triangles` triangles),
 // converted with curvify_convert (refine none, so every geometry draws the same triangles) at
 // the same radius, lit by two point lights.
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -125,11 +133,18 @@ Scene euclidean_scene(std::size_t triangles) {
   return s;
 }
 
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int width = 1920, height = 1080, frames = 6, warmup = 2, samples = 1;
   std::size_t triangles = 1'000'000;
+  bool meter = true;
   std::string save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
@@ -138,6 +153,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--triangles")) triangles = std::size_t(std::atof(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--meter"))
+      meter = std::atoi(argv[i + 1]) != 0;
   }
   try {
     HeadlessContext gl;
@@ -145,7 +162,7 @@ int main(int argc, char** argv) {
     const Scene source = euclidean_scene(triangles);
     struct Row {
       Geometry g;
-      double seconds = 0;
+      double seconds = 0, cpu = 0, meter = 0, meter_cpu = 0;
       std::size_t triangles = 0;
     };
     std::vector<Row> rows = {{Geometry::euclidean}, {Geometry::hyperbolic}, {Geometry::elliptic}};
@@ -180,20 +197,38 @@ int main(int argc, char** argv) {
     for (int k = 0; k < warmup + frames; ++k)
       for (std::size_t i = 0; i < rows.size(); ++i) {
         const View view = orbit_view(posed[i], start[i], bounds[i], k, 48);
+        if (meter) {
+          const auto t0 = std::chrono::steady_clock::now();
+          const double c0 = cpu_seconds();
+          checksum += auto_exposure(*renderers[i], posed[i], view, rs);
+          const double dt =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          if (k >= warmup)
+            rows[i].meter += dt / frames, rows[i].meter_cpu += (cpu_seconds() - c0) / frames;
+        }
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_seconds();
         const Image image = renderers[i]->render(posed[i], view, rs);
         const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double dc = cpu_seconds() - c0;
         checksum += image.rgba[image.rgba.size() / 2];
-        if (k >= warmup) rows[i].seconds += dt / frames;
+        if (k >= warmup) rows[i].seconds += dt / frames, rows[i].cpu += dc / frames;
         if (k == warmup + frames - 1 && !save.empty())
           write_image(image, save + std::string(geometry_name(rows[i].g)) + ".png");
       }
     std::printf("%dx%d, %d samples, lit, %d frames after %d warm-up (checksum %.3f)\n", width,
                 height, samples, frames, warmup, checksum);
-    std::printf("| geometry | triangles | s/frame | x euclidean |\n|---|---|---|---|\n");
-    for (const Row& r : rows)
-      std::printf("| %s | %zu | %.3f | %.2f |\n", std::string(geometry_name(r.g)).c_str(),
-                  r.triangles, r.seconds, r.seconds / rows[0].seconds);
+    std::printf(
+        "| geometry | triangles | s/frame | x euclidean | cpu s/frame | x euclidean |%s\n"
+        "|---|---|---|---|---|---|%s\n",
+        meter ? " meter s | meter cpu s |" : "", meter ? "---|---|" : "");
+    for (const Row& r : rows) {
+      std::printf("| %s | %zu | %.3f | %.2f | %.3f | %.2f |",
+                  std::string(geometry_name(r.g)).c_str(), r.triangles, r.seconds,
+                  r.seconds / rows[0].seconds, r.cpu, r.cpu / rows[0].cpu);
+      if (meter) std::printf(" %.3f | %.3f |", r.meter, r.meter_cpu);
+      std::printf("\n");
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_render: %s\n", e.what());
     return 1;

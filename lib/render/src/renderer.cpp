@@ -65,9 +65,12 @@ struct Framebuffer {
     if (depth) glDeleteRenderbuffers(1, &depth);
     *this = {};
   }
-  // (Re)creates it when the size, samples or format change; depth is 32-bit float.
+  // (Re)creates it when it is too small or the samples or format change; frames draw into its
+  // lower left w x h, so a smaller frame (auto exposure's meter pass) reuses it. Depth is
+  // 32-bit float.
   void ensure(int w, int h, int s, GLenum f, bool with_depth) {
-    if (fbo && w == width && h == height && s == samples && f == format) return;
+    if (fbo && w <= width && h <= height && s == samples && f == format) return;
+    w = std::max(w, width), h = std::max(h, height);
     destroy();
     width = w, height = h, samples = s, format = f;
     glGenFramebuffers(1, &fbo);
@@ -181,6 +184,8 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   glCullFace(GL_BACK);
   glFrontFace(GL_CCW);
   glDepthRange(0, 1);
+  glScissor(0, 0, width, height);  // the framebuffer may be larger than the frame
+  glEnable(GL_SCISSOR_TEST);
   if (mode == kDistance) {
     const float inf[4] = {std::numeric_limits<float>::infinity(), 0, 0, 0};
     glClearBufferfv(GL_COLOR, 0, inf);
@@ -191,6 +196,7 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   }
   glClearDepth(reversed ? 0 : 1);
   glClear(GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
 
   const Mat4 V = view_matrix(g, view.world_from_camera);
   const double aspect = double(width) / height;
