@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -98,15 +99,92 @@ TEST_P(InspectGeometry, MovedFallbackBreaksThePlacementRule) {
   EXPECT_TRUE(check_named(report, "points_on_manifold").passed);
 }
 
-TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
-  const auto [g, placement] = GetParam();
-  if (g == Geometry::euclidean) GTEST_SKIP() << "flat triangles have no deviation";
-  Scene scene = converted_lattice(g, placement);
+void set_root_field(Scene& scene, const char* key, tinygltf::Value value) {
   auto& root = scene.document.extensions.at("CURVIFY_curved_space");
   tinygltf::Value::Object o = root.Get<tinygltf::Value::Object>();
-  o["tolerance"] = tinygltf::Value(1e-9);
+  o[key] = std::move(value);
   root = tinygltf::Value(o);
-  EXPECT_FALSE(check_named(inspect_scene(scene), "tolerance").passed);
+}
+
+TEST_P(InspectGeometry, TighterToleranceThanDeliveredFails) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  set_root_field(scene, "tolerance", tinygltf::Value(1e-9));
+  // Flat triangles have no deviation: in Euclidean space any tolerance holds.
+  EXPECT_EQ(check_named(inspect_scene(scene), "tolerance").passed, g == Geometry::euclidean);
+}
+
+TEST_P(InspectGeometry, FlippedNormalsFailTheDirectionCheck) {
+  const auto [g, placement] = GetParam();
+  Scene scene = converted_lattice(g, placement);
+  EXPECT_TRUE(check_named(inspect_scene(scene), "normal_direction").passed);
+  EXPECT_GT(check_named(inspect_scene(scene), "normal_direction").checked, 0u);
+  AccessorData& n4 = scene.accessor(first_attribute(scene, "_NORMAL4D"));
+  for (std::size_t i = 0; i < n4.count; ++i)
+    for (int c = 0; c < 4; ++c) n4.set(i, c, -n4.get(i, c));
+  const InspectReport report = inspect_scene(scene);
+  EXPECT_FALSE(check_named(report, "normal_direction").passed);
+  EXPECT_FALSE(check_named(report, "normal_rule").passed);
+  EXPECT_TRUE(check_named(report, "normals_tangent_unit").passed);
+}
+
+// A version 2 file must hold the normals of the ported surface; parallel-transported normals
+// (version 1's rule) fail it, and pass once the file says it is version 1. Object placement:
+// every primitive's normals are ported around its node's origin, so X = POSITION / R.
+TEST(Inspect, TransportedNormalsAreVersionOne) {
+  for (const Geometry g : {Geometry::euclidean, Geometry::elliptic, Geometry::spherical, Geometry::hyperbolic}) {
+    SCOPED_TRACE(geometry_name(g));
+    Scene scene = converted_lattice(g, Placement::object);
+    const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
+    const double R = root.Get("radius").GetNumberAsDouble();
+    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(curved_space::kVersion));
+    std::set<int> done;
+    for (const auto& mesh : scene.document.meshes)
+      for (const auto& prim : mesh.primitives) {
+        if (!prim.attributes.count("_NORMAL4D") || !done.insert(prim.attributes.at("_NORMAL4D")).second) continue;
+        Isometry frame_inverse;
+        if (const auto e = prim.extensions.find("CURVIFY_curved_space"); e != prim.extensions.end()) {
+          Isometry f;
+          for (int i = 0; i < 16; ++i) f.m.m[std::size_t(i)] = e->second.Get("frame").Get(i).GetNumberAsDouble();
+          frame_inverse = inverse(g, f);
+        }
+        const AccessorData& P = scene.accessor(prim.attributes.at("POSITION"));
+        const AccessorData& N = scene.accessor(prim.attributes.at("NORMAL"));
+        AccessorData& n4 = scene.accessor(prim.attributes.at("_NORMAL4D"));
+        for (std::size_t i = 0; i < n4.count; ++i) {
+          const Vec3 x{P.get(i, 0), P.get(i, 1), P.get(i, 2)}, n{N.get(i, 0), N.get(i, 1), N.get(i, 2)};
+          const Vec4 t = frame_inverse.m * transport_from_origin(g, exp_map(g, x / R), normalize(n)).v;
+          for (int c = 0; c < 4; ++c) n4.set(i, c, c == 0 ? t.x : c == 1 ? t.y : c == 2 ? t.z : t.w);
+        }
+      }
+    EXPECT_EQ(check_named(inspect_scene(scene), "normal_rule").passed, g == Geometry::euclidean);
+    set_root_field(scene, "version", tinygltf::Value(1));
+    EXPECT_TRUE(check_named(inspect_scene(scene), "normal_rule").passed);
+    set_root_field(scene, "version", tinygltf::Value(curved_space::kVersion + 1));
+    EXPECT_THROW(inspect_scene(scene), Error);
+  }
+}
+
+TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
+  const auto [g, placement] = GetParam();
+  const Scene input = samples::make_sample("lattice");
+  Scene scene = converted_lattice(g, placement);
+  InspectOptions options;
+  options.reference = &input;
+  const InspectCheck& closed = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_TRUE(closed.passed) << closed.worst;
+  EXPECT_GT(closed.checked, 0u) << "the lattice has closed meshes";
+  // Without a reference the check does not run.
+  EXPECT_THROW(check_named(inspect_scene(scene), "closed_meshes"), std::runtime_error);
+  // Opening one: the first triangle of the first mesh is dropped.
+  auto& prim = scene.document.meshes.at(0).primitives.at(0);
+  std::vector<std::uint32_t> idx = scene.accessor(prim.indices).to_indices();
+  idx.erase(idx.begin(), idx.begin() + 3);
+  scene.accessor(prim.indices) = AccessorData::from_indices(idx);
+  scene.document.accessors[std::size_t(prim.indices)].count = idx.size();
+  const InspectCheck& opened = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_FALSE(opened.passed);
+  EXPECT_GE(opened.max_error, 3.0) << "three edges lost their second triangle";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,
@@ -210,6 +288,18 @@ TEST_F(InspectTool, ExitCodes) {
     ++records;
   }
   EXPECT_EQ(records, 2);
+}
+
+TEST_F(InspectTool, ReferenceChecksClosedMeshes) {
+  write_scene(converted_lattice(Geometry::elliptic, Placement::world), dir_ / "good.glb");
+  write_scene(samples::make_sample("lattice"), dir_ / "flat.glb");
+  const std::string good = (dir_ / "good.glb").string(), flat = (dir_ / "flat.glb").string();
+  EXPECT_EQ(run(good + " --reference " + flat), 0);
+  std::ifstream in(dir_ / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("closed_meshes"), std::string::npos) << text;
+  EXPECT_EQ(run(good + " " + good + " --reference " + flat), 1) << "one FILE with --reference";
+  EXPECT_EQ(run(good + " --reference " + (dir_ / "missing.glb").string()), 3);
 }
 
 }  // namespace

@@ -11,27 +11,10 @@
 #include <set>
 
 #include "curvify/convert.h"
+#include "curvify/curved_space.h"
 
 namespace curvify {
 namespace {
-
-const tinygltf::Value* find_extension(const tinygltf::ExtensionMap& extensions) {
-  auto it = extensions.find(std::string(kCurvedSpaceExtension));
-  return it == extensions.end() ? nullptr : &it->second;
-}
-
-std::optional<Mat4> read_matrix(const tinygltf::Value& object, const char* key) {
-  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
-  const tinygltf::Value& array = object.Get(key);
-  if (!array.IsArray() || array.ArrayLen() != 16) return std::nullopt;
-  Mat4 m;
-  for (int i = 0; i < 16; ++i) {
-    const tinygltf::Value& v = array.Get(i);
-    if (!v.IsNumber()) return std::nullopt;
-    m.m[std::size_t(i)] = v.GetNumberAsDouble();
-  }
-  return m;
-}
 
 // The Euclidean local matrix of a node (glTF: matrix, else T * R * S).
 Mat4 euclidean_local(const tinygltf::Node& node) {
@@ -144,6 +127,10 @@ std::vector<std::uint32_t> primitive_indices(const Scene& scene, const tinygltf:
   return out;
 }
 
+// check_normal_direction: which corners count (see there).
+constexpr double kNormalSideMin = 0.2;
+constexpr double kMinHeight = 0.02;
+
 class Inspector {
  public:
   Inspector(const Scene& scene, const InspectOptions& options, InspectReport& report)
@@ -161,9 +148,13 @@ class Inspector {
       for (std::size_t p = 0; p < doc_.meshes[std::size_t(mesh)].primitives.size(); ++p)
         check_primitive(node, mesh, p, worlds.first, worlds.second, object, first);
     }
-    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_,
-                     &tangents_, &placement_, &normal_transport_, &tangent_transport_, &tolerance_})
+    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
+                     &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
+    if (options_.reference) {
+      check_closed_meshes(*options_.reference);
+      report_.checks.push_back(closed_.finish());
+    }
     auto& d = report_.distortion;
     if (d.triangles) {
       d.mean_deviation = deviation_sum_ / double(d.triangles);
@@ -197,9 +188,7 @@ class Inspector {
         if (visited[std::size_t(n)]) continue;  // a node reached twice (invalid glTF) counts once
         visited[std::size_t(n)] = true;
         const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-        Mat4 local_c = Mat4::identity();
-        if (const auto* ext = find_extension(node.extensions))
-          if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
+        const Mat4 local_c = curved_space::node_matrix(node).value_or(Mat4::identity());
         const Mat4 c = top.parent_c * local_c, w = top.parent_w * euclidean_local(node);
         if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
         // Reversed, so that children are visited in order, as the recursion did.
@@ -211,8 +200,7 @@ class Inspector {
 
   void check_node(int n, bool object) {
     const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-    const auto* ext = find_extension(node.extensions);
-    const auto m = ext ? read_matrix(*ext, "matrix") : std::nullopt;
+    const std::optional<Mat4> m = curved_space::node_matrix(node);
     if (!m) {
       isometries_.fail(node_label(doc_, n) + ": no CURVIFY_curved_space.matrix of 16 numbers");
       return;
@@ -275,8 +263,7 @@ class Inspector {
     if (p4.size() != P.size()) return;
 
     Mat4 F = Mat4::identity();
-    if (const auto* ext = find_extension(prim.extensions))
-      if (auto f = read_matrix(*ext, "frame")) {
+    if (const std::optional<Mat4> f = curved_space::primitive_frame(prim)) {
         F = *f;
         if (first_instance) {
           const double s = std::max(1.0, max_abs_entry(F));
@@ -306,20 +293,24 @@ class Inspector {
     // a mesh) or W P/R (world: once per instance).
     if (object && !first_instance) return;
     const Mat4 CF = object ? F : C * F;
-    // Normals and tangents by parallel transport from the origin (Eq. 30). World placement:
-    // normals by the inverse transpose of W, tangents by W.
+    // Normals and tangents by the differential of the exponential map (version 2; version 1:
+    // parallel transport from the origin, Eq. 30). World placement: normals by the inverse
+    // transpose of W, tangents by W.
     std::vector<Vec3> N, T;
     if (n_i >= 0 && !n4.empty()) N = read_vec3(scene_.accessor(n_i));
     if (t_i >= 0 && !t4.empty()) T = read_vec3(scene_.accessor(t_i));
     std::vector<Vec3> X(P.size());
     for (std::size_t v = 0; v < P.size(); ++v) X[v] = object ? P[v] : transform_point(W, P[v]);
-    auto check_transport = [&](Check& check, const Vec3& euclidean, const Vec4& stored, const Point4& at,
-                               double m, std::size_t v, const char* what) {
+    const bool transported = report_.version < 2;
+    auto check_rule = [&](Check& check, bool normal, const Vec3& euclidean, const Vec4& stored, const Vec3& x,
+                          const Point4& at, double m, std::size_t v) {
       const double len = length(euclidean);
-      if (!(len > 0)) return;  // zero-length input vectors have no direction to transport
-      const Tangent4 want = transport_from_origin(g_, at, euclidean / len);
+      if (!(len > 0)) return;  // zero-length input vectors have no direction to map
+      const Tangent4 want = transported ? transport_from_origin(g_, at, euclidean / len)
+                            : normal    ? surface_normal(g_, x / R_, euclidean)
+                                        : surface_tangent(g_, x / R_, euclidean);
       check.record(max_abs(sub(CF * stored, want.v)) / m, options_.float_tolerance * 16,
-                   [&] { return where(v) + " " + what; });
+                   [&] { return where(v) + (normal ? " normal" : " tangent"); });
     };
     for (std::size_t v = 0; v < P.size(); ++v) {
       const Point4 expected = exp_map(g_, X[v] / R_);
@@ -327,12 +318,94 @@ class Inspector {
       const double m = std::max(1.0, max_abs(expected.v));
       placement_.record(R_ * distance(g_, Point4{stored}, expected), R_ * tol * m, [&] { return where(v); });
       if (v < N.size())
-        check_transport(normal_transport_, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], expected, m, v,
-                        "normal");
+        check_rule(normal_rule_, true, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], X[v], expected, m, v);
       if (v < T.size())
-        check_transport(tangent_transport_, object ? T[v] : linear_apply(W, T[v]), t4[v], expected, m, v, "tangent");
+        check_rule(tangent_rule_, false, object ? T[v] : linear_apply(W, T[v]), t4[v], X[v], expected, m, v);
     }
+    if (!N.empty()) check_normal_direction(prim, P, N, n4, CF, object ? Mat4::identity() : W, prim_label);
     measure_surface(prim, P.size(), X, prim_label);
+  }
+
+  // The welded connectivity (OpenMesh, convert.h analyze_connectivity) of a mesh's triangle
+  // primitives, by exact position.
+  static Connectivity connectivity_of(const Scene& scene, int mesh) {
+    std::vector<std::vector<Vec3>> positions;
+    std::vector<std::vector<std::uint32_t>> indices;
+    for (const auto& prim : scene.document.meshes[std::size_t(mesh)].primitives) {
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      const int pos = attribute(prim, "POSITION");
+      if (mode != TINYGLTF_MODE_TRIANGLES || pos < 0) continue;
+      positions.push_back(read_vec3(scene.accessor(pos)));
+      indices.push_back(primitive_indices(scene, prim, positions.back().size()));
+      for (const std::uint32_t i : indices.back())
+        if (i >= positions.back().size()) return {};
+    }
+    std::vector<Patch> patches;
+    for (std::size_t k = 0; k < positions.size(); ++k) patches.push_back({positions[k], indices[k]});
+    return analyze_connectivity(patches);
+  }
+
+  void check_closed_meshes(const Scene& input) {
+    const auto& in_nodes = input.document.nodes;
+    for (std::size_t n = 0; n < in_nodes.size() && n < doc_.nodes.size(); ++n) {
+      const int in_mesh = in_nodes[n].mesh, out_mesh = doc_.nodes[n].mesh;
+      if (in_mesh < 0 || std::size_t(in_mesh) >= input.document.meshes.size()) continue;
+      if (!connectivity_of(input, in_mesh).closed()) continue;
+      if (out_mesh < 0 || std::size_t(out_mesh) >= doc_.meshes.size()) {
+        closed_.fail(node_label(doc_, int(n)) + ": its closed input mesh is gone");
+        continue;
+      }
+      const Connectivity out = connectivity_of(scene_, out_mesh);
+      closed_.record(double(out.boundary_edges), 0, [&] {
+        return node_label(doc_, int(n)) + ", " + mesh_label(doc_, out_mesh) + ": " +
+               std::to_string(out.boundary_edges) + " boundary edges";
+      });
+    }
+  }
+
+  // Every stored normal must face the same side of the drawn triangles it belongs to as its
+  // fallback normal faces the flat triangle: a converter that flips normals, or winds triangles
+  // against them, fails here. The drawn triangle's normal is the 4D cross product of its points
+  // (Eq. 18), raised with J. Only corners where the side is well defined count: the fallback
+  // normal at least kNormalSideMin from the flat triangle's plane (cosine), and the triangle no
+  // sliver (height at least kMinHeight of its longest edge). Elsewhere the map's distortion
+  // (the drawn plane of a thin triangle may tilt about its long side by up to the deviation over
+  // the height) or float rounding of a sliver's positions can put a right normal on either side.
+  void check_normal_direction(const tinygltf::Primitive& prim, const std::vector<Vec3>& P, const std::vector<Vec3>& N,
+                              const std::vector<Vec4>& n4, const Mat4& CF, const Mat4& W, const std::string& label) {
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES) return;
+    const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, P.size());
+    const AccessorData& p4_data = scene_.accessor(attribute(prim, "_POSITION4D"));
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const std::uint32_t c[3] = {idx[t], idx[t + 1], idx[t + 2]};
+      if (c[0] >= P.size() || c[1] >= P.size() || c[2] >= P.size()) continue;
+      Vec3 x[3];
+      Vec4 q[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = transform_point(W, P[c[k]]);
+        q[k] = CF * Vec4{p4_data.get(c[k], 0), p4_data.get(c[k], 1), p4_data.get(c[k], 2), p4_data.get(c[k], 3)};
+      }
+      const Vec3 flat = cross(x[1] - x[0], x[2] - x[0]);
+      const double flat_len = length(flat);
+      const double longest2 = std::max({dot(x[1] - x[0], x[1] - x[0]), dot(x[2] - x[1], x[2] - x[1]),
+                                        dot(x[0] - x[2], x[0] - x[2])});
+      // height / longest = |flat| / longest^2
+      if (!(flat_len > kMinHeight * longest2)) continue;
+      const Vec4 drawn = plane_through(g_, Point4{q[0]}, Point4{q[1]}, Point4{q[2]});
+      if (drawn == Vec4{}) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 n = normalize(W.m == Mat4::identity().m ? N[c[k]] : inverse_transpose_apply(W, N[c[k]]));
+        const double flat_side = dot(n, flat) / flat_len;
+        if (std::abs(flat_side) < kNormalSideMin) continue;
+        const Vec4 stored = CF * n4[c[k]];
+        const double drawn_side = metric_dot(g_, stored, drawn) / std::sqrt(std::max(1e-300, metric_dot(g_, drawn, drawn)));
+        // The error is how far the stored normal is on the wrong side (0 when on the right one).
+        const double error = (flat_side > 0) == (drawn_side > 0) ? 0.0 : std::abs(drawn_side) + std::abs(flat_side);
+        normal_direction_.record(error, 0, [&] {
+          return label + ", triangle " + std::to_string(t / 3) + ", vertex " + std::to_string(c[k]);
+        });
+      }
+    }
   }
 
   static Vec3 linear_apply(const Mat4& W, const Vec3& v) {
@@ -440,8 +513,17 @@ class Inspector {
   Check normals_{"normals_tangent_unit", "<p4,n4> = 0 and <n4,n4> = 1 for every stored normal", options_.float_tolerance * 4, "relative"};
   Check tangents_{"tangents_tangent_unit", "<p4,t4> = 0 and <t4,t4> = 1 for every stored tangent", options_.float_tolerance * 4, "relative"};
   Check placement_{"placement_rule", "C F p4 = exp(X / R) for every vertex (docs/format.md section 5)", options_.float_tolerance, "source units"};
-  Check normal_transport_{"normal_transport", "C F n4 = T(exp(X/R)) (N, 0) for every normal", options_.float_tolerance * 16, "relative"};
-  Check tangent_transport_{"tangent_transport", "C F t4 = T(exp(X/R)) (T, 0) for every tangent", options_.float_tolerance * 16, "relative"};
+  Check normal_rule_{"normal_rule",
+                     "C F n4 = T(exp(X/R)) normalize(N_r + N_perp / sigma) for every normal (version 1: T(exp(X/R)) (N, 0))",
+                     options_.float_tolerance * 16, "relative"};
+  Check tangent_rule_{"tangent_rule",
+                      "C F t4 = T(exp(X/R)) normalize(T_r + sigma T_perp) for every tangent (version 1: T(exp(X/R)) (T, 0))",
+                      options_.float_tolerance * 16, "relative"};
+  Check normal_direction_{"normal_direction",
+                          "every stored normal faces the same side of its drawn triangles as NORMAL faces the flat ones",
+                          0, "metric"};
+  Check closed_{"closed_meshes", "every closed input mesh (--reference) is drawn closed: no boundary edge by position",
+                0, "edges"};
   Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
 };
 
@@ -457,29 +539,16 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
   InspectReport report;
   report.file = scene.source.string();
   report.extensions_used = doc.extensionsUsed;
-  const tinygltf::Value* root = find_extension(doc.extensions);
-  if (!root || !root->IsObject())
-    throw Error(file + ": not a curved-space file (no CURVIFY_curved_space extension on the glTF root)");
-  auto string_field = [&](const char* key) -> std::string {
-    if (!root->Has(key) || !root->Get(key).IsString())
-      throw Error(file + ": extensions.CURVIFY_curved_space." + key + ": missing or not a string");
-    return root->Get(key).Get<std::string>();
-  };
-  const std::string geometry = string_field("geometry");
-  const auto g = parse_geometry(geometry);
-  if (!g) throw Error(file + ": extensions.CURVIFY_curved_space.geometry: unknown geometry '" + geometry + "'");
-  report.geometry = *g;
-  if (!root->Has("radius") || !root->Get("radius").IsNumber() || !(root->Get("radius").GetNumberAsDouble() > 0))
-    throw Error(file + ": extensions.CURVIFY_curved_space.radius: missing or not a positive number");
-  report.radius = root->Get("radius").GetNumberAsDouble();
-  report.placement = string_field("placement");
-  if (report.placement != "object" && report.placement != "world")
-    throw Error(file + ": extensions.CURVIFY_curved_space.placement: unknown placement '" + report.placement + "'");
-  report.mapping = string_field("mapping");
-  if (report.mapping != "exponential")
-    throw Error(file + ": extensions.CURVIFY_curved_space.mapping: unknown mapping '" + report.mapping + "'");
-  if (root->Has("tolerance") && root->Get("tolerance").IsNumber())
-    report.tolerance = root->Get("tolerance").GetNumberAsDouble();
+  const std::optional<curved_space::Root> root = curved_space::read_root(doc, file);
+  if (!root)
+    throw Error(file + ": not a curved-space file (no " + std::string(curved_space::kExtension) +
+                " extension on the glTF root)");
+  report.geometry = root->geometry;
+  report.radius = root->radius;
+  report.placement = std::string(placement_name(root->placement));
+  report.mapping = "exponential";
+  report.version = root->version;
+  report.tolerance = root->tolerance.value_or(-1);
 
   std::size_t primitives = 0, triangles = 0, vertices = 0;
   for (const auto& mesh : doc.meshes)
