@@ -169,7 +169,7 @@ View fly_view(const PosedScene& posed, const View& start, const Bounds& bounds, 
   view.world_from_camera =
       start.world_from_camera * translation(g, exp_map(g, Vec3{0, 0, -travelled}));
   view.near = std::max(1e-4, std::min(start.near, 1e-2 * bounds.radius));
-  // The headlight's subject: the nearest part of the bounds, so flying close does not blind.
+  // The light rig's subject: the nearest part of the bounds, so flying close does not blind.
   const double now = distance(g, view.world_from_camera * origin(), bounds.center);
   view.focus = std::max(now - bounds.radius, 0.25 * bounds.radius);
   if (compact(g)) view.far = kPi - view.near;
