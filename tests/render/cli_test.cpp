@@ -218,6 +218,28 @@ TEST_F(ViewCli, GeometryConvertsInProcessAndCompareMakesAGrid) {
   EXPECT_EQ(image->spec().height, 30);
 }
 
+// --geometry on a curved file converts its Euclidean fallback again, at the file's radius unless
+// --radius gives another: the same geometry at R = 1 redraws the file's picture; at R = 3 the
+// sphere (0.3 units, 1.2 out) looks larger, sinh(0.1) / sinh(0.4) against sinh(0.3) / sinh(1.2).
+TEST_F(ViewCli, GeometryOnACurvedFileConvertsItsFallbackAtItsRadius) {
+  SKIP_WITHOUT_GL();
+  const std::string common = curved_file() + " --camera front --size 64x64 --samples 1 ";
+  auto covered = [&](const std::string& arguments, const std::string& name) {
+    const fs::path out = dir_ / (name + ".png");
+    const Result r = run_view(common + arguments + " -o " + out.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    int n = 0;
+    for (bool b : silhouette(read_pixels(out))) n += b;
+    return n;
+  };
+  const int as_stored = covered("", "stored");
+  const int again = covered("--geometry hyperbolic --refine none", "again");
+  const int wider = covered("--geometry hyperbolic --refine none --radius 3", "wider");
+  EXPECT_GT(as_stored, 64 * 64 / 50);
+  EXPECT_NEAR(again, as_stored, 0.03 * as_stored);
+  EXPECT_GT(wider, 1.25 * as_stored);
+}
+
 TEST_F(ViewCli, FramesMakeAnAnimatedGif) {
   SKIP_WITHOUT_GL();
   const fs::path out = dir_ / "spin.gif";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "curvify/curved_space.h"
 #include "curvify/io.h"
 #include "view.h"
 #ifdef CURVIFY_VIEW_CONVERT
@@ -10,37 +11,6 @@
 #endif
 
 namespace curvify::view {
-
-namespace {
-
-#ifdef CURVIFY_VIEW_CONVERT
-constexpr const char* kExtension = "CURVIFY_curved_space";
-
-// The Euclidean fallback of a curved scene (docs/format.md, section 5): the same document
-// without the curved attributes and extension objects.
-Scene euclidean_fallback(const Scene& curved) {
-  Scene s = curved;
-  tinygltf::Model& doc = s.document;
-  doc.extensions.erase(kExtension);
-  std::erase(doc.extensionsUsed, std::string(kExtension));
-  std::erase(doc.extensionsRequired, std::string(kExtension));
-  for (tinygltf::Node& n : doc.nodes) n.extensions.erase(kExtension);
-  for (tinygltf::Mesh& m : doc.meshes)
-    for (tinygltf::Primitive& p : m.primitives) {
-      p.extensions.erase(kExtension);
-      for (const char* a : {"_POSITION4D", "_NORMAL4D", "_TANGENT4D"}) p.attributes.erase(a);
-    }
-  return s;
-}
-
-double curved_radius(const Scene& s) {
-  const auto it = s.document.extensions.find(kExtension);
-  if (it == s.document.extensions.end() || !it->second.Get("radius").IsNumber()) return 0;
-  return it->second.Get("radius").GetNumberAsDouble();
-}
-#endif
-
-}  // namespace
 
 bool can_convert() {
 #ifdef CURVIFY_VIEW_CONVERT
@@ -50,18 +20,28 @@ bool can_convert() {
 #endif
 }
 
-Scene convert_to(const Scene& source, Geometry g, const Options& options, std::optional<double> radius,
-                 const WarningSink& warn) {
+Scene convert_to(const Scene& source, Geometry g, const Options& options,
+                 std::optional<double> radius, const WarningSink& warn) {
 #ifdef CURVIFY_VIEW_CONVERT
-  Scene s = is_curved(source) ? euclidean_fallback(source) : source;
+  Scene s = source;
   ConvertOptions o;
   o.geometry = g;
   o.radius = radius ? radius : options.radius;
   if (!o.radius) o.fit_distance = options.fit;
-  if (!o.radius && !o.fit_distance && is_curved(source)) o.radius = curved_radius(source);
+  if (is_curved(source)) {  // converted again from its Euclidean fallback, at its radius by default
+    try {
+      if (!o.radius && !o.fit_distance)
+        o.radius = curved_space::read_root(source.document, options.input.string())->radius;
+    } catch (const Error& e) {
+      throw Failure{kInput, e.what()};
+    }
+    curved_space::remove(s.document);
+  }
   if (!options.refine.empty()) {
     const std::optional<Refine> refine = parse_refine(options.refine);
-    if (!refine) throw Failure{kUsage, "--refine: '" + options.refine + "' is not adaptive, compact, uniform or none"};
+    if (!refine)
+      throw Failure{kUsage,
+                    "--refine: '" + options.refine + "' is not adaptive, compact, uniform or none"};
     o.refine = *refine;
   }
   o.warn = warn;
@@ -86,12 +66,11 @@ Scene load_source(const Options& options, const WarningSink& warn) {
   } catch (const Error& e) {
     throw Failure{kInput, e.what()};
   }
-  if (options.geometry)
-    return convert_to(scene, *options.geometry, options, std::nullopt, warn);
+  if (options.geometry) return convert_to(scene, *options.geometry, options, std::nullopt, warn);
   if (!is_curved(scene) && options.compare.empty())
-    throw Failure{kInput, options.input.string() +
-                              ": not a curved-space file (no CURVIFY_curved_space extension); "
-                              "convert it with curvify, or give --geometry G"};
+    throw Failure{kInput, options.input.string() + ": not a curved-space file (no " +
+                              std::string(curved_space::kExtension) +
+                              " extension); convert it with curvify, or give --geometry G"};
   return scene;
 }
 
@@ -103,16 +82,19 @@ View choose_view(const Options& options, const Scene& scene, const PosedScene& p
   if (!options.camera.empty()) {
     const std::string& want = options.camera;
     const bool is_index = std::all_of(want.begin(), want.end(), ::isdigit);
-    const auto found = std::find_if(posed.cameras.begin(), posed.cameras.end(), [&](const SceneCamera& c) {
-      return is_index ? c.camera == std::stoi(want) : c.name == want;
-    });
+    const auto found =
+        std::find_if(posed.cameras.begin(), posed.cameras.end(), [&](const SceneCamera& c) {
+          return is_index ? c.camera == std::stoi(want) : c.name == want;
+        });
     if (found == posed.cameras.end()) {
       std::string names;
       for (const SceneCamera& c : posed.cameras)
-        names += (names.empty() ? "" : ", ") + std::to_string(c.camera) + (c.name.empty() ? "" : " '" + c.name + "'");
-      throw Failure{kInput, options.input.string() + ": no camera " + (is_index ? want : "'" + want + "'") +
-                                " (the file has " + std::to_string(scene.document.cameras.size()) +
-                                " cameras" + (names.empty() ? "" : " placed in the scene: " + names) + ")"};
+        names += (names.empty() ? "" : ", ") + std::to_string(c.camera) +
+                 (c.name.empty() ? "" : " '" + c.name + "'");
+      throw Failure{kInput, options.input.string() + ": no camera " +
+                                (is_index ? want : "'" + want + "'") + " (the file has " +
+                                std::to_string(scene.document.cameras.size()) + " cameras" +
+                                (names.empty() ? "" : " placed in the scene: " + names) + ")"};
     }
     view = camera_view(posed, *found, bounds);
     if (options.fov_degrees) view.yfov = yfov;
@@ -127,7 +109,8 @@ View choose_view(const Options& options, const Scene& scene, const PosedScene& p
   const double R = posed.radius;
   if (options.near) view.near = *options.near / R;
   if (options.far) view.far = *options.far / R;
-  const bool compact = posed.geometry == Geometry::elliptic || posed.geometry == Geometry::spherical;
+  const bool compact =
+      posed.geometry == Geometry::elliptic || posed.geometry == Geometry::spherical;
   if (compact && view.near >= std::numbers::pi / 2)
     throw Failure{kUsage, "--near must be below pi/2 curvature radii in " +
                               std::string(geometry_name(posed.geometry)) + " space"};

@@ -132,5 +132,19 @@ void set_primitive_frame(tinygltf::Primitive& primitive, const std::optional<Mat
     primitive.extensions.erase(std::string(kExtension));
 }
 
+void remove(tinygltf::Model& document) {
+  const std::string name(kExtension);
+  document.extensions.erase(name);
+  std::erase(document.extensionsUsed, name);
+  std::erase(document.extensionsRequired, name);
+  for (tinygltf::Node& node : document.nodes) node.extensions.erase(name);
+  for (tinygltf::Mesh& mesh : document.meshes)
+    for (tinygltf::Primitive& primitive : mesh.primitives) {
+      primitive.extensions.erase(name);
+      for (const std::string_view attribute : kAttributes)
+        primitive.attributes.erase(std::string(attribute));
+    }
+}
+
 }  // namespace curved_space
 }  // namespace curvify

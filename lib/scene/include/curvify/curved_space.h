@@ -3,6 +3,7 @@
 // inspector, the renderer and the viewer read through it.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +30,9 @@ inline constexpr std::string_view kExtension = "CURVIFY_curved_space";
 // The version of docs/format.md this code writes and the newest it reads (the root's "version";
 // a file without it is version 1, whose normals and tangents were parallel-transported).
 inline constexpr int kVersion = 2;
+// The primitive attributes that carry the 4D data (section 4).
+inline constexpr std::array<std::string_view, 3> kAttributes = {"_POSITION4D", "_NORMAL4D",
+                                                                "_TANGENT4D"};
 
 // The root object (docs/format.md, section 2).
 struct Root {
@@ -64,6 +68,11 @@ void set_node_matrix(tinygltf::Node& node, const Mat4& m);
 std::optional<Mat4> primitive_frame(const tinygltf::Primitive& primitive);
 // Sets the frame, or removes the primitive's extension object for nullopt.
 void set_primitive_frame(tinygltf::Primitive& primitive, const std::optional<Mat4>& frame);
+
+// Turns a curved document into its Euclidean fallback (section 5): removes every extension
+// object, the extension from extensionsUsed and extensionsRequired, and the kAttributes. The
+// accessors those attributes named stay (unreferenced), so accessor indices keep their meaning.
+void remove(tinygltf::Model& document);
 
 }  // namespace curved_space
 }  // namespace curvify
