@@ -1,66 +1,18 @@
 // curvify-view as a pipeline sees it: exit codes and one-line messages for bad input, images
 // that OpenImageIO reads back, atomic writes, and the window under xvfb-run.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <OpenImageIO/imageio.h>
-
-#include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 #include <numbers>
-#include <vector>
 
 #include "curvify/io.h"
-#include "test_scenes.h"
-#include "test_paths.h"
+#include "view_cli.h"
 
 namespace curvify::testing {
 namespace {
 
-namespace fs = std::filesystem;
-
-// Tests that render skip, with the reason, where no EGL context can be made.
-#define SKIP_WITHOUT_GL()                                                        \
-  do {                                                                           \
-    std::string why;                                                             \
-    if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3: " << why; \
-  } while (0)
-
-struct Result {
-  int code = -1;
-  std::string output;  // stdout and stderr
-};
-
-// xvfb-run around the viewer. CURVIFY_SANITIZER_PRELOAD (set by scripts/test.sh --sanitize)
-// keeps Mesa's GLX driver loaded: libGL unloads it at exit, and LeakSanitizer, no longer able
-// to scan the driver's globals, would report the blocks they still point to as leaks.
-const char* const kXvfb = "xvfb-run -a -s '-screen 0 640x480x24' env LD_PRELOAD=\"${CURVIFY_SANITIZER_PRELOAD:-}\"";
-
-Result run_view(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " '" + std::string(CURVIFY_VIEW_EXE) + "' " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), int(buffer.size()), pipe)) r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-class ViewCli : public ::testing::Test {
+class ViewCli : public ViewCliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("curvify-view-test-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A hyperbolic sphere in front of the origin, with one camera at the origin.
   std::string curved_file() {
     Scene s = curved_scene(Geometry::hyperbolic, 1.0);
@@ -97,8 +49,6 @@ class ViewCli : public ::testing::Test {
     write_scene(s, file);
     return file.string();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ViewCli, RendersACurvedFileToPng) {
@@ -141,7 +91,7 @@ TEST_F(ViewCli, DepthAovIsAFloatZChannel) {
 
 TEST_F(ViewCli, NotCurvedWithoutGeometryIsAnInputError) {
   const Result r = run_view(euclidean_file() + " -o " + (dir_ / "x.png").string());
-  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("not a curved-space file"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--geometry"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
@@ -149,10 +99,10 @@ TEST_F(ViewCli, NotCurvedWithoutGeometryIsAnInputError) {
 
 TEST_F(ViewCli, MissingCameraIsAnInputError) {
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera 5");
-  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no camera 5"), std::string::npos) << r.output;
   const Result named = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera side");
-  EXPECT_EQ(named.code, 3) << named.output;
+  EXPECT_EQ(named.code, 2) << named.output;
   EXPECT_NE(named.output.find("no camera 'side'"), std::string::npos) << named.output;
 }
 
@@ -166,14 +116,15 @@ TEST_F(ViewCli, NoOpenGlIsItsOwnError) {
   // GLVND with no EGL vendor: no display can be created.
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string(),
                     "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
-  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("no OpenGL 3.3"), std::string::npos) << r.output;
 }
 
 TEST_F(ViewCli, BadOptionsAreUsageErrors) {
   const std::string in = curved_file();
-  for (const char* bad : {"--size 12", "--shading shiny", "--eye 1,2,3", "--aov depth",
-                          "--geometry flat", "--background 1,2", "--orbit"}) {
+  for (const char* bad :
+       {"--size 12", "--shading shiny", "--eye 1,2,3", "--aov depth", "--geometry flat",
+        "--background 1,2", "--orbit", "--exposure 0", "--exposure bright"}) {
     const Result r = run_view(in + " -o " + (dir_ / "x.png").string() + " " + bad);
     EXPECT_EQ(r.code, 1) << bad << ": " << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
@@ -186,6 +137,70 @@ TEST_F(ViewCli, OrbitWritesNumberedFrames) {
                     " --size 48x48 --samples 1 --frames 3 --orbit");
   ASSERT_EQ(r.code, 0) << r.output;
   for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+}
+
+// A converted file's camera renders in every geometry: the image through `--camera` shows the
+// model, and matches the one through --eye/--target/--fov at the camera's place (the camera
+// looks at the origin, whose geodesic from the eye is the image of the straight line, so both
+// views are the same). R = 3 keeps the eye (3.3 units out) inside the injective radius; a second
+// camera's znear of 5 units lies past the equator of the compact spaces and is capped there.
+TEST_F(ViewCli, FileCamerasRenderInEveryGeometry) {
+  SKIP_WITHOUT_GL();
+  Scene s = plain_model(PlainModel::bracket);
+  add_camera(s, {0.6, 1.2, 3.0}, {0, 0, 0}, 0.7, 0.1, 100);
+  add_camera(s, {0.6, 1.2, 3.0}, {0, 0, 0}, 0.7, 5.0, 0);
+  const fs::path in = dir_ / "bracket.gltf";
+  write_scene(s, in);
+  for (const char* g : {"euclidean", "hyperbolic", "elliptic", "spherical"}) {
+    SCOPED_TRACE(g);
+    const std::string common =
+        in.string() + " --geometry " + g + " --radius 3 --size 64x64 --samples 1 ";
+    const fs::path by_camera = dir_ / (std::string(g) + "-camera.png");
+    const fs::path by_eye = dir_ / (std::string(g) + "-eye.png");
+    Result r = run_view(common + "--camera 0 -o " + by_camera.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+    if (std::string(g) == "elliptic" || std::string(g) == "spherical") {
+      r = run_view(common + "--camera 1 -o " + (dir_ / "far-near.png").string());
+      ASSERT_EQ(r.code, 0) << r.output;
+      EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+    }
+    r = run_view(common + "--eye 0.6,1.2,3 --target 0,0,0 --fov " +
+                 std::to_string(0.7 * 180 / std::numbers::pi) + " --near 0.1 --far 100 -o " +
+                 by_eye.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::vector<bool> a = silhouette(read_pixels(by_camera)),
+                            b = silhouette(read_pixels(by_eye));
+    ASSERT_EQ(a.size(), 64u * 64u);
+    ASSERT_EQ(b.size(), a.size());
+    int both = 0, either = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) both += a[i] && b[i], either += a[i] || b[i];
+    EXPECT_GT(both, 64 * 64 / 20) << "the model fills part of the view";
+    EXPECT_GT(double(both) / either, 0.95) << "the camera sees what its eye and target see";
+  }
+}
+
+// A file camera whose far plane lies far beyond the radius (zfar 10000 at R = 2: 5000 curved
+// units) draws in hyperbolic space; a camera looking away from everything warns that the frame
+// draws nothing (exit 0: an empty view is not an error).
+TEST_F(ViewCli, FarPlaneBeyondOverflowDrawsAndEmptyFramesWarn) {
+  SKIP_WITHOUT_GL();
+  Scene s = plain_model(PlainModel::box);
+  add_camera(s, {0, 0.5, 3}, {0, 0, 0}, 0.8, 0.05, 10000);
+  add_camera(s, {0, 0.5, 3}, {0, 0.5, 6}, 0.8, 0.05, 10000);  // looking away
+  const fs::path in = dir_ / "box.gltf";
+  write_scene(s, in);
+  const std::string common =
+      in.string() + " --geometry hyperbolic --radius 2 --size 48x48 --samples 1 ";
+  Result r = run_view(common + "--camera 0 -o " + (dir_ / "far.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("draws nothing"), std::string::npos) << r.output;
+  int covered = 0;
+  for (bool b : silhouette(read_pixels(dir_ / "far.png"))) covered += b;
+  EXPECT_GT(covered, 48 * 48 / 10);
+  r = run_view(common + "--camera 1 -o " + (dir_ / "away.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("draws nothing"), std::string::npos) << r.output;
 }
 
 TEST_F(ViewCli, GeometryConvertsInProcessAndCompareMakesAGrid) {
@@ -201,6 +216,28 @@ TEST_F(ViewCli, GeometryConvertsInProcessAndCompareMakesAGrid) {
   ASSERT_TRUE(image) << OIIO::geterror();
   EXPECT_EQ(image->spec().width, 120);  // three 40x30 panels side by side
   EXPECT_EQ(image->spec().height, 30);
+}
+
+// --geometry on a curved file converts its Euclidean fallback again, at the file's radius unless
+// --radius gives another: the same geometry at R = 1 redraws the file's picture; at R = 3 the
+// sphere (0.3 units, 1.2 out) looks larger, sinh(0.1) / sinh(0.4) against sinh(0.3) / sinh(1.2).
+TEST_F(ViewCli, GeometryOnACurvedFileConvertsItsFallbackAtItsRadius) {
+  SKIP_WITHOUT_GL();
+  const std::string common = curved_file() + " --camera front --size 64x64 --samples 1 ";
+  auto covered = [&](const std::string& arguments, const std::string& name) {
+    const fs::path out = dir_ / (name + ".png");
+    const Result r = run_view(common + arguments + " -o " + out.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    int n = 0;
+    for (bool b : silhouette(read_pixels(out))) n += b;
+    return n;
+  };
+  const int as_stored = covered("", "stored");
+  const int again = covered("--geometry hyperbolic --refine none", "again");
+  const int wider = covered("--geometry hyperbolic --refine none --radius 3", "wider");
+  EXPECT_GT(as_stored, 64 * 64 / 50);
+  EXPECT_NEAR(again, as_stored, 0.03 * as_stored);
+  EXPECT_GT(wider, 1.25 * as_stored);
 }
 
 TEST_F(ViewCli, FramesMakeAnAnimatedGif) {
@@ -301,7 +338,8 @@ TEST_F(ViewWindow, ScreenshotKeyWritesTheOutput) {
   r = run_view(run + " --keys '.,p,esc'", xvfb);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot)) << r.output;
-  EXPECT_NE(r.output.find("screenshot written to"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("curvify-view: screenshot written to"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << "an informational line: " << r.output;
 }
 
 TEST_F(ViewCli, KeysNeedTheWindowAndKnownKeys) {
