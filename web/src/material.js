@@ -1,0 +1,183 @@
+// Curved-space materials: a RawShaderMaterial per glTF material (and per attribute set and
+// pass), with the factors read from the glTF JSON as curvify-view reads them
+// (lib/render/src/gpu_scene.cpp) and the textures three.js's GLTFLoader decoded.
+import {
+  CustomBlending,
+  DoubleSide,
+  FrontSide,
+  GLSL3,
+  LessDepth,
+  Matrix3,
+  NoBlending,
+  NoColorSpace,
+  OneFactor,
+  OneMinusSrcAlphaFactor,
+  RawShaderMaterial,
+  SRGBColorSpace,
+  SrcAlphaFactor,
+} from 'three';
+
+import { fragmentShader, vertexShader } from './shaders.js';
+
+// KHR_texture_transform as a column-major 3x3 matrix: uv' = T(offset) R(rotation) S(scale) uv,
+// R turning the UVs counter-clockwise in the image's (u right, v down) frame (the glTF
+// extension's shader; curvify-view's texture_transform).
+export function textureTransform(extension) {
+  const e = extension || {};
+  const offset = Array.isArray(e.offset) ? e.offset : [0, 0];
+  const scale = Array.isArray(e.scale) ? e.scale : [1, 1];
+  const rotation = typeof e.rotation === 'number' ? e.rotation : 0;
+  const c = Math.cos(rotation),
+    s = Math.sin(rotation);
+  const m = new Matrix3();
+  m.fromArray([
+    c * scale[0],
+    -s * scale[0],
+    0,
+    s * scale[1],
+    c * scale[1],
+    0,
+    offset[0],
+    offset[1],
+    1,
+  ]);
+  return m;
+}
+
+const SLOTS = [
+  // uniform prefix, define, glTF texture info getter, sRGB
+  ['base', 'HAS_BASE_MAP', (m) => m.pbrMetallicRoughness?.baseColorTexture, true],
+  ['emissive', 'HAS_EMISSIVE_MAP', (m) => m.emissiveTexture, true],
+  [
+    'metallic_roughness',
+    'HAS_METALLIC_ROUGHNESS_MAP',
+    (m) => m.pbrMetallicRoughness?.metallicRoughnessTexture,
+    false,
+  ],
+  ['occlusion', 'HAS_OCCLUSION_MAP', (m) => m.occlusionTexture, false],
+  ['normal', 'HAS_NORMAL_MAP', (m) => m.normalTexture, false],
+];
+
+// The default material of a primitive without one: a neutral diffuse white (curvify-view's).
+const DEFAULT_MATERIAL = { pbrMetallicRoughness: { metallicFactor: 0 } };
+
+// Builds and caches curved materials for one loaded file.
+export class CurvedMaterials {
+  constructor(parser, frameUniforms, warn) {
+    this.parser = parser;
+    this.json = parser.json;
+    this.frame = frameUniforms;
+    this.warn = warn;
+    this.textures = new Map(); // "index:srgb" -> Promise<Texture|null>
+    this.materials = new Map(); // key -> Promise<RawShaderMaterial>
+  }
+
+  // The texture of a glTF texture index in the colour space its slot needs: base colour and
+  // emission are sRGB, the others linear data (one three.js Texture each; they share the image).
+  texture(index, srgb) {
+    const key = `${index}:${srgb}`;
+    if (!this.textures.has(key)) {
+      const want = srgb ? SRGBColorSpace : NoColorSpace;
+      this.textures.set(
+        key,
+        this.parser.getDependency('texture', index).then(
+          (t) => {
+            if (!t) return null;
+            if (t.colorSpace === want) return t;
+            const copy = t.clone();
+            copy.colorSpace = want;
+            return copy;
+          },
+          () => null,
+        ),
+      );
+    }
+    return this.textures.get(key);
+  }
+
+  // flags: { hasNormals, hasTangents, farCopy }
+  get(materialIndex, flags) {
+    const key = `${materialIndex}|${flags.hasNormals}|${flags.hasTangents}|${flags.farCopy}`;
+    if (!this.materials.has(key)) this.materials.set(key, this.build(materialIndex, flags));
+    return this.materials.get(key);
+  }
+
+  async build(materialIndex, { hasNormals, hasTangents, farCopy }) {
+    const def = (this.json.materials || [])[materialIndex] || DEFAULT_MATERIAL;
+    const pbr = def.pbrMetallicRoughness || {};
+    const ext = def.extensions || {};
+    const strength = ext.KHR_materials_emissive_strength?.emissiveStrength ?? 1;
+    const emissive = def.emissiveFactor || [0, 0, 0];
+    const alphaMode = def.alphaMode === 'MASK' ? 1 : def.alphaMode === 'BLEND' ? 2 : 0;
+    const defines = {};
+    const uniforms = {
+      ...this.frame,
+      base_color: { value: Float32Array.from(pbr.baseColorFactor || [1, 1, 1, 1]) },
+      emissive: { value: Float32Array.from(emissive.map((c) => c * strength)) },
+      metallic: { value: pbr.metallicFactor ?? 1 },
+      roughness: { value: pbr.roughnessFactor ?? 1 },
+      alpha_mode: { value: alphaMode },
+      alpha_cutoff: { value: def.alphaCutoff ?? 0.5 },
+      unlit: { value: ext.KHR_materials_unlit ? 1 : 0 },
+      normal_scale: { value: def.normalTexture?.scale ?? 1 },
+      occlusion_strength: { value: def.occlusionTexture?.strength ?? 1 },
+    };
+    for (const [slot, define, info, srgb] of SLOTS) {
+      const t = info(def);
+      uniforms[`${slot}_map`] = { value: null };
+      uniforms[`${slot}_uv`] = { value: 0 };
+      uniforms[`${slot}_transform`] = { value: new Matrix3() };
+      if (!t || typeof t.index !== 'number') continue;
+      if (slot === 'normal' && !hasNormals) continue; // nothing to perturb: the face normal as is
+      const texture = await this.texture(t.index, srgb);
+      if (!texture) continue;
+      const transform = t.extensions?.KHR_texture_transform;
+      let set = t.texCoord ?? 0;
+      if (transform && typeof transform.texCoord === 'number') set = transform.texCoord;
+      if (set > 1) this.warn(`TEXCOORD_${set} not supported; using TEXCOORD_1`);
+      uniforms[`${slot}_map`].value = texture;
+      uniforms[`${slot}_uv`].value = Math.min(Math.max(set, 0), 1);
+      uniforms[`${slot}_transform`].value = textureTransform(transform);
+      defines[define] = 1;
+    }
+    if (hasNormals) defines.HAS_NORMALS = 1;
+    if (hasNormals && hasTangents) defines.HAS_TANGENTS = 1;
+    if (alphaMode === 1) defines.ALPHA_MASK = 1;
+    if (farCopy) defines.PATH_OFFSET = Math.PI.toFixed(9);
+
+    const material = new RawShaderMaterial({
+      name: (def.name || `material_${materialIndex}`) + (farCopy ? ' (far copy)' : ''),
+      glslVersion: GLSL3,
+      vertexShader,
+      fragmentShader,
+      uniforms,
+      defines,
+      side: def.doubleSided ? DoubleSide : FrontSide,
+      depthFunc: LessDepth,
+      transparent: alphaMode === 2,
+      depthWrite: alphaMode !== 2,
+      blending: alphaMode === 2 ? CustomBlending : NoBlending,
+      blendSrc: SrcAlphaFactor,
+      blendDst: OneMinusSrcAlphaFactor,
+      blendSrcAlpha: OneFactor,
+      blendDstAlpha: OneMinusSrcAlphaFactor,
+      forceSinglePass: true, // a blended double-sided surface in one draw, as curvify-view does
+    });
+    // The values of attributes a primitive lacks (curvify-view's glVertexAttrib defaults).
+    material.defaultAttributeValues = {
+      color: [1, 1, 1, 1],
+      uv: [0, 0],
+      uv1: [0, 0],
+      _normal4d: [0, 0, 0, 0],
+      _tangent4d: [0, 0, 0, 0],
+      tangent: [0, 0, 0, 1],
+    };
+    // The camera-relative V * C * F composed in double (CurvedSpace.prepare), in place of the
+    // product of matrixWorld and the camera that three.js just computed.
+    material.onBeforeRender = (renderer, scene, camera, geometry, object) => {
+      if (object.curvedModelView) object.modelViewMatrix.copy(object.curvedModelView);
+    };
+    material.userData.gltfMaterial = materialIndex;
+    return material;
+  }
+}

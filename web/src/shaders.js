@@ -1,0 +1,300 @@
+// GLSL ES 3.00 of the curved pipeline: a port of curvify-view's shaders
+// (lib/render/src/shaders.cpp; docs/engine.md explains every line), so that the browser draws
+// what curvify-view draws:
+// - vertices arrive ported (_position4d) and normals transported (_normal4d): the vertex stage
+//   is one camera-relative matrix (three.js's modelViewMatrix, which the plugin sets to
+//   anti * V * C * F composed in double) and the curved perspective (projectionMatrix);
+// - per fragment the interpolated point and normal go back onto the geometry (Eq. 36), and dot
+//   products, normalization and light directions use the metric <u, v> = u^T J v;
+// - a point light falls off as 1 / <Lv, Lv>: 1 / sin^2 d, 1 / sinh^2 d, 1 / d^2.
+// Everything is in camera space: the eye is the origin g = (0, 0, 0, 1).
+
+export const MAX_LIGHTS = 8;
+
+export const vertexShader = /* glsl */ `
+precision highp float;
+precision highp int;
+
+uniform mat4 modelViewMatrix;   // anti * V * C * F, composed in double, rounded once
+uniform mat4 projectionMatrix;  // the curved perspective
+
+in vec4 _position4d;  // _POSITION4D
+in vec4 _normal4d;    // _NORMAL4D
+in vec4 _tangent4d;   // _TANGENT4D
+in vec4 tangent;      // TANGENT: the handedness in w
+in vec2 uv;           // TEXCOORD_0
+in vec2 uv1;          // TEXCOORD_1
+in vec4 color;        // COLOR_0
+
+out vec4 v_position;  // camera space, the drawn representative
+out vec4 v_normal;
+out vec4 v_tangent;
+out float v_handedness;
+out vec2 v_uv0;
+out vec2 v_uv1;
+out vec4 v_color;
+
+void main() {
+  v_position = modelViewMatrix * _position4d;
+  v_normal = modelViewMatrix * _normal4d;  // an isometry carries tangent vectors like points
+  v_tangent = modelViewMatrix * _tangent4d;
+  v_handedness = tangent.w;
+  v_uv0 = uv;
+  v_uv1 = uv1;
+  v_color = color;
+  gl_Position = projectionMatrix * v_position;
+  gl_PointSize = 1.0;
+}
+`;
+
+export const fragmentShader = /* glsl */ `
+precision highp float;
+precision highp int;
+
+#define MAX_LIGHTS ${MAX_LIGHTS}
+#ifndef PATH_OFFSET
+#define PATH_OFFSET 0.0  // curved units added to the eye path: pi in the spherical far pass
+#endif
+
+uniform float curvature;  // L
+uniform int elliptic;     // points are diameters: p ~ -p
+uniform float radius;     // source units per curved unit
+uniform int shading;      // 0 lit, 1 unlit, 2 normals, 3 depth
+uniform float depth_scale;
+
+uniform vec4 base_color;
+uniform vec3 emissive;
+uniform float metallic;
+uniform float roughness;
+uniform float alpha_cutoff;
+uniform int alpha_mode;  // 0 opaque, 1 mask, 2 blend
+uniform int unlit;
+uniform float normal_scale;
+uniform float occlusion_strength;
+
+// One texture a slot, each with its coordinate set and KHR_texture_transform matrix.
+uniform sampler2D base_map;
+uniform sampler2D emissive_map;
+uniform sampler2D metallic_roughness_map;
+uniform sampler2D occlusion_map;
+uniform sampler2D normal_map;
+uniform int base_uv, emissive_uv, metallic_roughness_uv, occlusion_uv, normal_uv;
+uniform mat3 base_transform, emissive_transform, metallic_roughness_transform,
+    occlusion_transform, normal_transform;
+
+uniform int light_count;
+uniform vec4 light_position[MAX_LIGHTS];   // camera space
+uniform vec4 light_direction[MAX_LIGHTS];  // spot axis, tangent at the light
+uniform vec3 light_radiance[MAX_LIGHTS];   // colour * intensity / R^2
+uniform vec2 light_cone[MAX_LIGHTS];       // cos outer, cos inner; x < -1.5 for point lights
+uniform float light_range[MAX_LIGHTS];     // curved units; 0: unlimited
+uniform vec3 ambient;
+uniform float exposure;
+uniform float fog_distance;  // curved units; 0: none
+uniform vec3 fog_color;
+
+in vec4 v_position;
+in vec4 v_normal;
+in vec4 v_tangent;
+in float v_handedness;
+in vec2 v_uv0;
+in vec2 v_uv1;
+in vec4 v_color;
+
+out vec4 frag_color;
+
+const vec4 eye = vec4(0.0, 0.0, 0.0, 1.0);
+
+// <a, b> = a^T J b, J = diag(1, 1, 1, L) (erratum 2: never dot/normalize on 4D vectors).
+float mdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
+
+// Eq. 36: back onto the geometry, and into the tangent space at p.
+vec4 to_geometry(vec4 p) {
+  return curvature == 0.0 ? p / p.w : p * inversesqrt(abs(mdot(p, p)));
+}
+vec4 to_tangent(vec4 p, vec4 v) {
+  return curvature == 0.0 ? vec4(v.xyz, 0.0) : v - curvature * mdot(p, v) * p;
+}
+vec4 unit(vec4 v) {
+  float n = mdot(v, v);
+  return n > 0.0 ? v * inversesqrt(n) : vec4(0.0);
+}
+// Eq. 31 corrected (erratum 1): tangent at from toward to, metric length sin d, sinh d, d.
+vec4 direction(vec4 from, vec4 to) {
+  return curvature == 0.0 ? vec4(to.xyz - from.xyz, 0.0) : to - curvature * mdot(from, to) * from;
+}
+
+// Geodesic length from the eye to the drawn point, curved units (ratio forms: no normalization).
+float eye_path(vec4 p) {
+  float r = length(p.xyz);
+  if (curvature > 0.0) return atan(r, p.w) + PATH_OFFSET;
+  if (curvature < 0.0) return atanh(min(r / p.w, 0.99999994));
+  return r / p.w;
+}
+
+// The 4D cross product: orthogonal (plain dot) to a, b and c.
+vec4 cross4(vec4 a, vec4 b, vec4 c) {
+  return vec4(dot(a.yzw, cross(b.yzw, c.yzw)), -dot(a.xzw, cross(b.xzw, c.xzw)),
+              dot(a.xyw, cross(b.xyw, c.xyw)), -dot(a.xyz, cross(b.xyz, c.xyz)));
+}
+// The metric-orthogonal complement of p, n and t (the bitangent direction).
+vec4 metric_cross(vec4 p, vec4 n, vec4 t) {
+  vec4 c = cross4(p, n, t);
+  return vec4(c.xyz, curvature * c.w);
+}
+
+vec2 coords(int set, mat3 transform) {
+  return (transform * vec3(set == 0 ? v_uv0 : v_uv1, 1.0)).xy;
+}
+
+#ifdef HAS_NORMAL_MAP
+// glTF normal mapping in the tangent space at p: the transported TANGENT where the file has one,
+// else a frame from the screen-space derivatives of the point and the map's coordinates.
+vec4 mapped_normal(vec4 p, vec4 n) {
+  vec3 m = texture(normal_map, coords(normal_uv, normal_transform)).xyz * 2.0 - 1.0;
+  m.xy *= normal_scale;
+  vec4 t;
+  float w = 1.0;
+#ifdef HAS_TANGENTS
+  t = to_tangent(p, v_tangent);
+  w = v_handedness < 0.0 ? -1.0 : 1.0;
+#else
+  vec2 uv = coords(normal_uv, normal_transform);
+  vec2 du = dFdx(uv), dv = dFdy(uv);
+  float det = du.x * dv.y - dv.x * du.y;
+  if (det == 0.0) return n;
+  t = to_tangent(p, (dv.y * dFdx(v_position) - du.y * dFdy(v_position)) / det);
+#endif
+  t = unit(t - mdot(t, n) * n);
+  if (mdot(t, t) <= 0.0) return n;
+  vec4 b = unit(metric_cross(p, n, t)) * w;
+  vec4 mapped = unit(m.x * t + m.y * b + m.z * n);
+  return mdot(mapped, mapped) > 0.0 ? mapped : n;
+}
+#endif
+
+// Corrected Blinn-Phong at the drawn point p (normal n, V back along the viewing ray). The
+// antipodal and far copies are shaded with their drawn coordinates, as in the paper's shaders;
+// elliptic lights use the representative nearer p, so both images of a point look alike.
+vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo, float metal, float rough, float ao) {
+  vec3 kd = albedo * (1.0 - metal);
+  vec3 ks = mix(vec3(0.04), albedo, metal);
+  float a = max(rough * rough, 1e-3);
+  float s = max(2.0 / (a * a) - 2.0, 0.0);
+  vec3 color = ambient * albedo * ao;
+  for (int i = 0; i < MAX_LIGHTS; ++i) {
+    if (i >= light_count) break;
+    vec4 l = light_position[i];
+    vec4 axis = light_direction[i];
+    if (elliptic != 0 && mdot(p, l) < 0.0) {
+      l = -l;
+      axis = -axis;
+    }
+    vec4 Lv = direction(p, l);
+    float att = mdot(Lv, Lv);  // sin^2 d, sinh^2 d, d^2 (erratum 4)
+    if (att <= 0.0) continue;
+    vec4 Lh = Lv * inversesqrt(att);
+    float cos_t = mdot(n, Lh);
+    if (cos_t <= 0.0) continue;
+    float weight = 1.0;
+    if (light_range[i] > 0.0) {  // glTF's window on the length of the arc the light took
+      float sd = sqrt(att);
+      float d = curvature > 0.0 ? atan(sd, mdot(p, l)) + PATH_OFFSET
+              : curvature < 0.0 ? asinh(sd) : sd;
+      float q = d / light_range[i];
+      float window = clamp(1.0 - q * q * q * q, 0.0, 1.0);
+      weight = window * window;
+    }
+    if (light_cone[i].x > -1.5) {
+      float c = mdot(unit(direction(l, p)), axis);
+      float cone = clamp((c - light_cone[i].x) / max(light_cone[i].y - light_cone[i].x, 1e-4), 0.0, 1.0);
+      weight *= cone * cone;
+    }
+    float cos_h = max(mdot(n, unit(Lh + V)), 0.0);
+    vec3 f = kd + ks * ((s + 8.0) / 8.0) * pow(cos_h, s);
+    color += f * cos_t * light_radiance[i] * (weight / att);
+  }
+  return color;
+}
+
+void main() {
+  vec4 base = base_color * v_color;
+#ifdef HAS_BASE_MAP
+  base *= texture(base_map, coords(base_uv, base_transform));
+#endif
+#ifdef ALPHA_MASK  // only here: a shader that can discard loses the early depth test
+  if (base.a < alpha_cutoff) discard;
+#endif
+  if (alpha_mode == 0) base.a = 1.0;
+
+  float path = eye_path(v_position);
+  vec4 p = to_geometry(v_position);
+  vec4 view = unit(direction(p, eye));  // back along the viewing ray
+  vec4 n;
+#ifdef HAS_NORMALS
+  n = unit(to_tangent(p, v_normal));
+  if (!gl_FrontFacing) n = -n;  // only double-sided faces reach here from the back
+#else
+  vec4 m = cross4(v_position, dFdx(v_position), dFdy(v_position));
+  n = unit(to_tangent(p, vec4(m.xyz, curvature * m.w)));
+  if (mdot(n, view) < 0.0) n = -n;
+#endif
+#ifdef HAS_NORMAL_MAP
+  if (shading != 3) n = mapped_normal(p, n);
+#endif
+
+  vec3 color;
+  if (shading == 2) {
+    color = n.xyz * 0.5 + 0.5;
+  } else if (shading == 3) {
+    color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
+  } else if (shading == 1 || unlit != 0) {
+    color = base.rgb;
+  } else {
+    vec3 glow = emissive;
+#ifdef HAS_EMISSIVE_MAP
+    glow *= texture(emissive_map, coords(emissive_uv, emissive_transform)).rgb;
+#endif
+    float metal = metallic, rough = roughness, ao = 1.0;
+#ifdef HAS_METALLIC_ROUGHNESS_MAP
+    vec4 mr = texture(metallic_roughness_map, coords(metallic_roughness_uv, metallic_roughness_transform));
+    rough *= mr.g;
+    metal *= mr.b;
+#endif
+#ifdef HAS_OCCLUSION_MAP
+    ao = 1.0 + occlusion_strength * (texture(occlusion_map, coords(occlusion_uv, occlusion_transform)).r - 1.0);
+#endif
+    color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
+  }
+  if (fog_distance > 0.0) color = mix(fog_color, color, exp(-path / fog_distance));
+  frag_color = vec4(color, base.a);
+}
+`;
+
+// The output pass: the linear frame (premultiplied, as curvify-view's) to the canvas, clamped
+// and sRGB-encoded like curvify-view's 8-bit images (lib/render/src/image.cpp).
+export const outputVertexShader = /* glsl */ `
+precision highp float;
+in vec3 position;
+out vec2 v_uv;
+void main() {
+  v_uv = position.xy * 0.5 + 0.5;
+  gl_Position = vec4(position.xy, 0.0, 1.0);
+}
+`;
+
+export const outputFragmentShader = /* glsl */ `
+precision highp float;
+uniform sampler2D frame;
+in vec2 v_uv;
+out vec4 frag_color;
+float srgb(float linear) {
+  float c = clamp(linear, 0.0, 1.0);
+  return c <= 0.0031308 ? 12.92 * c : 1.055 * pow(c, 1.0 / 2.4) - 0.055;
+}
+void main() {
+  vec4 c = texture(frame, v_uv);
+  float un = c.a > 0.0 && c.a < 1.0 ? 1.0 / c.a : 1.0;  // straight alpha, as PNG output
+  frag_color = vec4(srgb(c.r * un), srgb(c.g * un), srgb(c.b * un), clamp(c.a, 0.0, 1.0));
+}
+`;

@@ -1,0 +1,297 @@
+// The curved scene of one loaded file (docs/format.md): geometry and radius from the root
+// extension, each node's local isometry, each primitive's frame, lights and cameras, and the
+// per-frame work of curvify-view's renderer (lib/render/src/pose.cpp, renderer.cpp) done on the
+// three.js objects: curved world matrices C = C_parent * M composed in double, the
+// camera-relative V * C * F of every draw (and its negation for the antipodal / far copy) in
+// the object's curvedModelView, which the curved material hands to three.js as its float
+// modelViewMatrix, lights carried to camera space, culling by geodesic bounding balls, and the
+// draw order.
+import { Matrix4, Quaternion, Vector3 } from 'three';
+
+import * as K from './math.js';
+import { MAX_LIGHTS } from './shaders.js';
+
+export const EXTENSION = 'CURVIFY_curved_space';
+
+// Passes per geometry: anti = -1 draws -p; spherical splits the depth range (far copy behind).
+export function passesOf(geometry) {
+  if (geometry === 'elliptic')
+    return [
+      { anti: 1, depth: [0, 1], pathOffset: 0 },
+      { anti: -1, depth: [0, 1], pathOffset: 0 },
+    ];
+  if (geometry === 'spherical')
+    return [
+      { anti: 1, depth: [0, 0.5], pathOffset: 0 },
+      { anti: -1, depth: [0.5, 1], pathOffset: Math.PI },
+    ];
+  return [{ anti: 1, depth: [0, 1], pathOffset: 0 }];
+}
+
+// The length of the viewing geodesic to a camera-space point (the shader's eye_path).
+function eyePath(g, p) {
+  const r = Math.hypot(p[0], p[1], p[2]);
+  const L = K.curvatureSign(g);
+  if (L > 0) return Math.atan2(r, p[3]);
+  if (L < 0) return Math.atanh(Math.min(r / p[3], 1 - 1e-16));
+  return r / p[3];
+}
+
+export function frameUniforms() {
+  return {
+    curvature: { value: 0 },
+    elliptic: { value: 0 },
+    radius: { value: 1 },
+    shading: { value: 0 },
+    depth_scale: { value: 1 },
+    light_count: { value: 0 },
+    light_position: { value: new Float32Array(4 * MAX_LIGHTS) },
+    light_direction: { value: new Float32Array(4 * MAX_LIGHTS) },
+    light_radiance: { value: new Float32Array(3 * MAX_LIGHTS) },
+    light_cone: { value: new Float32Array(2 * MAX_LIGHTS) },
+    light_range: { value: new Float32Array(MAX_LIGHTS) },
+    ambient: { value: new Float32Array(3) },
+    exposure: { value: 1 },
+    fog_distance: { value: 0 },
+    fog_color: { value: new Float32Array(3) },
+  };
+}
+
+const SHADING = { lit: 0, unlit: 1, normals: 2, depth: 3 };
+
+export class CurvedSpace {
+  // root: the root extension object; json: the glTF JSON.
+  constructor(json, root, warn) {
+    const where = `${EXTENSION}`;
+    if (!K.GEOMETRIES.includes(root.geometry))
+      throw new Error(`${where}.geometry must be euclidean, elliptic, spherical or hyperbolic`);
+    if (!(typeof root.radius === 'number' && root.radius > 0 && isFinite(root.radius)))
+      throw new Error(`${where}.radius must be a positive number`);
+    if (root.mapping !== undefined && root.mapping !== 'exponential')
+      throw new Error(`${where}.mapping '${root.mapping}' is not supported (only exponential)`);
+    this.json = json;
+    this.geometry = root.geometry;
+    this.radius = root.radius;
+    this.placement = root.placement;
+    this.tolerance = root.tolerance;
+    this.warn = warn;
+    this.frame = frameUniforms();
+    this.passes = passesOf(this.geometry);
+    this.nodes = (json.nodes || []).map((def) => this.readNode(def));
+    this.draws = []; // filled by the plugin, in pose order
+    this.lights = [];
+    this.cameras = [];
+    this.animated = new Set();
+    for (const a of json.animations || [])
+      for (const ch of a.channels || [])
+        if (ch.target && (ch.target.path === 'translation' || ch.target.path === 'rotation'))
+          this.animated.add(ch.target.node);
+  }
+
+  // A node's stored isometry M, else the object rule of its fallback translation and rotation.
+  readNode(def) {
+    const t = new Vector3(),
+      r = new Quaternion(),
+      s = new Vector3();
+    if (Array.isArray(def.matrix) && def.matrix.length === 16)
+      new Matrix4().fromArray(def.matrix).decompose(t, r, s);
+    if (def.translation) t.fromArray(def.translation);
+    if (def.rotation) r.fromArray(def.rotation);
+    const fallback = { t: [t.x, t.y, t.z], r: [r.x, r.y, r.z, r.w] };
+    const ext = def.extensions?.[EXTENSION];
+    let matrix = ext ? K.fromArray(ext.matrix) : null;
+    if (ext && !matrix)
+      this.warn(
+        `node '${def.name ?? ''}': ${EXTENSION}.matrix is not 16 numbers; using its translation and rotation`,
+      );
+    return { def, matrix, fallback, object: null, children: def.children || [] };
+  }
+
+  // The scene's root nodes (every node that is nobody's child when there are no scenes).
+  roots() {
+    const scenes = this.json.scenes || [];
+    const index = this.json.scene ?? 0;
+    if (index < scenes.length) return scenes[index].nodes || [];
+    const child = new Set(this.nodes.flatMap((n) => n.children));
+    return this.nodes.map((_, i) => i).filter((i) => !child.has(i));
+  }
+
+  // Visits nodes depth first as curvify-view's pose_scene does: visit(index, C).
+  walk(visit) {
+    const stack = this.roots()
+      .slice()
+      .reverse()
+      .map((node) => ({ node, parent: K.identity(), depth: 0 }));
+    while (stack.length) {
+      const { node, parent, depth } = stack.pop();
+      if (!(node >= 0 && node < this.nodes.length) || depth > 1024) continue;
+      const world = K.multiply(parent, this.local(node));
+      visit(node, world);
+      const children = this.nodes[node].children;
+      for (let i = children.length - 1; i >= 0; --i)
+        stack.push({ node: children[i], parent: world, depth: depth + 1 });
+    }
+  }
+
+  // The local isometry: posed by the object rule T(exp(t / R)) Rot(r) from the three.js node's
+  // position and quaternion when an animation drives it, else the stored matrix.
+  local(index) {
+    const n = this.nodes[index];
+    if (this.animated.has(index) && n.object) {
+      const p = n.object.position,
+        q = n.object.quaternion;
+      return K.nodeIsometry(this.geometry, [p.x, p.y, p.z], [q.x, q.y, q.z, q.w], this.radius);
+    }
+    return n.matrix || K.nodeIsometry(this.geometry, n.fallback.t, n.fallback.r, this.radius);
+  }
+
+  // Curved world matrices of every draw, light and camera for the current animation state.
+  pose() {
+    const worlds = new Map();
+    this.walk((node, world) => worlds.set(node, world));
+    for (const d of this.draws) d.world = K.multiply(worlds.get(d.node) || K.identity(), d.frame);
+    for (const l of this.lights) {
+      const C = worlds.get(l.node) || K.identity();
+      l.position = K.apply(C, K.origin());
+      l.direction = K.normalized(this.geometry, K.apply(C, [0, 0, -1, 0]));
+    }
+    for (const c of this.cameras) c.worldFromCamera = worlds.get(c.node) || K.identity();
+    return this;
+  }
+
+  // The bounds of the posed scene (curvify-view's scene_bounds): the box of the points' log-map
+  // coordinates, its centre as a point and the largest geodesic distance from it.
+  bounds() {
+    const g = this.geometry;
+    let total = 0;
+    for (const d of this.draws) total += d.positions.count;
+    const step = Math.max(1, Math.floor(total / 200000));
+    const lo = [Infinity, Infinity, Infinity],
+      hi = [-Infinity, -Infinity, -Infinity];
+    const points = [];
+    for (const d of this.draws) {
+      const a = d.positions;
+      for (let i = 0; i < a.count; i += step) {
+        const p = K.projectToGeometry(
+          g,
+          K.apply(d.world, [a.getX(i), a.getY(i), a.getZ(i), a.getW(i)]),
+        );
+        const x = K.logMap(g, p);
+        for (let c = 0; c < 3; ++c) {
+          lo[c] = Math.min(lo[c], x[c]);
+          hi[c] = Math.max(hi[c], x[c]);
+        }
+        points.push(p);
+      }
+    }
+    if (!points.length) return { center: K.origin(), radius: 0.5 };
+    const center = K.expMap(
+      g,
+      [0, 1, 2].map((c) => 0.5 * (lo[c] + hi[c])),
+    );
+    let radius = 0;
+    for (const p of points) radius = Math.max(radius, K.distance(g, center, p));
+    return { center, radius: radius > 0 ? radius : 1e-3 };
+  }
+
+  // Everything one frame needs before three.js draws it: matrices, culling, order, lights.
+  // view: { worldFromCamera, yfov, near, far, focus } (curved units); settings: the renderer's.
+  prepare(view, aspect, settings) {
+    const g = this.geometry;
+    const L = K.curvatureSign(g);
+    const R = this.radius;
+    const V = K.inverse(g, view.worldFromCamera);
+    const u = this.frame;
+    u.curvature.value = L;
+    u.elliptic.value = g === 'elliptic' ? 1 : 0;
+    u.radius.value = R;
+    u.shading.value = SHADING[settings.shading] ?? 0;
+    u.depth_scale.value = 1 / (view.far + (g === 'spherical' ? Math.PI : 0));
+    u.ambient.value.fill(settings.ambient);
+    u.exposure.value = settings.exposure;
+    u.fog_distance.value = settings.fog > 0 ? settings.fog / R : 0;
+    u.fog_color.value.set(settings.background.slice(0, 3));
+
+    // Lights in camera space; without any, a headlight at the eye that gives the subject (at
+    // the focus distance) unit irradiance.
+    let count = 0;
+    const add = (p, d, rgb, cosOuter, cosInner, range) => {
+      u.light_position.value.set(p, 4 * count);
+      u.light_direction.value.set(d, 4 * count);
+      u.light_radiance.value.set(rgb, 3 * count);
+      u.light_cone.value.set([cosOuter, cosInner], 2 * count);
+      u.light_range.value[count] = range;
+      ++count;
+    };
+    for (const l of this.lights) {
+      if (count >= MAX_LIGHTS) break;
+      const k = l.intensity / (R * R);
+      const spot = l.type === 'spot';
+      add(
+        K.apply(V, l.position),
+        K.apply(V, l.direction),
+        l.color.map((c) => c * k),
+        spot ? Math.cos(l.outerCone) : -2,
+        spot ? Math.cos(l.innerCone) : -1,
+        l.range / R,
+      );
+    }
+    if (count === 0) {
+      const a = K.attenuation(g, K.origin(), K.expMap(g, [0, 0, -view.focus]));
+      add(K.origin(), [0, 0, -1, 0], [a, a, a], -2, -1, 0);
+    }
+    u.light_count.value = count;
+
+    // Per draw and pass: the camera-relative matrix in double, rounded to float only by the
+    // upload; culling against the frustum's side planes; the order curvify-view draws in
+    // (solid front to back, blended back to front, across all passes).
+    const sy = Math.tan(0.5 * view.yfov),
+      sx = aspect * sy;
+    const planes = [
+      [1 / sx, 0, -1],
+      [-1 / sx, 0, -1],
+      [0, 1 / sy, -1],
+      [0, -1 / sy, -1],
+    ].map((n) => {
+      const l = Math.hypot(n[0], n[1], n[2]);
+      return [n[0] / l, n[1] / l, n[2] / l];
+    });
+    const solid = [],
+      blended = [];
+    for (let k = 0; k < this.passes.length; ++k) {
+      const pass = this.passes[k];
+      for (const d of this.draws) {
+        const object = d.objects[k];
+        if (!object) continue;
+        const MV = K.multiply(V, d.world);
+        if (pass.anti < 0) for (let i = 0; i < 16; ++i) MV[i] = -MV[i];
+        object.curvedModelView.fromArray(MV);
+        object.userData.inFrustum = this.ballInFrustum(
+          K.apply(MV, d.ball.center),
+          d.ball.radius,
+          planes,
+        );
+        const item = { path: eyePath(g, K.apply(MV, d.center)) + pass.pathOffset, object };
+        (d.blended ? blended : solid).push(item);
+      }
+    }
+    solid.sort((a, b) => a.path - b.path); // Array.prototype.sort is stable
+    blended.sort((a, b) => b.path - a.path);
+    solid.forEach((item, i) => (item.object.renderOrder = i));
+    blended.forEach((item, i) => (item.object.renderOrder = i));
+  }
+
+  // Whether a geodesic ball (camera-space centre c, radius r) reaches inside the frustum's four
+  // side planes, geodesic planes through the eye with unit normals n (w = 0): the signed
+  // distance s from c to such a plane satisfies <n, c> = sin s, sinh s or s, so the ball lies
+  // wholly outside when <n, c> < -sin r (-sinh r, -r). No near/far test: that is depth clipping.
+  ballInFrustum(c, r, planes) {
+    const g = this.geometry;
+    if (K.isCompact(g) && r >= Math.PI / 2) return true;
+    const reach = g === 'hyperbolic' ? Math.sinh(r) : K.isCompact(g) ? Math.sin(r) : r;
+    const norm = g === 'euclidean' ? c[3] : Math.sqrt(Math.abs(K.mdot(g, c, c)));
+    for (const n of planes)
+      if ((n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) / norm < -reach) return false;
+    return true;
+  }
+}
