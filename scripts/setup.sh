@@ -15,8 +15,8 @@ packages=(
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev xvfb xauth
   # command line, formatting, threads; man pages from --help
   libcli11-dev libfmt-dev libtbb-dev help2man
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; chromium draws the web viewer (web/) headless in tests/web
+  libgtest-dev libgmock-dev libbenchmark-dev chromium
 )
 # Node.js runs the Khronos glTF validator (npm package); keep an existing install.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

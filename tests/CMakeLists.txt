@@ -21,7 +21,7 @@ function(curvify_add_test)
 endfunction()
 
 # One folder per lib/ module or tool; each adds its own test binaries.
-foreach(dir kernel scene io convert inspect render tools samples package reliability)
+foreach(dir kernel scene io convert inspect render tools samples package reliability web)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

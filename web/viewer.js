@@ -204,7 +204,7 @@ function frame(now) {
       state.view.worldFromCamera = state.follow.worldFromCamera;
     state.dirty = true;
   }
-  if (state.controls.update(dt)) {
+  if (!state.manual && state.controls.update(dt)) {
     state.follow = null; // the user took over
     state.dirty = true;
   }
@@ -267,6 +267,13 @@ window.curvify = {
     draw();
     const p = curved.readPixels();
     return { width: p.width, height: p.height, rgba: base64(p.data) };
+  },
+  // Flies as if the keys held now were held for `frames` frames of `dt` seconds each, and
+  // stops the page's own frame loop from moving the camera (for reproducible tests).
+  step(frames = 1, dt = 1 / 30) {
+    state.manual = true;
+    for (let k = 0; k < frames; ++k) state.controls.update(dt);
+    state.dirty = true;
   },
   // Mean milliseconds a frame over `frames` frames of an orbit about the scene's centre (48
   // steps a turn, as curvify-view's bench_render), after `warmup` frames; each frame waits for

@@ -91,9 +91,15 @@ export function launch() {
   });
 }
 
-// Opens the viewer with `query` (an object of query parameters), waits for its title to say
-// drawn or error, and returns { title, errors (console errors and page errors), page }.
-export async function openViewer(browser, base, query, { timeout = 300000, width, height } = {}) {
+// Opens the viewer with `query` (an object of query parameters), waits (unless wait is false)
+// for its title to say drawn or error, and returns { title, errors (console errors and page
+// errors), page }.
+export async function openViewer(
+  browser,
+  base,
+  query,
+  { timeout = 300000, width, height, wait = true } = {},
+) {
   const page = await browser.newPage();
   const errors = [];
   page.on('console', (m) => {
@@ -104,10 +110,11 @@ export async function openViewer(browser, base, query, { timeout = 300000, width
   if (width && height) await page.setViewport({ width, height, deviceScaleFactor: 1 });
   const search = new URLSearchParams(query).toString();
   await page.goto(`${base}/viewer.html?${search}`);
-  await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
-    timeout,
-    polling: 100,
-  });
+  if (wait)
+    await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
+      timeout,
+      polling: 100,
+    });
   return { title: await page.title(), errors, page };
 }
 

@@ -1,0 +1,21 @@
+# The web viewer (web/, docs/web.md) in real headless Chromium: every bundled sample in every
+# curved geometry against curvify-view's image of the same file and camera (samples.mjs), and
+# the viewer as a user meets it (interaction.mjs). run.sh installs web/'s npm packages with
+# npm ci and exits 77 (skipped, with the reason) without node, npm, Chromium or the packages.
+# Not in the sanitizer build: what they test is JavaScript in the browser, the same in both
+# builds, and the tools they call have their own tests there.
+if(NOT TARGET curvify OR NOT TARGET curvify-view OR CURVIFY_SANITIZE)
+  return()
+endif()
+set(run bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
+foreach(sample lattice lego museum space)
+  add_test(NAME WebViewer.MatchesCurvifyView.${sample}
+           COMMAND ${run} samples.mjs --sample ${sample} --curvify $<TARGET_FILE:curvify>
+                   --view $<TARGET_FILE:curvify-view> --work ${CMAKE_CURRENT_BINARY_DIR}/${sample})
+  set_tests_properties(WebViewer.MatchesCurvifyView.${sample} PROPERTIES
+                       SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)
+endforeach()
+add_test(NAME WebViewer.Interaction
+         COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/interaction)
+set_tests_properties(WebViewer.Interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)

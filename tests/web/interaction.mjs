@@ -1,0 +1,205 @@
+// The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
+// by drag and drop, flying (W forward then S back by the same steps restores the picture;
+// dragging looks around), the error titles (a Euclidean file, a bad query parameter, a missing
+// file), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r)
+// of every node's fallback translation and rotation gives its stored isometry.
+//
+//   node tests/web/interaction.mjs --curvify PATH --work DIR
+import fs from 'node:fs';
+import path from 'node:path';
+
+import * as K from '../../web/src/math.js';
+import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
+import { compare, srgb8 } from '../../web/test/images.mjs';
+import { args, browserWithWebGL, Checks, convert, mkdirs, repo } from './common.mjs';
+
+const a = args();
+const work = path.resolve(a.work);
+const files = path.join(work, 'files');
+mkdirs(files);
+const checks = new Checks();
+const BACKGROUND = srgb8([0.05, 0.05, 0.06]);
+
+// ---- the plugin's object rule against the converter's stored node isometries ----------------
+function glbJson(file) {
+  const b = fs.readFileSync(file);
+  return JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString('utf8'));
+}
+for (const geometry of ['elliptic', 'spherical', 'hyperbolic']) {
+  for (const sample of ['lattice', 'lego', 'museum', 'space']) {
+    const file = path.join(files, `${sample}-${geometry}.glb`);
+    convert(a.curvify, path.join(repo, 'samples', `${sample}.glb`), file, geometry);
+    const json = glbJson(file);
+    const root = json.extensions.CURVIFY_curved_space;
+    checks.expect(
+      root.placement === 'object',
+      `${sample}-${geometry}: placement ${root.placement}`,
+    );
+    let worst = 0,
+      missing = 0;
+    for (const node of json.nodes) {
+      const stored = node.extensions?.CURVIFY_curved_space?.matrix;
+      if (!Array.isArray(stored)) {
+        ++missing;
+        continue;
+      }
+      const t = node.translation || [0, 0, 0],
+        r = node.rotation || [0, 0, 0, 1];
+      const M = K.nodeIsometry(geometry, t, r, root.radius);
+      for (let i = 0; i < 16; ++i) worst = Math.max(worst, Math.abs(M[i] - stored[i]));
+    }
+    checks.expect(missing === 0, `${sample}-${geometry}: ${missing} nodes without a matrix`);
+    checks.expect(
+      worst < 1e-12,
+      `${sample}-${geometry}: object rule differs from the stored matrices by ${worst}`,
+    );
+  }
+}
+
+const browser = await browserWithWebGL();
+const server = await serve({ files });
+const camera = { eye: '3,2.2,5', target: '0,0,0', size: '320x240' };
+try {
+  // ---- opening files: picker and drop -------------------------------------------------------
+  {
+    // Without src the page waits for a file: the title stays 'curvify'.
+    const { page, title } = await openViewer(browser, server.url, {}, { wait: false });
+    checks.expect(title === 'curvify', `without src the title is '${title}'`);
+    checks.expect(
+      await page.$eval('#open', (e) => e.classList.contains('shown')),
+      'the open prompt is shown',
+    );
+    const input = await page.$('#file');
+    await input.uploadFile(path.join(files, 'lattice-hyperbolic.glb'));
+    await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
+      timeout: 120000,
+    });
+    checks.expect(
+      (await page.title()) === 'curvify: drawn',
+      `picked file: '${await page.title()}'`,
+    );
+    const status = await page.$eval('#status', (e) => e.textContent);
+    checks.expect(
+      /lattice-hyperbolic\.glb.*hyperbolic, R = /.test(status),
+      `picked file: status '${status}'`,
+    );
+
+    await page.evaluate(async () => {
+      const blob = await (await fetch('/files/museum-elliptic.glb')).blob();
+      const data = new DataTransfer();
+      data.items.add(new File([blob], 'museum-elliptic.glb'));
+      document.dispatchEvent(
+        new DragEvent('drop', {
+          dataTransfer: data,
+          bubbles: true,
+          cancelable: true,
+        }),
+      );
+    });
+    await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
+      timeout: 120000,
+    });
+    checks.expect(
+      (await page.title()) === 'curvify: drawn',
+      `dropped file: '${await page.title()}'`,
+    );
+    const dropped = await page.$eval('#status', (e) => e.textContent);
+    checks.expect(
+      /museum-elliptic\.glb.*elliptic/.test(dropped),
+      `dropped file: status '${dropped}'`,
+    );
+    await page.close();
+  }
+
+  // ---- flying -------------------------------------------------------------------------------
+  {
+    const { page, title, errors } = await openViewer(browser, server.url, {
+      src: '/files/lattice-hyperbolic.glb',
+      ...camera,
+    });
+    checks.expect(
+      title === 'curvify: drawn' && errors.length === 0,
+      `fly: '${title}' ${errors.join(' | ')}`,
+    );
+    const start = await pixels(page);
+    await page.evaluate(() => window.curvify.step(0)); // the frame loop no longer moves
+    await page.keyboard.down('KeyW');
+    await page.evaluate(() => window.curvify.step(30));
+    await page.keyboard.up('KeyW');
+    const forward = await pixels(page);
+    await page.keyboard.down('KeyS');
+    await page.evaluate(() => window.curvify.step(30));
+    await page.keyboard.up('KeyS');
+    const back = await pixels(page);
+    const grown = compare(forward, start, BACKGROUND);
+    checks.expect(
+      grown.coverage > 1.2 * compare(start, start, BACKGROUND).coverage,
+      `flying forward grows the lattice: coverage ${grown.coverage.toFixed(3)}`,
+    );
+    const restored = compare(back, start, BACKGROUND);
+    checks.expect(
+      restored.iou > 0.999 && restored.mean < 0.1,
+      `flying back restores the picture: IoU ${restored.iou.toFixed(4)}, mean ${restored.mean.toFixed(3)}`,
+    );
+    // Looking: a drag to the right turns the view to the left.
+    const box = await page.$eval('canvas', (c) => {
+      const r = c.getBoundingClientRect();
+      return [r.x, r.y, r.width, r.height];
+    });
+    await page.mouse.move(box[0] + box[2] / 2, box[1] + box[3] / 2);
+    await page.mouse.down();
+    await page.mouse.move(box[0] + box[2] / 2 + 60, box[1] + box[3] / 2, {
+      steps: 4,
+    });
+    await page.mouse.up();
+    await page.evaluate(() => window.curvify.step(1));
+    const turned = compare(await pixels(page), start, BACKGROUND);
+    checks.expect(
+      turned.iou < 0.9,
+      `dragging turns the view: IoU with the start ${turned.iou.toFixed(3)}`,
+    );
+    const isometry = await page.evaluate(() => {
+      const s = window.curvify.state;
+      const C = s.view.worldFromCamera,
+        J = [1, 1, 1, -1];
+      let worst = 0;
+      for (let i = 0; i < 4; ++i)
+        for (let j = 0; j < 4; ++j) {
+          let sum = 0;
+          for (let k = 0; k < 4; ++k) sum += C[i * 4 + k] * J[k] * C[j * 4 + k];
+          worst = Math.max(worst, Math.abs(sum - (i === j ? J[i] : 0)));
+        }
+      return worst;
+    });
+    checks.expect(
+      isometry < 1e-12,
+      `the camera stays an isometry after flying: |C^T J C - J| = ${isometry}`,
+    );
+    await page.close();
+  }
+
+  // ---- errors -------------------------------------------------------------------------------
+  fs.copyFileSync(path.join(repo, 'samples', 'lattice.glb'), path.join(files, 'lattice.glb'));
+  const cases = [
+    [{ src: '/files/lattice.glb' }, /^curvify: error: lattice\.glb: not a curved-space file/],
+    [
+      { src: '/files/lattice-hyperbolic.glb', fov: '500' },
+      /^curvify: error: fov must be in \(0, 180\) degrees$/,
+    ],
+    [
+      { src: '/files/lattice-hyperbolic.glb', eye: '1,2' },
+      /^curvify: error: eye wants 3 comma-separated numbers/,
+    ],
+    [{ src: '/files/lattice-hyperbolic.glb', camera: 'nope' }, /^curvify: error: no camera 'nope'/],
+    [{ src: '/files/missing.glb' }, /^curvify: error: /],
+  ];
+  for (const [query, want] of cases) {
+    const { page, title } = await openViewer(browser, server.url, query);
+    checks.expect(want.test(title), `${JSON.stringify(query)}: title '${title}'`);
+    await page.close();
+  }
+} finally {
+  await browser.close();
+  await server.close();
+}
+checks.finish();
