@@ -5,7 +5,7 @@
 //   (also camera=INDEX|NAME, near=D, far=D, shading=lit|unlit|normals|depth, samples=N,
 //    ambient=A, exposure=E, background=R,G,B[,A], fog=DIST)
 // document.title becomes 'curvify: drawn' after the first complete frame, or
-// 'curvify: error: ...'. window.curvify offers pixels() and timeFrames() to test harnesses.
+// 'curvify: error: ...'. window.curvify offers pixels(), step() and frameTime() to test harnesses.
 import * as THREE from 'three';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -275,27 +275,22 @@ window.curvify = {
     for (let k = 0; k < frames; ++k) state.controls.update(dt);
     state.dirty = true;
   },
-  // Mean milliseconds a frame over `frames` frames of an orbit about the scene's centre (48
-  // steps a turn, as curvify-view's bench_render), after `warmup` frames; each frame waits for
-  // the GPU (a one-pixel read).
-  timeFrames(frames = 8, warmup = 2) {
+  // Milliseconds to draw frame k of an orbit about the scene's centre (48 steps a turn, as
+  // curvify-view's bench_render), waiting for the GPU (a one-pixel read).
+  frameTime(k) {
     const gl = renderer.getContext();
-    const px = new Uint8Array(4);
-    let total = 0;
-    for (let k = 0; k < warmup + frames; ++k) {
-      state.view.worldFromCamera = orbitView(
-        state.space,
-        state.start,
-        state.bounds.center,
-        (2 * Math.PI * k) / 48,
-      ).worldFromCamera;
-      const t0 = performance.now();
-      draw();
-      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
-      if (k >= warmup) total += performance.now() - t0;
-    }
+    const angle = (2 * Math.PI * k) / 48;
+    state.view.worldFromCamera = orbitView(
+      state.space,
+      state.start,
+      state.bounds.center,
+      angle,
+    ).worldFromCamera;
+    const t0 = performance.now();
+    draw();
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    const ms = performance.now() - t0;
     state.view.worldFromCamera = state.start.worldFromCamera;
-    state.dirty = true;
-    return total / frames;
+    return ms;
   },
 };

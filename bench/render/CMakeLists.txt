@@ -3,4 +3,4 @@ if(NOT CURVIFY_BUILD_VIEWER OR NOT TARGET curvify_render OR NOT TARGET curvify_c
   return()
 endif()
 add_executable(bench_render render_bench.cpp)
-target_link_libraries(bench_render PRIVATE curvify_render curvify_convert curvify_warnings)
+target_link_libraries(bench_render PRIVATE curvify_render curvify_convert curvify_io curvify_warnings)

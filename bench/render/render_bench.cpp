@@ -3,6 +3,10 @@
 // in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
 //
 //   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N] [--save PREFIX]
+//                [--write PREFIX]
+//
+// --write PREFIX writes the converted scenes as PREFIX<geometry>.glb (the web viewer's benchmark,
+// bench/web, draws the same files); with --frames 0 nothing is timed.
 //
 // The scene: a grid of UV spheres on a floor (a Euclidean scene of `triangles` triangles),
 // converted with curvify_convert (refine none, so every geometry draws the same triangles) at
@@ -16,6 +20,7 @@
 #include <vector>
 
 #include "curvify/convert.h"
+#include "curvify/io.h"
 #include "curvify/render.h"
 
 using namespace curvify;
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
   int width = 1920, height = 1080, frames = 6, warmup = 2, samples = 1;
   std::size_t triangles = 1'000'000;
   std::string save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
+  std::string write;  // --write PREFIX: writes the converted scenes as PREFIX<geometry>.glb
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
     else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
@@ -138,6 +144,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--triangles")) triangles = std::size_t(std::atof(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
   }
   try {
     HeadlessContext gl;
@@ -157,8 +164,10 @@ int main(int argc, char** argv) {
       o.radius = 6.0;  // the floor spans +-1 curvature radius, the eye at 1.3: inside pi/2
       o.refine = Refine::none;
       convert_scene(s, o);
+      if (!write.empty()) write_scene(s, write + std::string(geometry_name(r.g)) + ".glb");
       scenes.push_back(std::move(s));
     }
+    if (frames <= 0) return 0;
     RenderSettings rs;
     rs.width = width;
     rs.height = height;

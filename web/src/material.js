@@ -17,6 +17,7 @@ import {
   SrcAlphaFactor,
 } from 'three';
 
+import { curvatureSign } from './math.js';
 import { fragmentShader, vertexShader } from './shaders.js';
 
 // KHR_texture_transform as a column-major 3x3 matrix: uv' = T(offset) R(rotation) S(scale) uv,
@@ -63,8 +64,9 @@ const DEFAULT_MATERIAL = { pbrMetallicRoughness: { metallicFactor: 0 } };
 
 // Builds and caches curved materials for one loaded file.
 export class CurvedMaterials {
-  constructor(parser, frameUniforms, warn) {
+  constructor(parser, geometry, frameUniforms, warn) {
     this.parser = parser;
+    this.geometry = geometry;
     this.json = parser.json;
     this.frame = frameUniforms;
     this.warn = warn;
@@ -95,14 +97,15 @@ export class CurvedMaterials {
     return this.textures.get(key);
   }
 
-  // flags: { hasNormals, hasTangents, farCopy }
+  // flags: { hasNormals, hasTangents, hasColors, farCopy }
   get(materialIndex, flags) {
-    const key = `${materialIndex}|${flags.hasNormals}|${flags.hasTangents}|${flags.farCopy}`;
+    const f = flags;
+    const key = `${materialIndex}|${f.hasNormals}|${f.hasTangents}|${f.hasColors}|${f.farCopy}`;
     if (!this.materials.has(key)) this.materials.set(key, this.build(materialIndex, flags));
     return this.materials.get(key);
   }
 
-  async build(materialIndex, { hasNormals, hasTangents, farCopy }) {
+  async build(materialIndex, { hasNormals, hasTangents, hasColors, farCopy }) {
     const def = (this.json.materials || [])[materialIndex] || DEFAULT_MATERIAL;
     const pbr = def.pbrMetallicRoughness || {};
     const ext = def.extensions || {};
@@ -118,7 +121,6 @@ export class CurvedMaterials {
       roughness: { value: pbr.roughnessFactor ?? 1 },
       alpha_mode: { value: alphaMode },
       alpha_cutoff: { value: def.alphaCutoff ?? 0.5 },
-      unlit: { value: ext.KHR_materials_unlit ? 1 : 0 },
       normal_scale: { value: def.normalTexture?.scale ?? 1 },
       occlusion_strength: { value: def.occlusionTexture?.strength ?? 1 },
     };
@@ -140,8 +142,13 @@ export class CurvedMaterials {
       uniforms[`${slot}_transform`].value = textureTransform(transform);
       defines[define] = 1;
     }
+    if (Object.keys(defines).length) defines.HAS_UV = 1;
     if (hasNormals) defines.HAS_NORMALS = 1;
-    if (hasNormals && hasTangents) defines.HAS_TANGENTS = 1;
+    if (defines.HAS_NORMAL_MAP && hasTangents) defines.HAS_TANGENTS = 1;
+    if (hasColors) defines.HAS_COLORS = 1;
+    if (ext.KHR_materials_unlit) defines.UNLIT = 1;
+    defines.CURVATURE = curvatureSign(this.geometry).toFixed(1);
+    if (this.geometry === 'elliptic') defines.ELLIPTIC = 1;
     if (alphaMode === 1) defines.ALPHA_MASK = 1;
     if (farCopy) defines.PATH_OFFSET = Math.PI.toFixed(9);
 

@@ -30,7 +30,7 @@ export class CurvedSpacePlugin {
     const root = json.extensions?.[EXTENSION];
     if (!root) return;
     const space = new CurvedSpace(json, root, this.warn);
-    const materials = new CurvedMaterials(this.parser, space.frame, this.warn);
+    const materials = new CurvedMaterials(this.parser, space.geometry, space.frame, this.warn);
     const associations = this.parser.associations;
 
     // The three.js objects of nodes and of (node, primitive) pairs.
@@ -117,6 +117,7 @@ export class CurvedSpacePlugin {
       hasNormals &&
       geometry.hasAttribute('_tangent4d') &&
       geometry.getAttribute('tangent')?.itemSize === 4;
+    const hasColors = geometry.hasAttribute('color');
     const materialIndex = prim.material ?? -1;
     draw.blended = (space.json.materials || [])[materialIndex]?.alphaMode === 'BLEND';
     draw.triangles = triangles(object, geometry);
@@ -177,7 +178,12 @@ export class CurvedSpacePlugin {
     });
     const built = await Promise.all(
       space.passes.map((pass) =>
-        materials.get(materialIndex, { hasNormals, hasTangents, farCopy: pass.pathOffset > 0 }),
+        materials.get(materialIndex, {
+          hasNormals,
+          hasTangents,
+          hasColors,
+          farCopy: pass.pathOffset > 0,
+        }),
       ),
     );
     copies.forEach((o, k) => (o.material = built[k]));

@@ -27,21 +27,38 @@ in vec2 uv1;          // TEXCOORD_1
 in vec4 color;        // COLOR_0
 
 out vec4 v_position;  // camera space, the drawn representative
+// Only the varyings a primitive uses: each costs interpolation in every fragment.
+#ifdef HAS_NORMALS
 out vec4 v_normal;
+#endif
+#ifdef HAS_TANGENTS
 out vec4 v_tangent;
 out float v_handedness;
+#endif
+#ifdef HAS_UV
 out vec2 v_uv0;
 out vec2 v_uv1;
+#endif
+#ifdef HAS_COLORS
 out vec4 v_color;
+#endif
 
 void main() {
   v_position = modelViewMatrix * _position4d;
+#ifdef HAS_NORMALS
   v_normal = modelViewMatrix * _normal4d;  // an isometry carries tangent vectors like points
+#endif
+#ifdef HAS_TANGENTS
   v_tangent = modelViewMatrix * _tangent4d;
   v_handedness = tangent.w;
+#endif
+#ifdef HAS_UV
   v_uv0 = uv;
   v_uv1 = uv1;
+#endif
+#ifdef HAS_COLORS
   v_color = color;
+#endif
   gl_Position = projectionMatrix * v_position;
   gl_PointSize = 1.0;
 }
@@ -51,15 +68,27 @@ export const fragmentShader = /* glsl */ `
 precision highp float;
 precision highp int;
 
+// Compile-time choices (material.js; CurvedSpace.prepare sets the frame's): SHADING 0 lit,
+// 1 unlit, 2 normals, 3 depth; LIGHT_COUNT lights (1 to MAX_LIGHTS), HAS_RANGED_LIGHTS,
+// HAS_SPOT_LIGHTS; HAS_FOG; PATH_OFFSET. On software rasterizers (SwiftShader) a branch on a
+// uniform costs nearly as much as the code it skips, so the shader has none.
 #define MAX_LIGHTS ${MAX_LIGHTS}
+#ifndef CURVATURE
+#define CURVATURE 0.0
+#endif
+#ifndef SHADING
+#define SHADING 0
+#endif
+#ifndef LIGHT_COUNT
+#define LIGHT_COUNT 1
+#endif
 #ifndef PATH_OFFSET
 #define PATH_OFFSET 0.0  // curved units added to the eye path: pi in the spherical far pass
 #endif
 
-uniform float curvature;  // L
-uniform int elliptic;     // points are diameters: p ~ -p
+// CURVATURE: L as a float literal; ELLIPTIC: points are diameters, p ~ -p (material.js).
+const float curvature = CURVATURE;
 uniform float radius;     // source units per curved unit
-uniform int shading;      // 0 lit, 1 unlit, 2 normals, 3 depth
 uniform float depth_scale;
 
 uniform vec4 base_color;
@@ -68,7 +97,6 @@ uniform float metallic;
 uniform float roughness;
 uniform float alpha_cutoff;
 uniform int alpha_mode;  // 0 opaque, 1 mask, 2 blend
-uniform int unlit;
 uniform float normal_scale;
 uniform float occlusion_strength;
 
@@ -82,7 +110,6 @@ uniform int base_uv, emissive_uv, metallic_roughness_uv, occlusion_uv, normal_uv
 uniform mat3 base_transform, emissive_transform, metallic_roughness_transform,
     occlusion_transform, normal_transform;
 
-uniform int light_count;
 uniform vec4 light_position[MAX_LIGHTS];   // camera space
 uniform vec4 light_direction[MAX_LIGHTS];  // spot axis, tangent at the light
 uniform vec3 light_radiance[MAX_LIGHTS];   // colour * intensity / R^2
@@ -94,12 +121,20 @@ uniform float fog_distance;  // curved units; 0: none
 uniform vec3 fog_color;
 
 in vec4 v_position;
+#ifdef HAS_NORMALS
 in vec4 v_normal;
+#endif
+#ifdef HAS_TANGENTS
 in vec4 v_tangent;
 in float v_handedness;
+#endif
+#ifdef HAS_UV
 in vec2 v_uv0;
 in vec2 v_uv1;
+#endif
+#ifdef HAS_COLORS
 in vec4 v_color;
+#endif
 
 out vec4 frag_color;
 
@@ -143,9 +178,11 @@ vec4 metric_cross(vec4 p, vec4 n, vec4 t) {
   return vec4(c.xyz, curvature * c.w);
 }
 
+#ifdef HAS_UV
 vec2 coords(int set, mat3 transform) {
   return (transform * vec3(set == 0 ? v_uv0 : v_uv1, 1.0)).xy;
 }
+#endif
 
 #ifdef HAS_NORMAL_MAP
 // glTF normal mapping in the tangent space at p: the transported TANGENT where the file has one,
@@ -173,6 +210,46 @@ vec4 mapped_normal(vec4 p, vec4 n) {
 }
 #endif
 
+// One light's contribution; called with constant indices (no loop: an index into a uniform
+// array that the compiler cannot fold is slow on software rasterizers).
+vec3 light(int i, vec4 p, vec4 n, vec4 V, vec3 kd, vec3 ks, float s) {
+  vec4 l = light_position[i];
+  vec4 axis = light_direction[i];
+#ifdef ELLIPTIC
+  if (mdot(p, l) < 0.0) {
+    l = -l;
+    axis = -axis;
+  }
+#endif
+  vec4 Lv = direction(p, l);
+  float att = mdot(Lv, Lv);  // sin^2 d, sinh^2 d, d^2 (erratum 4)
+  if (att <= 0.0) return vec3(0.0);
+  vec4 Lh = Lv * inversesqrt(att);
+  float cos_t = mdot(n, Lh);
+  if (cos_t <= 0.0) return vec3(0.0);
+  float weight = 1.0;
+#ifdef HAS_RANGED_LIGHTS  // compiled only when some light has one: even untaken, it costs
+  if (light_range[i] > 0.0) {  // glTF's window on the length of the arc the light took
+    float sd = sqrt(att);
+    float d = curvature > 0.0 ? atan(sd, mdot(p, l)) + PATH_OFFSET
+            : curvature < 0.0 ? asinh(sd) : sd;
+    float q = d / light_range[i];
+    float window = clamp(1.0 - q * q * q * q, 0.0, 1.0);
+    weight = window * window;
+  }
+#endif
+#ifdef HAS_SPOT_LIGHTS
+  if (light_cone[i].x > -1.5) {
+    float c = mdot(unit(direction(l, p)), axis);
+    float cone = clamp((c - light_cone[i].x) / max(light_cone[i].y - light_cone[i].x, 1e-4), 0.0, 1.0);
+    weight *= cone * cone;
+  }
+#endif
+  float cos_h = max(mdot(n, unit(Lh + V)), 0.0);
+  vec3 f = kd + ks * ((s + 8.0) / 8.0) * pow(cos_h, s);
+  return f * cos_t * light_radiance[i] * (weight / att);
+}
+
 // Corrected Blinn-Phong at the drawn point p (normal n, V back along the viewing ray). The
 // antipodal and far copies are shaded with their drawn coordinates, as in the paper's shaders;
 // elliptic lights use the representative nearer p, so both images of a point look alike.
@@ -182,43 +259,17 @@ vec3 shade(vec4 p, vec4 n, vec4 V, vec3 albedo, float metal, float rough, float 
   float a = max(rough * rough, 1e-3);
   float s = max(2.0 / (a * a) - 2.0, 0.0);
   vec3 color = ambient * albedo * ao;
-  for (int i = 0; i < MAX_LIGHTS; ++i) {
-    if (i >= light_count) break;
-    vec4 l = light_position[i];
-    vec4 axis = light_direction[i];
-    if (elliptic != 0 && mdot(p, l) < 0.0) {
-      l = -l;
-      axis = -axis;
-    }
-    vec4 Lv = direction(p, l);
-    float att = mdot(Lv, Lv);  // sin^2 d, sinh^2 d, d^2 (erratum 4)
-    if (att <= 0.0) continue;
-    vec4 Lh = Lv * inversesqrt(att);
-    float cos_t = mdot(n, Lh);
-    if (cos_t <= 0.0) continue;
-    float weight = 1.0;
-    if (light_range[i] > 0.0) {  // glTF's window on the length of the arc the light took
-      float sd = sqrt(att);
-      float d = curvature > 0.0 ? atan(sd, mdot(p, l)) + PATH_OFFSET
-              : curvature < 0.0 ? asinh(sd) : sd;
-      float q = d / light_range[i];
-      float window = clamp(1.0 - q * q * q * q, 0.0, 1.0);
-      weight = window * window;
-    }
-    if (light_cone[i].x > -1.5) {
-      float c = mdot(unit(direction(l, p)), axis);
-      float cone = clamp((c - light_cone[i].x) / max(light_cone[i].y - light_cone[i].x, 1e-4), 0.0, 1.0);
-      weight *= cone * cone;
-    }
-    float cos_h = max(mdot(n, unit(Lh + V)), 0.0);
-    vec3 f = kd + ks * ((s + 8.0) / 8.0) * pow(cos_h, s);
-    color += f * cos_t * light_radiance[i] * (weight / att);
-  }
+#define LIGHT(i) if (LIGHT_COUNT > i) color += light(i, p, n, V, kd, ks, s);
+  LIGHT(0) LIGHT(1) LIGHT(2) LIGHT(3) LIGHT(4) LIGHT(5) LIGHT(6) LIGHT(7)
   return color;
 }
 
 void main() {
+#ifdef HAS_COLORS
   vec4 base = base_color * v_color;
+#else
+  vec4 base = base_color;
+#endif
 #ifdef HAS_BASE_MAP
   base *= texture(base_map, coords(base_uv, base_transform));
 #endif
@@ -227,7 +278,9 @@ void main() {
 #endif
   if (alpha_mode == 0) base.a = 1.0;
 
+#if SHADING == 3 || defined(HAS_FOG)
   float path = eye_path(v_position);
+#endif
   vec4 p = to_geometry(v_position);
   vec4 view = unit(direction(p, eye));  // back along the viewing ray
   vec4 n;
@@ -239,34 +292,35 @@ void main() {
   n = unit(to_tangent(p, vec4(m.xyz, curvature * m.w)));
   if (mdot(n, view) < 0.0) n = -n;
 #endif
-#ifdef HAS_NORMAL_MAP
-  if (shading != 3) n = mapped_normal(p, n);
+#if defined(HAS_NORMAL_MAP) && SHADING != 3
+  n = mapped_normal(p, n);
 #endif
 
-  vec3 color;
-  if (shading == 2) {
-    color = n.xyz * 0.5 + 0.5;
-  } else if (shading == 3) {
-    color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
-  } else if (shading == 1 || unlit != 0) {
-    color = base.rgb;
-  } else {
-    vec3 glow = emissive;
+#if SHADING == 2
+  vec3 color = n.xyz * 0.5 + 0.5;
+#elif SHADING == 3
+  vec3 color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
+#elif SHADING == 1 || defined(UNLIT)
+  vec3 color = base.rgb;
+#else
+  vec3 glow = emissive;
 #ifdef HAS_EMISSIVE_MAP
-    glow *= texture(emissive_map, coords(emissive_uv, emissive_transform)).rgb;
+  glow *= texture(emissive_map, coords(emissive_uv, emissive_transform)).rgb;
 #endif
-    float metal = metallic, rough = roughness, ao = 1.0;
+  float metal = metallic, rough = roughness, ao = 1.0;
 #ifdef HAS_METALLIC_ROUGHNESS_MAP
-    vec4 mr = texture(metallic_roughness_map, coords(metallic_roughness_uv, metallic_roughness_transform));
-    rough *= mr.g;
-    metal *= mr.b;
+  vec4 mr = texture(metallic_roughness_map, coords(metallic_roughness_uv, metallic_roughness_transform));
+  rough *= mr.g;
+  metal *= mr.b;
 #endif
 #ifdef HAS_OCCLUSION_MAP
-    ao = 1.0 + occlusion_strength * (texture(occlusion_map, coords(occlusion_uv, occlusion_transform)).r - 1.0);
+  ao = 1.0 + occlusion_strength * (texture(occlusion_map, coords(occlusion_uv, occlusion_transform)).r - 1.0);
 #endif
-    color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
-  }
-  if (fog_distance > 0.0) color = mix(fog_color, color, exp(-path / fog_distance));
+  vec3 color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
+#endif
+#ifdef HAS_FOG
+  color = mix(fog_color, color, exp(-path / fog_distance));
+#endif
   frag_color = vec4(color, base.a);
 }
 `;

@@ -39,12 +39,8 @@ function eyePath(g, p) {
 
 export function frameUniforms() {
   return {
-    curvature: { value: 0 },
-    elliptic: { value: 0 },
     radius: { value: 1 },
-    shading: { value: 0 },
     depth_scale: { value: 1 },
-    light_count: { value: 0 },
     light_position: { value: new Float32Array(4 * MAX_LIGHTS) },
     light_direction: { value: new Float32Array(4 * MAX_LIGHTS) },
     light_radiance: { value: new Float32Array(3 * MAX_LIGHTS) },
@@ -198,14 +194,10 @@ export class CurvedSpace {
   // view: { worldFromCamera, yfov, near, far, focus } (curved units); settings: the renderer's.
   prepare(view, aspect, settings) {
     const g = this.geometry;
-    const L = K.curvatureSign(g);
     const R = this.radius;
     const V = K.inverse(g, view.worldFromCamera);
     const u = this.frame;
-    u.curvature.value = L;
-    u.elliptic.value = g === 'elliptic' ? 1 : 0;
     u.radius.value = R;
-    u.shading.value = SHADING[settings.shading] ?? 0;
     u.depth_scale.value = 1 / (view.far + (g === 'spherical' ? Math.PI : 0));
     u.ambient.value.fill(settings.ambient);
     u.exposure.value = settings.exposure;
@@ -214,13 +206,17 @@ export class CurvedSpace {
 
     // Lights in camera space; without any, a headlight at the eye that gives the subject (at
     // the focus distance) unit irradiance.
-    let count = 0;
+    let count = 0,
+      ranged = false,
+      spots = false;
     const add = (p, d, rgb, cosOuter, cosInner, range) => {
       u.light_position.value.set(p, 4 * count);
       u.light_direction.value.set(d, 4 * count);
       u.light_radiance.value.set(rgb, 3 * count);
       u.light_cone.value.set([cosOuter, cosInner], 2 * count);
       u.light_range.value[count] = range;
+      ranged ||= range > 0;
+      spots ||= cosOuter > -1.5;
       ++count;
     };
     for (const l of this.lights) {
@@ -240,7 +236,13 @@ export class CurvedSpace {
       const a = K.attenuation(g, K.origin(), K.expMap(g, [0, 0, -view.focus]));
       add(K.origin(), [0, 0, -1, 0], [a, a, a], -2, -1, 0);
     }
-    u.light_count.value = count;
+    this.setVariant({
+      LIGHT_COUNT: count,
+      HAS_RANGED_LIGHTS: ranged,
+      HAS_SPOT_LIGHTS: spots,
+      SHADING: SHADING[settings.shading] ?? 0,
+      HAS_FOG: settings.fog > 0,
+    });
 
     // Per draw and pass: the camera-relative matrix in double, rounded to float only by the
     // upload; culling against the frustum's side planes; the order curvify-view draws in
@@ -279,6 +281,23 @@ export class CurvedSpace {
     blended.sort((a, b) => b.path - a.path);
     solid.forEach((item, i) => (item.object.renderOrder = i));
     blended.forEach((item, i) => (item.object.renderOrder = i));
+  }
+
+  // The frame's compile-time choices in every curved material (a recompile when they change:
+  // the light count, the shading mode or fog on/off; a loop of fixed length and no unused
+  // branch make the fragment stage measurably cheaper on software rasterizers).
+  setVariant(variant) {
+    const key = JSON.stringify(variant);
+    if (key === this.variantKey) return;
+    this.variantKey = key;
+    const materials = new Set(this.draws.flatMap((d) => d.objects.map((o) => o.material)));
+    for (const m of materials) {
+      for (const [name, value] of Object.entries(variant)) {
+        if (value === false) delete m.defines[name];
+        else m.defines[name] = value === true ? 1 : value;
+      }
+      m.needsUpdate = true;
+    }
   }
 
   // Whether a geodesic ball (camera-space centre c, radius r) reaches inside the frustum's four
