@@ -1,6 +1,8 @@
 # The web viewer (web/, docs/web.md) in real headless Chromium: every bundled sample in every
-# curved geometry against curvify-view's image of the same file and camera (samples.mjs), and
-# the viewer as a user meets it (interaction.mjs). run.sh installs web/'s npm packages with
+# curved geometry against curvify-view's image of the same file and camera (samples.mjs), the
+# features the samples lack in a scene the test writes, plus glTF sample models from
+# ../shared/assets when present (features.mjs), and the viewer as a user meets it
+# (interaction.mjs). run.sh installs web/'s npm packages with
 # npm ci and exits 77 (skipped, with the reason) without node, npm, Chromium or the packages.
 # Not in the sanitizer build: what they test is JavaScript in the browser, the same in both
 # builds, and the tools they call have their own tests there.
@@ -15,6 +17,11 @@ foreach(sample lattice lego museum space)
   set_tests_properties(WebViewer.MatchesCurvifyView.${sample} PROPERTIES
                        SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)
 endforeach()
+add_test(NAME WebViewer.MatchesCurvifyView.features
+         COMMAND ${run} features.mjs --curvify $<TARGET_FILE:curvify> --view $<TARGET_FILE:curvify-view>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/features --assets ${CURVIFY_SHARED_ASSETS})
+set_tests_properties(WebViewer.MatchesCurvifyView.features PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS web)
 add_test(NAME WebViewer.Interaction
          COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/interaction)
