@@ -7,7 +7,7 @@
 // (silhouette IoU >= 0.97, mean 8-bit colour difference over the silhouettes <= 2), in lit,
 // unlit and normals shading, and with fog.
 // With ../shared/assets present it adds glTF sample models that exercise more (Draco, a second
-// texture coordinate set, skins, instancing, vertex colours, transmission); without it, those
+// texture coordinate set, a skin, instancing, vertex colours); without it, those
 // are left out (CI clones the repository alone).
 //
 //   node tests/web/features.mjs --curvify PATH --view PATH --work DIR [--assets DIR]

@@ -1,7 +1,8 @@
 // The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
 // by drag and drop, flying (W forward then S back by the same steps restores the picture;
-// dragging looks around), the error titles (a Euclidean file, a bad query parameter, a missing
-// file), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r)
+// dragging looks around), the extension's version (a newer one is read with a warning), the
+// error titles (a Euclidean file, bad query parameters, a missing file, version 0, an unknown
+// mapping), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r)
 // of every node's fallback translation and rotation gives its stored isometry.
 //
 //   node tests/web/interaction.mjs --curvify PATH --work DIR
@@ -24,6 +25,23 @@ const BACKGROUND = srgb8([0.05, 0.05, 0.06]);
 function glbJson(file) {
   const b = fs.readFileSync(file);
   return JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString('utf8'));
+}
+// A copy of a .glb with its JSON changed by edit(json).
+function editGlb(from, to, edit) {
+  const b = fs.readFileSync(from);
+  const length = b.readUInt32LE(12);
+  const json = JSON.parse(b.subarray(20, 20 + length).toString('utf8'));
+  edit(json);
+  let text = Buffer.from(JSON.stringify(json));
+  text = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
+  const rest = b.subarray(20 + length);
+  const header = Buffer.alloc(20);
+  header.write('glTF', 0);
+  header.writeUInt32LE(2, 4);
+  header.writeUInt32LE(20 + text.length + rest.length, 8);
+  header.writeUInt32LE(text.length, 12);
+  header.writeUInt32LE(0x4e4f534a, 16);
+  fs.writeFileSync(to, Buffer.concat([header, text, rest]));
 }
 for (const geometry of ['elliptic', 'spherical', 'hyperbolic']) {
   for (const sample of ['lattice', 'lego', 'museum', 'space']) {
@@ -180,6 +198,31 @@ try {
 
   // ---- errors -------------------------------------------------------------------------------
   fs.copyFileSync(path.join(repo, 'samples', 'lattice.glb'), path.join(files, 'lattice.glb'));
+  const version = (v) => (json) => (json.extensions.CURVIFY_curved_space.version = v);
+  const source = path.join(files, 'lattice-hyperbolic.glb');
+  editGlb(source, path.join(files, 'version-0.glb'), version(0));
+  editGlb(source, path.join(files, 'version-99.glb'), version(99));
+  editGlb(
+    source,
+    path.join(files, 'mapping.glb'),
+    (json) => (json.extensions.CURVIFY_curved_space.mapping = 'gnomonic'),
+  );
+  {
+    // A newer version is read as the newest known, with a warning (docs/format.md).
+    const page = await browser.newPage();
+    const warnings = [];
+    page.on('console', (m) => m.type() === 'warn' && warnings.push(m.text()));
+    await page.goto(`${server.url}/viewer.html?src=/files/version-99.glb`);
+    await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
+      timeout: 120000,
+    });
+    checks.expect((await page.title()) === 'curvify: drawn', `version 99: '${await page.title()}'`);
+    checks.expect(
+      warnings.some((w) => /version 99 is newer than this reader knows \(2\)/.test(w)),
+      `version 99: no warning among ${JSON.stringify(warnings)}`,
+    );
+    await page.close();
+  }
   const cases = [
     [{ src: '/files/lattice.glb' }, /^curvify: error: lattice\.glb: not a curved-space file/],
     [
@@ -192,6 +235,14 @@ try {
     ],
     [{ src: '/files/lattice-hyperbolic.glb', camera: 'nope' }, /^curvify: error: no camera 'nope'/],
     [{ src: '/files/missing.glb' }, /^curvify: error: /],
+    [
+      { src: '/files/version-0.glb' },
+      /^curvify: error: CURVIFY_curved_space\.version must be a positive integer$/,
+    ],
+    [
+      { src: '/files/mapping.glb' },
+      /^curvify: error: CURVIFY_curved_space\.mapping 'gnomonic' is not supported/,
+    ],
   ];
   for (const [query, want] of cases) {
     const { page, title } = await openViewer(browser, server.url, query);

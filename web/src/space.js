@@ -12,6 +12,9 @@ import * as K from './math.js';
 import { MAX_LIGHTS } from './shaders.js';
 
 export const EXTENSION = 'CURVIFY_curved_space';
+// The newest version of docs/format.md this reader knows. Drawing is the same for 1 and 2
+// (they differ in how the writer maps normals; the stored ones are used as they are).
+export const FORMAT_VERSION = 2;
 
 // Passes per geometry: anti = -1 draws -p; spherical splits the depth range (far copy behind).
 export function passesOf(geometry) {
@@ -65,6 +68,14 @@ export class CurvedSpace {
       throw new Error(`${where}.radius must be a positive number`);
     if (root.mapping !== undefined && root.mapping !== 'exponential')
       throw new Error(`${where}.mapping '${root.mapping}' is not supported (only exponential)`);
+    const version = root.version ?? 1;
+    if (!(Number.isInteger(version) && version >= 1))
+      throw new Error(`${where}.version must be a positive integer`);
+    if (version > FORMAT_VERSION)
+      warn(
+        `${where}.version ${version} is newer than this reader knows (${FORMAT_VERSION}); read as ${FORMAT_VERSION}`,
+      );
+    this.version = version;
     this.json = json;
     this.geometry = root.geometry;
     this.radius = root.radius;

@@ -13,10 +13,15 @@ export function readPng(file) {
   };
 }
 
-export function writePng(file, image) {
+// PNG bytes of { width, height, data: RGBA8, top row first }.
+export function encodePng(image) {
   const png = new PNG({ width: image.width, height: image.height });
   Buffer.from(image.data.buffer, image.data.byteOffset, image.data.length).copy(png.data);
-  fs.writeFileSync(file, PNG.sync.write(png));
+  return PNG.sync.write(png);
+}
+
+export function writePng(file, image) {
+  fs.writeFileSync(file, encodePng(image));
 }
 
 // The silhouette: pixels whose colour differs from the background's by more than `threshold`
