@@ -144,7 +144,7 @@ async function open(name, load) {
     );
   if (state) {
     state.controls.dispose();
-    state.scene.clear();
+    disposeScene(state.scene);
   }
   const scene = new THREE.Scene().add(gltf.scene);
   const size = renderer.getDrawingBufferSize(new THREE.Vector2());
@@ -171,6 +171,20 @@ async function open(name, load) {
     dirty: true,
   };
   showStatus();
+}
+
+// Frees the GPU resources of a file that is replaced by another.
+function disposeScene(scene) {
+  const materials = new Set();
+  scene.traverse((o) => {
+    o.geometry?.dispose();
+    if (o.material) materials.add(o.material);
+  });
+  for (const m of materials) {
+    for (const u of Object.values(m.uniforms || {})) if (u.value?.isTexture) u.value.dispose();
+    m.dispose();
+  }
+  scene.clear();
 }
 
 function openUrl(url) {

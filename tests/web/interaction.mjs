@@ -196,6 +196,32 @@ try {
     await page.close();
   }
 
+  // ---- animations ---------------------------------------------------------------------------
+  {
+    // Space plays the file's animations; a file camera follows its path (space: 'flyby').
+    convert(
+      a.curvify,
+      path.join(repo, 'samples', 'space.glb'),
+      path.join(files, 'space-hyperbolic.glb'),
+      'hyperbolic',
+    );
+    const { page, title } = await openViewer(browser, server.url, {
+      src: '/files/space-hyperbolic.glb',
+      camera: 'flyby',
+      size: '320x240',
+    });
+    checks.expect(title === 'curvify: drawn', `animation: '${title}'`);
+    const before = await pixels(page);
+    await page.keyboard.press('Space');
+    await new Promise((resolve) => setTimeout(resolve, 1500));
+    const moved = compare(await pixels(page), before, BACKGROUND);
+    checks.expect(
+      moved.mean > 1,
+      `Space plays the camera path: mean change ${moved.mean.toFixed(2)}`,
+    );
+    await page.close();
+  }
+
   // ---- errors -------------------------------------------------------------------------------
   fs.copyFileSync(path.join(repo, 'samples', 'lattice.glb'), path.join(files, 'lattice.glb'));
   const version = (v) => (json) => (json.extensions.CURVIFY_curved_space.version = v);
