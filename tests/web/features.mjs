@@ -5,7 +5,7 @@
 // Converted by curvify into every curved geometry and drawn by the web viewer and by
 // curvify-view at the default framing and at one eye: the images must agree as in samples.mjs
 // (silhouette IoU >= 0.97, mean 8-bit colour difference over the silhouettes <= 2), in lit,
-// unlit and normals shading, and with fog.
+// unlit, normals and depth shading, and with fog.
 // With ../shared/assets present it adds glTF sample models that exercise more (Draco, a second
 // texture coordinate set, a skin, instancing, vertex colours); without it, those
 // are left out (CI clones the repository alone).
@@ -316,7 +316,7 @@ try {
         runs.push({ id: `${name}-view${k}`, flags: { size: SIZE, ...v } }),
       );
       if (source.modes) {
-        for (const shading of ['unlit', 'normals'])
+        for (const shading of ['unlit', 'normals', 'depth'])
           runs.push({ id: `${name}-${shading}`, flags: { size: SIZE, shading } });
         runs.push({
           id: `${name}-fog`,
