@@ -84,6 +84,16 @@ try {
         continue;
       }
       const web = await pixels(page);
+      // Draws the geodesic bounding balls culled (the agreement covers them: none was visible).
+      const culled = await page.evaluate(() =>
+        window.curvify.state.space.draws.reduce(
+          (n, d) => n + d.objects.filter((o) => o.userData.inFrustum === false).length,
+          0,
+        ),
+      );
+      const drawn = await page.evaluate(() =>
+        window.curvify.state.space.draws.reduce((n, d) => n + d.objects.length, 0),
+      );
       await page.close();
       writePng(path.join(work, `${id}-web.png`), web);
       const ref = readPng(refFile);
@@ -91,7 +101,7 @@ try {
       const m = compare(web, ref, BACKGROUND, diff);
       writePng(path.join(work, `${id}-diff.png`), diff);
       const refCoverage = compare(ref, ref, BACKGROUND).coverage;
-      rows.push({ id, ...m, refCoverage });
+      rows.push({ id, ...m, refCoverage, culled, drawn });
       checks.expect(
         refCoverage >= 0.005,
         `${id}: curvify-view's image is (nearly) empty (${(100 * refCoverage).toFixed(2)}%)`,
@@ -112,10 +122,12 @@ try {
   await browser.close();
   await server.close();
 }
-console.log('| view | IoU | mean diff | p99 diff | web coverage | curvify-view coverage |');
-console.log('|---|---|---|---|---|---|');
+console.log(
+  '| view | IoU | mean diff | p99 diff | web coverage | curvify-view coverage | culled |',
+);
+console.log('|---|---|---|---|---|---|---|');
 for (const r of rows)
   console.log(
-    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% | ${(100 * r.refCoverage).toFixed(1)}% |`,
+    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% | ${(100 * r.refCoverage).toFixed(1)}% | ${r.culled} of ${r.drawn} |`,
   );
 checks.finish();
