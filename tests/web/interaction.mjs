@@ -1,11 +1,13 @@
 // The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
 // by drag and drop, flying (W forward then S back by the same steps restores the picture;
-// dragging looks around), the extension's version (a newer one is read with a warning), the
-// error titles (a Euclidean file, bad query parameters, a missing file, version 0, an unknown
-// mapping), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r)
-// of every node's fallback translation and rotation gives its stored isometry.
+// dragging looks around), Space playing the camera path, scripts/web.sh (its URL opens, TERM
+// stops it), the extension's version (a newer one is read with a warning), the error titles (a
+// Euclidean file, bad query parameters, a missing file, version 0, an unknown mapping), and the
+// plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
+// fallback translation and rotation gives its stored isometry.
 //
 //   node tests/web/interaction.mjs --curvify PATH --work DIR
+import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -220,6 +222,45 @@ try {
       `Space plays the camera path: mean change ${moved.mean.toFixed(2)}`,
     );
     await page.close();
+  }
+
+  // ---- scripts/web.sh: serves the page and the file, prints the URL ------------------------
+  {
+    const child = spawn(
+      'bash',
+      [path.join(repo, 'scripts', 'web.sh'), path.join(files, 'lattice-hyperbolic.glb')],
+      {
+        stdio: ['ignore', 'pipe', 'pipe'],
+      },
+    );
+    const url = await new Promise((resolve, reject) => {
+      let out = '';
+      child.stdout.on('data', (d) => {
+        out += d;
+        if (out.includes('\n')) resolve(out.split('\n')[0]);
+      });
+      child.on('exit', (code) => reject(new Error(`web.sh exited with ${code}`)));
+      setTimeout(() => reject(new Error('web.sh printed no URL in 60 s')), 60000);
+    });
+    checks.expect(
+      /^http:\/\/127\.0\.0\.1:\d+\/viewer\.html\?src=files\/lattice-hyperbolic\.glb$/.test(url),
+      `web.sh printed '${url}'`,
+    );
+    const page = await browser.newPage();
+    await page.goto(url);
+    await page.waitForFunction(() => /^curvify: (drawn|error)/.test(document.title), {
+      timeout: 120000,
+    });
+    checks.expect(
+      (await page.title()) === 'curvify: drawn',
+      `web.sh's page: '${await page.title()}'`,
+    );
+    await page.close();
+    const exited = new Promise((resolve) =>
+      child.on('exit', (code, signal) => resolve(code ?? signal)),
+    );
+    child.kill('SIGTERM');
+    checks.expect((await exited) === 0, 'web.sh stops on TERM with exit code 0');
   }
 
   // ---- errors -------------------------------------------------------------------------------
