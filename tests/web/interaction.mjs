@@ -1,6 +1,6 @@
 // The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
 // by drag and drop, flying (W forward then S back by the same steps restores the picture;
-// dragging looks around), Space playing the camera path, scripts/web.sh (its URL opens, TERM
+// dragging looks around), the same picture 12 curvature radii out, Space playing the camera path, scripts/web.sh (its URL opens, TERM
 // stops it), the extension's version (a newer one is read with a warning), the error titles (a
 // Euclidean file, bad query parameters, a missing file, version 0, an unknown mapping), and the
 // plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
@@ -196,6 +196,77 @@ try {
       `the camera stays an isometry after flying: |C^T J C - J| = ${isometry}`,
     );
     await page.close();
+  }
+
+  // ---- far from the origin: the same picture 12 curvature radii out -------------------------
+  {
+    // The whole scene, and a camera, moved by one isometry M, 12 R out along x: every matrix the
+    // file stores then has entries near cosh 12 = 81,000, yet V * C * F composed in double is
+    // the same as at the origin, and so is the image (docs/engine.md, Precision).
+    const g = 'hyperbolic';
+    const json0 = glbJson(path.join(files, 'lattice-hyperbolic.glb'));
+    const R = json0.extensions.CURVIFY_curved_space.radius;
+    const E = (x) =>
+      K.expMap(
+        g,
+        x.map((c) => c / R),
+      );
+    const C = K.lookAt(
+      g,
+      E([3, 2.2, 5]),
+      E([0, 0, 0]),
+      K.transportFromOrigin(g, E([3, 2.2, 5]), [0, 1, 0]),
+    );
+    const M = K.nodeIsometry(g, [12 * R, 0, 0], [0, 0, 0, 1], R);
+    const addCamera = (json, parent) => {
+      json.cameras = [
+        ...(json.cameras || []),
+        { type: 'perspective', perspective: { yfov: 0.8, znear: 0.05 } },
+      ];
+      json.nodes.push({
+        name: 'probe',
+        camera: json.cameras.length - 1,
+        extensions: { CURVIFY_curved_space: { matrix: Array.from(C) } },
+      });
+      const index = json.nodes.length - 1;
+      if (parent === undefined) json.scenes[0].nodes.push(index);
+      else (json.nodes[parent].children = json.nodes[parent].children || []).push(index);
+    };
+    const source = path.join(files, 'lattice-hyperbolic.glb');
+    editGlb(source, path.join(files, 'near.glb'), (json) => addCamera(json));
+    editGlb(source, path.join(files, 'far.glb'), (json) => {
+      json.nodes.push({
+        name: 'far_root',
+        translation: [12 * R, 0, 0],
+        children: json.scenes[0].nodes,
+        extensions: { CURVIFY_curved_space: { matrix: Array.from(M) } },
+      });
+      json.scenes[0].nodes = [json.nodes.length - 1];
+      addCamera(json, json.nodes.length - 1);
+    });
+    const images = [];
+    for (const name of ['near', 'far']) {
+      const { page, title, errors } = await openViewer(browser, server.url, {
+        src: `/files/${name}.glb`,
+        camera: 'probe',
+        size: '320x240',
+      });
+      checks.expect(
+        title === 'curvify: drawn' && !errors.length,
+        `${name}: '${title}' ${errors.join(' | ')}`,
+      );
+      images.push(await pixels(page));
+      await page.close();
+    }
+    const far = compare(images[1], images[0], BACKGROUND);
+    checks.expect(
+      compare(images[0], images[0], BACKGROUND).coverage > 0.05,
+      'the probe camera sees the lattice',
+    );
+    checks.expect(
+      far.iou > 0.999 && far.mean < 0.5,
+      `12 R out the picture is the same: IoU ${far.iou.toFixed(4)}, mean ${far.mean.toFixed(3)}`,
+    );
   }
 
   // ---- animations ---------------------------------------------------------------------------
