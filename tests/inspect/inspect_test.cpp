@@ -31,7 +31,7 @@ Scene converted_lattice(Geometry g, Placement placement) {
   return scene;
 }
 
-const InspectCheck& check_named(const InspectReport& report, const std::string& name) {
+InspectCheck check_named(const InspectReport& report, const std::string& name) {
   for (const auto& c : report.checks)
     if (c.name == name) return c;
   throw std::runtime_error("no check " + name);
@@ -137,7 +137,7 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     Scene scene = converted_lattice(g, Placement::object);
     const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
     const double R = root.Get("radius").GetNumberAsDouble();
-    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(kCurvedSpaceVersion));
+    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(curved_space::kVersion));
     std::set<int> done;
     for (const auto& mesh : scene.document.meshes)
       for (const auto& prim : mesh.primitives) {
@@ -160,9 +160,31 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     EXPECT_EQ(check_named(inspect_scene(scene), "normal_rule").passed, g == Geometry::euclidean);
     set_root_field(scene, "version", tinygltf::Value(1));
     EXPECT_TRUE(check_named(inspect_scene(scene), "normal_rule").passed);
-    set_root_field(scene, "version", tinygltf::Value(kCurvedSpaceVersion + 1));
+    set_root_field(scene, "version", tinygltf::Value(curved_space::kVersion + 1));
     EXPECT_THROW(inspect_scene(scene), Error);
   }
+}
+
+TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
+  const auto [g, placement] = GetParam();
+  const Scene input = samples::make_sample("lattice");
+  Scene scene = converted_lattice(g, placement);
+  InspectOptions options;
+  options.reference = &input;
+  const InspectCheck closed = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_TRUE(closed.passed) << closed.worst;
+  EXPECT_GT(closed.checked, 0u) << "the lattice has closed meshes";
+  // Without a reference the check does not run.
+  EXPECT_THROW(check_named(inspect_scene(scene), "closed_meshes"), std::runtime_error);
+  // Opening one: the first triangle of the first mesh is dropped.
+  auto& prim = scene.document.meshes.at(0).primitives.at(0);
+  std::vector<std::uint32_t> idx = scene.accessor(prim.indices).to_indices();
+  idx.erase(idx.begin(), idx.begin() + 3);
+  scene.accessor(prim.indices) = AccessorData::from_indices(idx);
+  scene.document.accessors[std::size_t(prim.indices)].count = idx.size();
+  const InspectCheck opened = check_named(inspect_scene(scene, options), "closed_meshes");
+  EXPECT_FALSE(opened.passed);
+  EXPECT_GE(opened.max_error, 3.0) << "three edges lost their second triangle";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,
@@ -266,6 +288,18 @@ TEST_F(InspectTool, ExitCodes) {
     ++records;
   }
   EXPECT_EQ(records, 2);
+}
+
+TEST_F(InspectTool, ReferenceChecksClosedMeshes) {
+  write_scene(converted_lattice(Geometry::elliptic, Placement::world), dir_ / "good.glb");
+  write_scene(samples::make_sample("lattice"), dir_ / "flat.glb");
+  const std::string good = (dir_ / "good.glb").string(), flat = (dir_ / "flat.glb").string();
+  EXPECT_EQ(run(good + " --reference " + flat), 0);
+  std::ifstream in(dir_ / "out.txt");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("closed_meshes"), std::string::npos) << text;
+  EXPECT_EQ(run(good + " " + good + " --reference " + flat), 1) << "one FILE with --reference";
+  EXPECT_EQ(run(good + " --reference " + (dir_ / "missing.glb").string()), 3);
 }
 
 }  // namespace

@@ -10,28 +10,10 @@
 #include <optional>
 #include <set>
 
-#include "curvify/convert.h"
+#include "curvify/curved_space.h"
 
 namespace curvify {
 namespace {
-
-const tinygltf::Value* find_extension(const tinygltf::ExtensionMap& extensions) {
-  auto it = extensions.find(std::string(kCurvedSpaceExtension));
-  return it == extensions.end() ? nullptr : &it->second;
-}
-
-std::optional<Mat4> read_matrix(const tinygltf::Value& object, const char* key) {
-  if (!object.IsObject() || !object.Has(key)) return std::nullopt;
-  const tinygltf::Value& array = object.Get(key);
-  if (!array.IsArray() || array.ArrayLen() != 16) return std::nullopt;
-  Mat4 m;
-  for (int i = 0; i < 16; ++i) {
-    const tinygltf::Value& v = array.Get(i);
-    if (!v.IsNumber()) return std::nullopt;
-    m.m[std::size_t(i)] = v.GetNumberAsDouble();
-  }
-  return m;
-}
 
 // The Euclidean local matrix of a node (glTF: matrix, else T * R * S).
 Mat4 euclidean_local(const tinygltf::Node& node) {
@@ -168,6 +150,10 @@ class Inspector {
     for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
                      &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
+    if (options_.reference) {
+      check_closed_meshes(*options_.reference);
+      report_.checks.push_back(closed_.finish());
+    }
     auto& d = report_.distortion;
     if (d.triangles) {
       d.mean_deviation = deviation_sum_ / double(d.triangles);
@@ -201,9 +187,7 @@ class Inspector {
         if (visited[std::size_t(n)]) continue;  // a node reached twice (invalid glTF) counts once
         visited[std::size_t(n)] = true;
         const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-        Mat4 local_c = Mat4::identity();
-        if (const auto* ext = find_extension(node.extensions))
-          if (auto m = read_matrix(*ext, "matrix")) local_c = *m;
+        const Mat4 local_c = curved_space::node_matrix(node).value_or(Mat4::identity());
         const Mat4 c = top.parent_c * local_c, w = top.parent_w * euclidean_local(node);
         if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
         // Reversed, so that children are visited in order, as the recursion did.
@@ -215,8 +199,7 @@ class Inspector {
 
   void check_node(int n, bool object) {
     const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-    const auto* ext = find_extension(node.extensions);
-    const auto m = ext ? read_matrix(*ext, "matrix") : std::nullopt;
+    const std::optional<Mat4> m = curved_space::node_matrix(node);
     if (!m) {
       isometries_.fail(node_label(doc_, n) + ": no CURVIFY_curved_space.matrix of 16 numbers");
       return;
@@ -279,8 +262,7 @@ class Inspector {
     if (p4.size() != P.size()) return;
 
     Mat4 F = Mat4::identity();
-    if (const auto* ext = find_extension(prim.extensions))
-      if (auto f = read_matrix(*ext, "frame")) {
+    if (const std::optional<Mat4> f = curved_space::primitive_frame(prim)) {
         F = *f;
         if (first_instance) {
           const double s = std::max(1.0, max_abs_entry(F));
@@ -341,6 +323,43 @@ class Inspector {
     }
     if (!N.empty()) check_normal_direction(prim, P, N, n4, CF, object ? Mat4::identity() : W, prim_label);
     measure_surface(prim, P.size(), X, prim_label);
+  }
+
+  // The welded connectivity (OpenMesh, analyze_connectivity) of a mesh's triangle
+  // primitives, by exact position.
+  static Connectivity connectivity_of(const Scene& scene, int mesh) {
+    std::vector<std::vector<Vec3>> positions;
+    std::vector<std::vector<std::uint32_t>> indices;
+    for (const auto& prim : scene.document.meshes[std::size_t(mesh)].primitives) {
+      const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      const int pos = attribute(prim, "POSITION");
+      if (mode != TINYGLTF_MODE_TRIANGLES || pos < 0) continue;
+      positions.push_back(read_vec3(scene.accessor(pos)));
+      indices.push_back(primitive_indices(scene, prim, positions.back().size()));
+      for (const std::uint32_t i : indices.back())
+        if (i >= positions.back().size()) return {};
+    }
+    std::vector<TriangleList> lists;
+    for (std::size_t k = 0; k < positions.size(); ++k) lists.push_back({positions[k], indices[k]});
+    return analyze_connectivity(lists);
+  }
+
+  void check_closed_meshes(const Scene& input) {
+    const auto& in_nodes = input.document.nodes;
+    for (std::size_t n = 0; n < in_nodes.size() && n < doc_.nodes.size(); ++n) {
+      const int in_mesh = in_nodes[n].mesh, out_mesh = doc_.nodes[n].mesh;
+      if (in_mesh < 0 || std::size_t(in_mesh) >= input.document.meshes.size()) continue;
+      if (!connectivity_of(input, in_mesh).closed()) continue;
+      if (out_mesh < 0 || std::size_t(out_mesh) >= doc_.meshes.size()) {
+        closed_.fail(node_label(doc_, int(n)) + ": its closed input mesh is gone");
+        continue;
+      }
+      const Connectivity out = connectivity_of(scene_, out_mesh);
+      closed_.record(double(out.boundary_edges), 0, [&] {
+        return node_label(doc_, int(n)) + ", " + mesh_label(doc_, out_mesh) + ": " +
+               std::to_string(out.boundary_edges) + " boundary edges";
+      });
+    }
   }
 
   // Every stored normal must face the same side of the drawn triangles it belongs to as its
@@ -502,6 +521,8 @@ class Inspector {
   Check normal_direction_{"normal_direction",
                           "every stored normal faces the same side of its drawn triangles as NORMAL faces the flat ones",
                           0, "metric"};
+  Check closed_{"closed_meshes", "every closed input mesh (--reference) is drawn closed: no boundary edge by position",
+                0, "edges"};
   Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
 };
 
@@ -517,38 +538,16 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
   InspectReport report;
   report.file = scene.source.string();
   report.extensions_used = doc.extensionsUsed;
-  const tinygltf::Value* root = find_extension(doc.extensions);
-  if (!root || !root->IsObject())
-    throw Error(file + ": not a curved-space file (no CURVIFY_curved_space extension on the glTF root)");
-  auto string_field = [&](const char* key) -> std::string {
-    if (!root->Has(key) || !root->Get(key).IsString())
-      throw Error(file + ": extensions.CURVIFY_curved_space." + key + ": missing or not a string");
-    return root->Get(key).Get<std::string>();
-  };
-  const std::string geometry = string_field("geometry");
-  const auto g = parse_geometry(geometry);
-  if (!g) throw Error(file + ": extensions.CURVIFY_curved_space.geometry: unknown geometry '" + geometry + "'");
-  report.geometry = *g;
-  if (!root->Has("radius") || !root->Get("radius").IsNumber() || !(root->Get("radius").GetNumberAsDouble() > 0))
-    throw Error(file + ": extensions.CURVIFY_curved_space.radius: missing or not a positive number");
-  report.radius = root->Get("radius").GetNumberAsDouble();
-  report.placement = string_field("placement");
-  if (report.placement != "object" && report.placement != "world")
-    throw Error(file + ": extensions.CURVIFY_curved_space.placement: unknown placement '" + report.placement + "'");
-  report.mapping = string_field("mapping");
-  if (report.mapping != "exponential")
-    throw Error(file + ": extensions.CURVIFY_curved_space.mapping: unknown mapping '" + report.mapping + "'");
-  if (root->Has("version")) {
-    const tinygltf::Value& v = root->Get("version");
-    if (!v.IsNumber() || v.GetNumberAsDouble() != std::floor(v.GetNumberAsDouble()) || v.GetNumberAsDouble() < 1)
-      throw Error(file + ": extensions.CURVIFY_curved_space.version: not a positive integer");
-    if (v.GetNumberAsDouble() > kCurvedSpaceVersion)
-      throw Error(file + ": extensions.CURVIFY_curved_space.version " + std::to_string(int(v.GetNumberAsDouble())) +
-                  " is newer than this inspector knows (" + std::to_string(kCurvedSpaceVersion) + ")");
-    report.version = int(v.GetNumberAsDouble());
-  }
-  if (root->Has("tolerance") && root->Get("tolerance").IsNumber())
-    report.tolerance = root->Get("tolerance").GetNumberAsDouble();
+  const std::optional<curved_space::Root> root = curved_space::read_root(doc, file);
+  if (!root)
+    throw Error(file + ": not a curved-space file (no " + std::string(curved_space::kExtension) +
+                " extension on the glTF root)");
+  report.geometry = root->geometry;
+  report.radius = root->radius;
+  report.placement = std::string(placement_name(root->placement));
+  report.mapping = "exponential";
+  report.version = root->version;
+  report.tolerance = root->tolerance.value_or(-1);
 
   std::size_t primitives = 0, triangles = 0, vertices = 0;
   for (const auto& mesh : doc.meshes)
