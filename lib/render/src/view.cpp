@@ -41,7 +41,7 @@ void fit_depth(Geometry g, double dist, double r, View& view) {
     view.far = kPi - view.near;
   } else {
     view.far = std::max(dist + 2 * r, 1.01 * view.near);
-    view.far = std::min(view.far, 700.0);  // sinh overflows past 710
+    view.far = std::min(view.far, 700.0);  // float camera coordinates overflow long before
   }
 }
 
@@ -90,12 +90,23 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed) {
   return b;
 }
 
+double framing_fov(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect) {
+  if (!compact(posed.geometry)) return yfov;
+  // The half angle default_view frames with, and the one the bounds need: from the equator a
+  // ball of radius r has angular radius r (and more from anywhere else).
+  const double half = 0.5 * std::min(yfov, 2 * std::atan(std::tan(0.5 * yfov) * aspect));
+  const double need = 1.02 * 1.05 * bounds.radius;
+  if (need <= half) return yfov;
+  const double wide = aspect >= 1 ? need : std::atan(std::tan(need) / aspect);
+  return std::min(2 * wide, kMaxFramingFov);
+}
+
 View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, double aspect) {
   const Geometry g = posed.geometry;
   const double half = 0.5 * std::min(yfov, 2 * std::atan(std::tan(0.5 * yfov) * aspect));
   const double dist = framing_distance(g, bounds.radius * 1.05, half);
   // From the front (+z) and a little above, like a modelling tool's home view.
-  const Vec3 from_center = normalize(Vec3{0, 0.35, 1});
+  const Vec3 from_center = normalize(Vec3{0.5, 0.45, 1});
   const Point4 eye =
       exp_at(g, bounds.center, Tangent4{(transport_from_origin(g, bounds.center, from_center).v * dist)});
   const Tangent4 up = transport_from_origin(g, eye, Vec3{0, 1, 0});
@@ -115,6 +126,9 @@ View camera_view(const PosedScene& posed, const SceneCamera& camera, const Bound
   fit_depth(g, dist, bounds.radius, view);
   if (camera.znear > 0) view.near = camera.znear / posed.radius;
   if (camera.zfar > 0) view.far = camera.zfar / posed.radius;
+  // A near plane written for a Euclidean scale can lie past the equator of a small compact
+  // space, where the projection has no far side left: at most pi / 4 there (far pi - near).
+  if (compact(g)) view.near = std::min(view.near, kPi / 4);
   if (compact(g)) view.far = std::min(view.far, kPi - view.near);
   view.far = std::max(view.far, 1.01 * view.near);
   return view;
@@ -155,7 +169,7 @@ View fly_view(const PosedScene& posed, const View& start, const Bounds& bounds, 
   view.world_from_camera =
       start.world_from_camera * translation(g, exp_map(g, Vec3{0, 0, -travelled}));
   view.near = std::max(1e-4, std::min(start.near, 1e-2 * bounds.radius));
-  // The headlight's subject: the nearest part of the bounds, so flying close does not blind.
+  // The light rig's subject: the nearest part of the bounds, so flying close does not blind.
   const double now = distance(g, view.world_from_camera * origin(), bounds.center);
   view.focus = std::max(now - bounds.radius, 0.25 * bounds.radius);
   if (compact(g)) view.far = kPi - view.near;
