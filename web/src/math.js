@@ -324,14 +324,15 @@ export function lookAt(g, eye, target, up) {
 }
 
 // The perspective for OpenGL clip space (Eq. 28 transposed; docs/engine.md): near and far are
-// geodesic distances in curved units.
+// geodesic distances in curved units. Hyperbolic: sinh(n + f) / sinh(f - n) and
+// sinh(f) / sinh(f - n) divided by e^f / 2 (the kernel's overflow-free form: sinh overflows
+// past 710), with expm1 keeping f - n -> 0 exact.
 export function perspective(g, fovy, aspect, n, f) {
-  const sy = Math.tan(0.5 * fovy),
-    sx = aspect * sy;
   let a, b;
   if (g === 'hyperbolic') {
-    a = -Math.sinh(n + f) / Math.sinh(f - n);
-    b = (-2 * Math.sinh(n) * Math.sinh(f)) / Math.sinh(f - n);
+    const span = Math.expm1(-2 * (f - n));
+    a = (-Math.exp(2 * n) * Math.expm1(-2 * (n + f))) / span;
+    b = (-2 * Math.sinh(n) * Math.exp(n) * Math.expm1(-2 * f)) / span;
   } else if (isCompact(g)) {
     a = -Math.sin(n + f) / Math.sin(f - n);
     b = (-2 * Math.sin(n) * Math.sin(f)) / Math.sin(f - n);
@@ -339,6 +340,31 @@ export function perspective(g, fovy, aspect, n, f) {
     a = -(n + f) / (f - n);
     b = (-2 * n * f) / (f - n);
   }
+  return projection(fovy, aspect, a, b);
+}
+
+// The reversed perspective for the clip range [0, 1] (EXT_clip_control): near at depth 1, far
+// at 0 (the kernel's perspective_reversed). With a float depth buffer, hyperbolic depth then
+// falls like e^-2t toward far, where float keeps its relative precision.
+export function perspectiveReversed(g, fovy, aspect, n, f) {
+  let A, B;
+  if (g === 'hyperbolic') {
+    const span = Math.expm1(-2 * (f - n));
+    B = (Math.sinh(n) * Math.exp(n) * Math.expm1(-2 * f)) / span;
+    A = (-Math.sinh(n) * Math.exp(n) * (1 + Math.exp(-2 * f))) / span;
+  } else if (isCompact(g)) {
+    A = (Math.sin(n) * Math.cos(f)) / Math.sin(f - n);
+    B = (Math.sin(n) * Math.sin(f)) / Math.sin(f - n);
+  } else {
+    A = n / (f - n);
+    B = (n * f) / (f - n);
+  }
+  return projection(fovy, aspect, A, B);
+}
+
+function projection(fovy, aspect, a, b) {
+  const sy = Math.tan(0.5 * fovy),
+    sx = aspect * sy;
   const P = new Float64Array(16);
   P[0] = 1 / sx;
   P[5] = 1 / sy;

@@ -27,13 +27,26 @@ function fitDepth(g, dist, r, view) {
   return view;
 }
 
-// The framing view: from the front (+z) and a little above the scene's centre.
+// The field of view the framing view uses: yfov, or in elliptic and spherical space, where a
+// ball of radius r never looks smaller than r (from the equator), the one that frames bounds too
+// large for yfov, at most 120 degrees (curvify-view's framing_fov).
+export const MAX_FRAMING_FOV = 2.0944;
+export function framingFov(space, bounds, yfov, aspect) {
+  if (!K.isCompact(space.geometry)) return yfov;
+  const half = 0.5 * Math.min(yfov, 2 * Math.atan(Math.tan(0.5 * yfov) * aspect));
+  const need = 1.02 * 1.05 * bounds.radius;
+  if (need <= half) return yfov;
+  const wide = aspect >= 1 ? need : Math.atan(Math.tan(need) / aspect);
+  return Math.min(2 * wide, MAX_FRAMING_FOV);
+}
+
+// The framing view: from the front right and above the scene's centre (three faces of a box).
 export function defaultView(space, bounds, yfov, aspect) {
   const g = space.geometry;
   const half = 0.5 * Math.min(yfov, 2 * Math.atan(Math.tan(0.5 * yfov) * aspect));
   const dist = framingDistance(g, bounds.radius * 1.05, half);
-  const l = Math.hypot(0, 0.35, 1);
-  const fromCenter = [0, 0.35 / l, 1 / l];
+  const l = Math.hypot(0.5, 0.45, 1);
+  const fromCenter = [0.5 / l, 0.45 / l, 1 / l];
   const out = K.transportFromOrigin(g, bounds.center, fromCenter).map((x) => x * dist);
   const eye = K.expAt(g, bounds.center, out);
   const up = K.transportFromOrigin(g, eye, [0, 1, 0]);
@@ -55,6 +68,9 @@ export function cameraView(space, camera, bounds) {
   );
   if (camera.znear > 0) view.near = camera.znear / space.radius;
   if (camera.zfar > 0) view.far = camera.zfar / space.radius;
+  // A near plane written for a Euclidean scale can lie past the equator of a small compact
+  // space, where the projection has no far side left: at most pi / 4 there.
+  if (K.isCompact(g)) view.near = Math.min(view.near, Math.PI / 4);
   if (K.isCompact(g)) view.far = Math.min(view.far, Math.PI - view.near);
   view.far = Math.max(view.far, 1.01 * view.near);
   return view;
@@ -104,7 +120,9 @@ export function chooseView(space, bounds, options, aspect) {
   } else if (options.eye) {
     view = lookAtView(space, options.eye, options.target, options.up || [0, 1, 0], yfov, bounds);
   } else {
-    view = defaultView(space, bounds, yfov, aspect);
+    // Without fov, compact spaces widen the view to frame the scene.
+    const fov = options.fov !== undefined ? yfov : framingFov(space, bounds, yfov, aspect);
+    view = defaultView(space, bounds, fov, aspect);
   }
   const R = space.radius;
   if (options.near !== undefined) view.near = options.near / R;
