@@ -3,7 +3,7 @@
 // camera flags as query parameters:
 //   ?src=URL&eye=X,Y,Z&target=X,Y,Z&up=X,Y,Z&fov=DEG&size=WxH
 //   (also camera=INDEX|NAME, near=D, far=D, shading=lit|unlit|normals|depth, samples=N,
-//    ambient=A, exposure=E, background=R,G,B[,A], fog=DIST)
+//    ambient=A, exposure=auto|E, background=R,G,B[,A], fog=DIST)
 // document.title becomes 'curvify: drawn' after the first complete frame, or
 // 'curvify: error: ...'. window.curvify offers pixels(), step() and frameTime() to test harnesses.
 import * as THREE from 'three';
@@ -55,7 +55,7 @@ function parseOptions(params) {
     shading: params.get('shading') || 'lit',
     samples: number('samples') ?? 4,
     ambient: number('ambient') ?? 0.03,
-    exposure: number('exposure') ?? 1,
+    exposure: params.get('exposure') === 'auto' ? 'auto' : (number('exposure') ?? 'auto'),
     background: numbers('background', [3, 4]) ?? [0.05, 0.05, 0.06, 1],
     fog: number('fog') ?? 0,
   };
@@ -170,6 +170,7 @@ async function open(name, load) {
     mixer: null,
     dirty: true,
   };
+  curved.remeter();
   showStatus();
 }
 
@@ -281,6 +282,12 @@ window.curvify = {
     draw();
     const p = curved.readPixels();
     return { width: p.width, height: p.height, rgba: base64(p.data) };
+  },
+  // The exposure the frames use (auto: the measured one).
+  exposure() {
+    return typeof curved.settings.exposure === 'number'
+      ? curved.settings.exposure
+      : curved.autoExposure;
   },
   // Flies as if the keys held now were held for `frames` frames of `dt` seconds each, and
   // stops the page's own frame loop from moving the camera (for reproducible tests).

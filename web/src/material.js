@@ -179,10 +179,20 @@ export class CurvedMaterials {
       _tangent4d: [0, 0, 0, 0],
       tangent: [0, 0, 0, 1],
     };
-    // The camera-relative V * C * F composed in double (CurvedSpace.prepare), in place of the
-    // product of matrixWorld and the camera that three.js just computed.
+    // Per draw (CurvedSpace.prepare, in double): the clip matrix P * anti * V * C * F in place of
+    // the modelViewMatrix three.js just computed from matrixWorld, and the eye, the lights and
+    // the stored-to-camera matrix for the fragment stage; uniformsNeedUpdate uploads them.
     material.onBeforeRender = (renderer, scene, camera, geometry, object) => {
-      if (object.curvedModelView) object.modelViewMatrix.copy(object.curvedModelView);
+      const c = object.curved;
+      if (!c) return;
+      object.modelViewMatrix.copy(c.clip);
+      const u = material.uniforms;
+      u.anti.value = c.anti;
+      u.eye.value = c.eye;
+      u.model_view.value = c.modelView;
+      u.light_position.value = c.lightPosition;
+      u.light_direction.value = c.lightDirection;
+      material.uniformsNeedUpdate = true;
     };
     material.userData.gltfMaterial = materialIndex;
     return material;

@@ -7,8 +7,8 @@
 //
 // Files without the extension load untouched (gltf.userData.curvedSpace is undefined).
 // What changes on the loaded objects: each curved primitive's material becomes a curved
-// RawShaderMaterial (material.js); CurvedSpace.prepare sets its camera-relative V * C * F
-// (object.curvedModelView) every frame, and its matrixWorld stays the identity; its frustum
+// RawShaderMaterial (material.js); CurvedSpace.prepare sets its camera-relative matrices, eye
+// and lights (object.curved) every frame, and its matrixWorld stays the identity; its frustum
 // test is the geodesic bounding ball's; in elliptic and spherical space a second object (same
 // geometry) beside it draws the antipodal / far copy.
 // Primitives without _POSITION4D are hidden: they have no curved position.
@@ -16,6 +16,7 @@ import { Matrix4 } from 'three';
 
 import * as K from './math.js';
 import { CurvedMaterials } from './material.js';
+import { MAX_LIGHTS } from './shaders.js';
 import { CurvedSpace, EXTENSION } from './space.js';
 
 export class CurvedSpacePlugin {
@@ -157,13 +158,21 @@ export class CurvedSpacePlugin {
       // three.js flips the winding of an object whose matrixWorld's 3x3 block has a negative
       // determinant (a mirrored affine transform). A 4D isometry's block can (the negated
       // antipodal copy always flips its sign), yet no 4D isometry of det +1 mirrors anything:
-      // matrixWorld stays the identity, and the camera-relative matrix goes to the GPU as
+      // matrixWorld stays the identity, and the camera-relative clip matrix goes to the GPU as
       // modelViewMatrix through the material's onBeforeRender (material.js).
       o.matrixAutoUpdate = false;
       o.matrixWorldAutoUpdate = false;
       o.matrix.identity();
       o.matrixWorld.identity();
-      o.curvedModelView = new Matrix4();
+      // Per draw, set by CurvedSpace.prepare, read by the material's onBeforeRender.
+      o.curved = {
+        anti: pass.anti,
+        clip: new Matrix4(),
+        modelView: new Matrix4(),
+        eye: new Float32Array([0, 0, 0, 1]),
+        lightPosition: new Float32Array(4 * MAX_LIGHTS),
+        lightDirection: new Float32Array(4 * MAX_LIGHTS),
+      };
       o.frustumCulled = true;
       o.intersectsFrustum = function () {
         return this.userData.inFrustum !== false;

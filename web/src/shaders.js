@@ -1,13 +1,16 @@
 // GLSL ES 3.00 of the curved pipeline: a port of curvify-view's shaders
 // (lib/render/src/shaders.cpp; docs/engine.md explains every line), so that the browser draws
 // what curvify-view draws:
-// - vertices arrive ported (_position4d) and normals transported (_normal4d): the vertex stage
-//   is one camera-relative matrix (three.js's modelViewMatrix, which the plugin sets to
-//   anti * V * C * F composed in double) and the curved perspective (projectionMatrix);
+// - vertices arrive ported (_position4d) and normals mapped (_normal4d): the vertex stage is
+//   one clip matrix P * anti * V * C * F composed in double (in three.js's modelViewMatrix,
+//   which the plugin sets per draw);
+// - shading runs in the primitive's stored frame, with the eye (V C F)^-1 g and the lights
+//   carried there in double per draw: a point far from the eye is as well conditioned there as
+//   the stored data (in camera space its coordinates grow like e^d and <p,p> cancels);
 // - per fragment the interpolated point and normal go back onto the geometry (Eq. 36), and dot
 //   products, normalization and light directions use the metric <u, v> = u^T J v;
-// - a point light falls off as 1 / <Lv, Lv>: 1 / sin^2 d, 1 / sinh^2 d, 1 / d^2.
-// Everything is in camera space: the eye is the origin g = (0, 0, 0, 1).
+// - a point light falls off as 1 / <Lv, Lv>: 1 / sin^2 d, 1 / sinh^2 d, 1 / d^2;
+// - lit colour is scaled by the exposure and, for display output, tone mapped (ACES filmic).
 
 export const MAX_LIGHTS = 8;
 
@@ -15,8 +18,8 @@ export const vertexShader = /* glsl */ `
 precision highp float;
 precision highp int;
 
-uniform mat4 modelViewMatrix;   // anti * V * C * F, composed in double, rounded once
-uniform mat4 projectionMatrix;  // the curved perspective
+uniform mat4 modelViewMatrix;  // the clip matrix P * anti * V * C * F, composed in double
+uniform float anti;            // the drawn representative anti * p (antipodal / far copies -1)
 
 in vec4 _position4d;  // _POSITION4D
 in vec4 _normal4d;    // _NORMAL4D
@@ -26,7 +29,7 @@ in vec2 uv;           // TEXCOORD_0
 in vec2 uv1;          // TEXCOORD_1
 in vec4 color;        // COLOR_0
 
-out vec4 v_position;  // camera space, the drawn representative
+out vec4 v_position;  // the stored frame, as drawn (times anti): shading happens there
 // Only the varyings a primitive uses: each costs interpolation in every fragment.
 #ifdef HAS_NORMALS
 out vec4 v_normal;
@@ -44,12 +47,12 @@ out vec4 v_color;
 #endif
 
 void main() {
-  v_position = modelViewMatrix * _position4d;
+  v_position = anti * _position4d;
 #ifdef HAS_NORMALS
-  v_normal = modelViewMatrix * _normal4d;  // an isometry carries tangent vectors like points
+  v_normal = anti * _normal4d;  // -p's tangent space carries -n: the same surface side
 #endif
 #ifdef HAS_TANGENTS
-  v_tangent = modelViewMatrix * _tangent4d;
+  v_tangent = anti * _tangent4d;
   v_handedness = tangent.w;
 #endif
 #ifdef HAS_UV
@@ -59,7 +62,7 @@ void main() {
 #ifdef HAS_COLORS
   v_color = color;
 #endif
-  gl_Position = projectionMatrix * v_position;
+  gl_Position = modelViewMatrix * _position4d;
   gl_PointSize = 1.0;
 }
 `;
@@ -70,8 +73,9 @@ precision highp int;
 
 // Compile-time choices (material.js; CurvedSpace.prepare sets the frame's): SHADING 0 lit,
 // 1 unlit, 2 normals, 3 depth; LIGHT_COUNT lights (1 to MAX_LIGHTS), HAS_RANGED_LIGHTS,
-// HAS_SPOT_LIGHTS; HAS_FOG; PATH_OFFSET. On software rasterizers (SwiftShader) a branch on a
-// uniform costs nearly as much as the code it skips, so the shader has none.
+// HAS_SPOT_LIGHTS; HAS_FOG; TONE_MAP (display output); PATH_OFFSET. On software rasterizers
+// (SwiftShader) a branch on a uniform costs nearly as much as the code it skips, so the shader
+// has none.
 #define MAX_LIGHTS ${MAX_LIGHTS}
 #ifndef CURVATURE
 #define CURVATURE 0.0
@@ -89,6 +93,9 @@ precision highp int;
 // CURVATURE: L as a float literal; ELLIPTIC: points are diameters, p ~ -p (material.js).
 const float curvature = CURVATURE;
 uniform float radius;     // source units per curved unit
+uniform vec4 eye;         // the eye in the stored frame: (V C F)^-1 g
+uniform mat4 model_view;  // anti * V * C * F: stored frame -> camera (normals shading)
+uniform float anti;
 uniform float depth_scale;
 
 uniform vec4 base_color;
@@ -110,7 +117,7 @@ uniform int base_uv, emissive_uv, metallic_roughness_uv, occlusion_uv, normal_uv
 uniform mat3 base_transform, emissive_transform, metallic_roughness_transform,
     occlusion_transform, normal_transform;
 
-uniform vec4 light_position[MAX_LIGHTS];   // camera space
+uniform vec4 light_position[MAX_LIGHTS];   // the stored frame, like the eye
 uniform vec4 light_direction[MAX_LIGHTS];  // spot axis, tangent at the light
 uniform vec3 light_radiance[MAX_LIGHTS];   // colour * intensity / R^2
 uniform vec2 light_cone[MAX_LIGHTS];       // cos outer, cos inner; x < -1.5 for point lights
@@ -138,8 +145,6 @@ in vec4 v_color;
 
 out vec4 frag_color;
 
-const vec4 eye = vec4(0.0, 0.0, 0.0, 1.0);
-
 // <a, b> = a^T J b, J = diag(1, 1, 1, L) (erratum 2: never dot/normalize on 4D vectors).
 float mdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
 
@@ -159,12 +164,31 @@ vec4 direction(vec4 from, vec4 to) {
   return curvature == 0.0 ? vec4(to.xyz - from.xyz, 0.0) : to - curvature * mdot(from, to) * from;
 }
 
-// Geodesic length from the eye to the drawn point, curved units (ratio forms: no normalization).
-float eye_path(vec4 p) {
-  float r = length(p.xyz);
-  if (curvature > 0.0) return atan(r, p.w) + PATH_OFFSET;
-  if (curvature < 0.0) return atanh(min(r / p.w, 0.99999994));
-  return r / p.w;
+// Geodesic length from the eye to the drawn point p (on the geometry), curved units, in the
+// stored frame: c = <p, eye> and s = |to_eye| (to_eye = direction(p, eye), which the caller has
+// anyway: the view vector) are cos d and sin d (-cosh d and sinh d). Hyperbolic: asinh(s) near
+// the eye, acosh(-c) beyond cosh d = 2, where s is a difference of large squares: float's
+// relative precision at any distance.
+float eye_path(vec4 p, vec4 to_eye) {
+  if (curvature == 0.0) return length(to_eye.xyz);
+  float c = mdot(p, eye);
+  float s = sqrt(max(mdot(to_eye, to_eye), 0.0));
+  if (curvature > 0.0) return atan(s, c) + PATH_OFFSET;
+  return -c < 2.0 ? asinh(s) : acosh(-c);
+}
+
+// ACES filmic: Stephen Hill's fit of the ACES reference rendering and output transforms (sRGB
+// primaries in and out), three.js's ACESFilmicToneMapping with its 1 / 0.6 scale (curvify-view's
+// aces_filmic). Input: exposed linear radiance; output: display-linear [0, 1].
+vec3 aces_filmic(vec3 c) {
+  const mat3 to_aces = mat3(0.59719, 0.07600, 0.02840, 0.35458, 0.90834, 0.13383,
+                            0.04823, 0.01566, 0.83777);
+  const mat3 from_aces = mat3(1.60475, -0.10208, -0.00327, -0.53108, 1.10813, -0.07276,
+                              -0.07367, -0.00605, 1.07602);
+  vec3 v = to_aces * (c / 0.6);
+  vec3 a = v * (v + 0.0245786) - 0.000090537;
+  vec3 b = v * (0.983729 * v + 0.4329510) + 0.238081;
+  return clamp(from_aces * (a / b), 0.0, 1.0);
 }
 
 // The 4D cross product: orthogonal (plain dot) to a, b and c.
@@ -278,11 +302,12 @@ void main() {
 #endif
   if (alpha_mode == 0) base.a = 1.0;
 
-#if SHADING == 3 || defined(HAS_FOG)
-  float path = eye_path(v_position);
-#endif
   vec4 p = to_geometry(v_position);
-  vec4 view = unit(direction(p, eye));  // back along the viewing ray
+  vec4 to_eye = direction(p, eye);  // back along the viewing ray
+#if SHADING == 3 || defined(HAS_FOG)
+  float path = eye_path(p, to_eye);
+#endif
+  vec4 view = unit(to_eye);
   vec4 n;
 #ifdef HAS_NORMALS
   n = unit(to_tangent(p, v_normal));
@@ -297,7 +322,7 @@ void main() {
 #endif
 
 #if SHADING == 2
-  vec3 color = n.xyz * 0.5 + 0.5;
+  vec3 color = (anti * (model_view * n)).xyz * 0.5 + 0.5;  // the camera-space normal
 #elif SHADING == 3
   vec3 color = vec3(clamp(1.0 - path * depth_scale, 0.0, 1.0));
 #elif SHADING == 1 || defined(UNLIT)
@@ -317,6 +342,9 @@ void main() {
   ao = 1.0 + occlusion_strength * (texture(occlusion_map, coords(occlusion_uv, occlusion_transform)).r - 1.0);
 #endif
   vec3 color = (shade(p, n, view, base.rgb, metal, rough, ao) + glow) * exposure;
+#ifdef TONE_MAP
+  color = aces_filmic(color);
+#endif
 #endif
 #ifdef HAS_FOG
   color = mix(fog_color, color, exp(-path / fog_distance));

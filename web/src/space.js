@@ -3,11 +3,12 @@
 // per-frame work of curvify-view's renderer (lib/render/src/pose.cpp, renderer.cpp) done on the
 // three.js objects: curved world matrices C = C_parent * M composed in double, the
 // camera-relative V * C * F of every draw (and its negation for the antipodal / far copy) in
-// the object's curvedModelView, which the curved material hands to three.js as its float
-// modelViewMatrix, lights carried to camera space, culling by geodesic bounding balls, and the
-// draw order.
+// the object's `curved` record (with the clip matrix P * anti * V * C * F, the eye and the lights
+// in the primitive's stored frame), which the curved material hands to three.js per draw,
+// culling by geodesic bounding balls, and the draw order.
 import { Matrix4, Quaternion, Vector3 } from 'three';
 
+import { defaultLights } from './look.js';
 import * as K from './math.js';
 import { MAX_LIGHTS } from './shaders.js';
 
@@ -44,6 +45,10 @@ export function frameUniforms() {
   return {
     radius: { value: 1 },
     depth_scale: { value: 1 },
+    // Per draw (set by the material's onBeforeRender from object.curved):
+    anti: { value: 1 },
+    eye: { value: new Float32Array([0, 0, 0, 1]) },
+    model_view: { value: new Matrix4() },
     light_position: { value: new Float32Array(4 * MAX_LIGHTS) },
     light_direction: { value: new Float32Array(4 * MAX_LIGHTS) },
     light_radiance: { value: new Float32Array(3 * MAX_LIGHTS) },
@@ -202,62 +207,63 @@ export class CurvedSpace {
   }
 
   // Everything one frame needs before three.js draws it: matrices, culling, order, lights.
-  // view: { worldFromCamera, yfov, near, far, focus } (curved units); settings: the renderer's.
-  prepare(view, aspect, settings) {
+  // view: { worldFromCamera, yfov, near, far, focus } (curved units); frame: { shading, ambient,
+  // exposure (a number), toneMap (bool), fog, background, reversed (depth) }.
+  prepare(view, aspect, frame) {
     const g = this.geometry;
     const R = this.radius;
     const V = K.inverse(g, view.worldFromCamera);
     const u = this.frame;
     u.radius.value = R;
     u.depth_scale.value = 1 / (view.far + (g === 'spherical' ? Math.PI : 0));
-    u.ambient.value.fill(settings.ambient);
-    u.exposure.value = settings.exposure;
-    u.fog_distance.value = settings.fog > 0 ? settings.fog / R : 0;
-    u.fog_color.value.set(settings.background.slice(0, 3));
+    u.ambient.value.fill(frame.ambient);
+    u.exposure.value = frame.exposure;
+    u.fog_distance.value = frame.fog > 0 ? frame.fog / R : 0;
+    u.fog_color.value.set(frame.background.slice(0, 3));
 
-    // Lights in camera space; without any, a headlight at the eye that gives the subject (at
-    // the focus distance) unit irradiance.
-    let count = 0,
-      ranged = false,
+    // Lights in camera space (double); each draw carries them on to its stored frame. Without
+    // lights of its own the scene gets the default rig (look.js).
+    const lights = [];
+    let ranged = false,
       spots = false;
-    const add = (p, d, rgb, cosOuter, cosInner, range) => {
-      u.light_position.value.set(p, 4 * count);
-      u.light_direction.value.set(d, 4 * count);
-      u.light_radiance.value.set(rgb, 3 * count);
-      u.light_cone.value.set([cosOuter, cosInner], 2 * count);
-      u.light_range.value[count] = range;
-      ranged ||= range > 0;
-      spots ||= cosOuter > -1.5;
-      ++count;
-    };
-    for (const l of this.lights) {
-      if (count >= MAX_LIGHTS) break;
+    for (const l of this.lights.length ? this.lights : defaultLights(this, view)) {
+      if (lights.length >= MAX_LIGHTS) break;
       const k = l.intensity / (R * R);
       const spot = l.type === 'spot';
-      add(
-        K.apply(V, l.position),
-        K.apply(V, l.direction),
+      const n = lights.length;
+      lights.push({ position: K.apply(V, l.position), direction: K.apply(V, l.direction) });
+      u.light_radiance.value.set(
         l.color.map((c) => c * k),
-        spot ? Math.cos(l.outerCone) : -2,
-        spot ? Math.cos(l.innerCone) : -1,
-        l.range / R,
+        3 * n,
       );
-    }
-    if (count === 0) {
-      const a = K.attenuation(g, K.origin(), K.expMap(g, [0, 0, -view.focus]));
-      add(K.origin(), [0, 0, -1, 0], [a, a, a], -2, -1, 0);
+      u.light_cone.value.set(
+        spot ? [Math.cos(l.outerCone), Math.cos(l.innerCone)] : [-2, -1],
+        2 * n,
+      );
+      u.light_range.value[n] = l.range / R;
+      ranged ||= l.range > 0;
+      spots ||= spot;
     }
     this.setVariant({
-      LIGHT_COUNT: count,
+      LIGHT_COUNT: lights.length,
       HAS_RANGED_LIGHTS: ranged,
       HAS_SPOT_LIGHTS: spots,
-      SHADING: SHADING[settings.shading] ?? 0,
-      HAS_FOG: settings.fog > 0,
+      SHADING: SHADING[frame.shading] ?? 0,
+      HAS_FOG: frame.fog > 0,
+      TONE_MAP: !!frame.toneMap,
     });
+    const P = (frame.reversed ? K.perspectiveReversed : K.perspective)(
+      g,
+      view.yfov,
+      aspect,
+      view.near,
+      view.far,
+    );
 
-    // Per draw and pass: the camera-relative matrix in double, rounded to float only by the
-    // upload; culling against the frustum's side planes; the order curvify-view draws in
-    // (solid front to back, blended back to front, across all passes).
+    // Per draw and pass: the camera-relative matrices in double, rounded to float only by the
+    // upload; the eye and the lights in the stored frame; culling against the frustum's side
+    // planes; the order curvify-view draws in (solid front to back, blended back to front,
+    // across all passes).
     const sy = Math.tan(0.5 * view.yfov),
       sx = aspect * sy;
     const planes = [
@@ -276,9 +282,18 @@ export class CurvedSpace {
       for (const d of this.draws) {
         const object = d.objects[k];
         if (!object) continue;
-        const MV = K.multiply(V, d.world);
-        if (pass.anti < 0) for (let i = 0; i < 16; ++i) MV[i] = -MV[i];
-        object.curvedModelView.fromArray(MV);
+        const cameraFromStored = K.multiply(V, d.world);
+        const MV = cameraFromStored.map((x) => x * pass.anti);
+        const c = object.curved;
+        c.anti = pass.anti;
+        c.modelView.fromArray(MV);
+        c.clip.fromArray(K.multiply(P, MV));
+        const storedFromCamera = K.inverse(g, cameraFromStored);
+        c.eye.set(K.column(storedFromCamera, 3));
+        lights.forEach((l, i) => {
+          c.lightPosition.set(K.apply(storedFromCamera, l.position), 4 * i);
+          c.lightDirection.set(K.apply(storedFromCamera, l.direction), 4 * i);
+        });
         object.userData.inFrustum = this.ballInFrustum(
           K.apply(MV, d.ball.center),
           d.ball.radius,

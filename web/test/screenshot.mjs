@@ -14,7 +14,10 @@ const [width, height] = size.split('x').map(Number);
 const server = await serve({ files: path.dirname(path.resolve(file)) });
 const browser = await launch();
 try {
-  const params = { src: `/files/${path.basename(file)}`, ...Object.fromEntries(new URLSearchParams(query)) };
+  const params = {
+    src: `/files/${path.basename(file)}`,
+    ...Object.fromEntries(new URLSearchParams(query)),
+  };
   const { page, title, errors } = await openViewer(browser, server.url, params, { width, height });
   if (title !== 'curvify: drawn') throw new Error(`${title} ${errors.join(' | ')}`);
   await page.screenshot({ path: out });
