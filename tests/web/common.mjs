@@ -4,6 +4,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
+import { exposureOf, meterSize } from '../../web/src/look.js';
 import { launch } from '../../web/test/browser.mjs';
 
 export const repo = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -81,4 +82,37 @@ export class Checks {
     console.log(`${this.count - this.failed.length} of ${this.count} checks passed`);
     process.exit(this.failed.length ? 1 : 0);
   }
+}
+
+// curvify-view's auto exposure for `flags` (docs/viewer.md): its meter pass, rendered by the CLI
+// as an EXR (linear, exposure 1, one sample, transparent background, the meter's size), read
+// with oiiotool, and the percentile rule. null without oiiotool (openimageio-tools).
+export function viewAutoExposure(view, file, output, flags) {
+  const [width, height] = String(flags.size).split('x').map(Number);
+  const [w, h] = meterSize(width, height);
+  const meter = { ...flags, size: `${w}x${h}`, samples: 1, background: '0,0,0,0' };
+  delete meter.fog;
+  delete meter.exposure;
+  renderReference(view, file, output, meter);
+  const dump = spawnSync('oiiotool', ['--dumpdata', output], {
+    encoding: 'utf8',
+    maxBuffer: 1 << 26,
+  });
+  if (dump.error || dump.status !== 0) return null;
+  const rgba = [];
+  for (const line of dump.stdout.split('\n')) {
+    const m = /Pixel \(\d+, \d+\):\s+(.*)$/.exec(line);
+    if (m) rgba.push(...m[1].trim().split(/\s+/).slice(0, 4).map(Number));
+  }
+  return rgba.length === w * h * 4 ? exposureOf(rgba) : null;
+}
+
+// The web viewer's auto exposure `web` within `tolerance` (relative) of curvify-view's `view`
+// (viewAutoExposure's; null: not measured, nothing to check).
+export function expectSameExposure(checks, id, web, view, tolerance) {
+  if (view === null) return;
+  checks.expect(
+    Math.abs(web / view - 1) <= tolerance,
+    `${id}: auto exposure ${web.toFixed(4)} against curvify-view's ${view.toFixed(4)}`,
+  );
 }

@@ -16,7 +16,16 @@ import path from 'node:path';
 
 import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
 import { compare, encodePng, readPng, srgb8, writePng } from '../../web/test/images.mjs';
-import { args, browserWithWebGL, Checks, convert, mkdirs, renderReference } from './common.mjs';
+import {
+  args,
+  browserWithWebGL,
+  Checks,
+  convert,
+  expectSameExposure,
+  mkdirs,
+  renderReference,
+  viewAutoExposure,
+} from './common.mjs';
 
 const a = args();
 const work = path.resolve(a.work);
@@ -279,7 +288,16 @@ sources.push({
   file: features,
   views: [{}, { eye: '0,6,11', target: '0,0.5,0' }],
   modes: true,
+  exposureTolerance: 0.1,
 });
+// The sample models are drawn with one sample a pixel and compared at exposure 1: their many
+// small, high-contrast edges (MetalRoughSpheres: 98 spheres) differ with the MSAA sample
+// pattern (SwiftShader against llvmpipe: mean 2.1 with 4 samples, 0.9 with 1), and fine
+// normal-mapped detail differs with texture filtering, which an auto exposure of 16 amplifies
+// (WaterBottle, elliptic: mean 2.6 there, 1.1 at exposure 1). Their auto exposures are checked
+// within 25%: the meter's 64 pixels see a few specular highlights of that detail, which move
+// the 95th percentile (WaterBottle, elliptic: 16.6 against 13.7).
+const MODEL_FLAGS = { samples: 1, exposure: 1 };
 const MODELS = [
   ['WaterBottle', 'WaterBottle/glTF-Draco/WaterBottle.gltf'],
   ['TextureTransformTest', 'TextureTransformTest/glTF/TextureTransformTest.gltf'],
@@ -297,7 +315,12 @@ const models = a.assets && path.join(a.assets, 'glTF-Sample-Assets', 'Models');
 if (models && fs.existsSync(models)) {
   for (const [name, file] of MODELS)
     if (fs.existsSync(path.join(models, file)))
-      sources.push({ name, file: path.join(models, file), views: [{}] });
+      sources.push({
+        name,
+        file: path.join(models, file),
+        views: [MODEL_FLAGS],
+        exposureTolerance: 0.25,
+      });
 } else {
   console.log(`note: no shared assets at ${a.assets}; the glTF sample models are left out`);
 }
@@ -325,7 +348,6 @@ try {
       }
       for (const { id, flags } of runs) {
         const refFile = path.join(work, `${id}-curvify-view.png`);
-        renderReference(a.view, file, refFile, flags);
         const { title, errors, page } = await openViewer(browser, server.url, {
           src: `/files/${name}.glb`,
           ...flags,
@@ -335,6 +357,27 @@ try {
         if (title !== 'curvify: drawn') {
           await page.close();
           continue;
+        }
+        // As in samples.mjs: compared at the web viewer's auto exposure, which must be within
+        // the source's tolerance of curvify-view's.
+        const lit = !flags.shading;
+        const exposure = lit ? await page.evaluate(() => window.curvify.exposure()) : undefined;
+        renderReference(a.view, file, refFile, lit ? { ...flags, exposure } : flags);
+        if (lit) {
+          // With a fixed exposure, the auto exposure is that of the page without it.
+          let measured = exposure;
+          if (flags.exposure !== undefined) {
+            const auto = await openViewer(browser, server.url, {
+              src: `/files/${name}.glb`,
+              ...flags,
+              exposure: 'auto',
+            });
+            measured = await auto.page.evaluate(() => window.curvify.exposure());
+            await auto.page.close();
+          }
+          const meter = path.join(work, `${id}-meter.exr`);
+          const viewExposure = viewAutoExposure(a.view, file, meter, flags);
+          expectSameExposure(checks, id, measured, viewExposure, source.exposureTolerance);
         }
         const web = await pixels(page);
         await page.close();

@@ -6,8 +6,11 @@
 //     in some 8-bit sRGB channel), and
 //   mean colour difference <= 2 of 255 (the mean absolute difference of the 8-bit sRGB
 //     channels over the union of the two silhouettes).
-// In elliptic space the view backwards (eye fixed, target mirrored through it) shows the
-// antipodal image: it must agree the same way and cover at least 0.5% of the image.
+// Images are compared at the web viewer's auto exposure (given to curvify-view as --exposure);
+// the two auto exposures must agree within 10% (curvify-view's from its meter pass, written as
+// an EXR and read with oiiotool). In elliptic space the view backwards (eye fixed, target
+// mirrored through it) shows the antipodal image: it must agree the same way and cover at least
+// 0.5% of the image.
 //
 //   node tests/web/samples.mjs --sample NAME --curvify PATH --view PATH --work DIR
 import path from 'node:path';
@@ -19,9 +22,11 @@ import {
   browserWithWebGL,
   Checks,
   convert,
+  expectSameExposure,
   mkdirs,
   renderReference,
   repo,
+  viewAutoExposure,
 } from './common.mjs';
 
 // The gallery's cameras (scripts/gallery.sh), source coordinates.
@@ -36,6 +41,7 @@ const SIZE = '400x300';
 const BACKGROUND = srgb8([0.05, 0.05, 0.06]); // curvify-view's default, as both write it
 const MIN_IOU = 0.97;
 const MAX_MEAN = 2;
+const MAX_EXPOSURE_RATIO = 0.1;
 
 const a = args();
 const sample = a.sample;
@@ -72,7 +78,6 @@ try {
         fov: cam.fov,
       };
       const refFile = path.join(work, `${id}-curvify-view.png`);
-      renderReference(a.view, path.join(files, `${name}.glb`), refFile, flags);
       const { title, errors, page } = await openViewer(browser, server.url, {
         src: `/files/${name}.glb`,
         ...flags,
@@ -83,6 +88,18 @@ try {
         await page.close();
         continue;
       }
+      // The images are compared at the web viewer's auto exposure; curvify-view's own auto
+      // exposure is checked against it apart (both meter 64 pixels, where one pixel's specular
+      // highlight moves the percentile by a few per cent).
+      const exposure = await page.evaluate(() => window.curvify.exposure());
+      renderReference(a.view, path.join(files, `${name}.glb`), refFile, { ...flags, exposure });
+      const viewExposure = viewAutoExposure(
+        a.view,
+        path.join(files, `${name}.glb`),
+        path.join(work, `${id}-meter.exr`),
+        flags,
+      );
+      expectSameExposure(checks, id, exposure, viewExposure, MAX_EXPOSURE_RATIO);
       const web = await pixels(page);
       // Draws the geodesic bounding balls culled (the agreement covers them: none was visible).
       const culled = await page.evaluate(() =>
@@ -101,7 +118,7 @@ try {
       const m = compare(web, ref, BACKGROUND, diff);
       writePng(path.join(work, `${id}-diff.png`), diff);
       const refCoverage = compare(ref, ref, BACKGROUND).coverage;
-      rows.push({ id, ...m, refCoverage, culled, drawn });
+      rows.push({ id, ...m, refCoverage, culled, drawn, exposure, viewExposure });
       checks.expect(
         refCoverage >= 0.005,
         `${id}: curvify-view's image is (nearly) empty (${(100 * refCoverage).toFixed(2)}%)`,
@@ -123,11 +140,12 @@ try {
   await server.close();
 }
 console.log(
-  '| view | IoU | mean diff | p99 diff | web coverage | curvify-view coverage | culled |',
+  '| view | IoU | mean diff | p99 diff | web coverage | curvify-view coverage | culled | exposure web / curvify-view |',
 );
-console.log('|---|---|---|---|---|---|---|');
+console.log('|---|---|---|---|---|---|---|---|');
+const fixed = (x) => (typeof x === 'number' ? x.toFixed(3) : '-');
 for (const r of rows)
   console.log(
-    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% | ${(100 * r.refCoverage).toFixed(1)}% | ${r.culled} of ${r.drawn} |`,
+    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% | ${(100 * r.refCoverage).toFixed(1)}% | ${r.culled} of ${r.drawn} | ${fixed(r.exposure)} / ${fixed(r.viewExposure)} |`,
   );
 checks.finish();
