@@ -2,10 +2,11 @@
 // steady state over an orbiting frame sequence, euclidean, hyperbolic and elliptic side by side
 // in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
 //
-//   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N] [--save
-//   PREFIX]
-//                [--meter 0|1]
+//   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N]
+//                [--save PREFIX] [--write PREFIX] [--meter 0|1]
 //
+// --write PREFIX writes the converted scenes as PREFIX<geometry>.glb (the web viewer's benchmark,
+// bench/web, draws the same files); with --frames 0 nothing is timed.
 // Besides wall-clock seconds a frame it reports the process's CPU seconds a frame (llvmpipe's
 // threads included): on a machine shared with other work, the CPU time moves much less than the
 // wall clock. With --meter 1 (the default) it also times auto_exposure's low-resolution pass.
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "curvify/convert.h"
+#include "curvify/io.h"
 #include "curvify/render.h"
 
 using namespace curvify;
@@ -146,6 +148,7 @@ int main(int argc, char** argv) {
   std::size_t triangles = 1'000'000;
   bool meter = true;
   std::string save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
+  std::string write;  // --write PREFIX: writes the converted scenes as PREFIX<geometry>.glb
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
     else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
@@ -153,6 +156,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--triangles")) triangles = std::size_t(std::atof(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
     else if (!std::strcmp(argv[i], "--meter"))
       meter = std::atoi(argv[i + 1]) != 0;
   }
@@ -174,8 +178,10 @@ int main(int argc, char** argv) {
       o.radius = 6.0;  // the floor spans +-1 curvature radius, the eye at 1.3: inside pi/2
       o.refine = Refine::none;
       convert_scene(s, o);
+      if (!write.empty()) write_scene(s, write + std::string(geometry_name(r.g)) + ".glb");
       scenes.push_back(std::move(s));
     }
+    if (frames <= 0) return 0;
     RenderSettings rs;
     rs.width = width;
     rs.height = height;
