@@ -91,7 +91,7 @@ TEST_F(ViewCli, DepthAovIsAFloatZChannel) {
 
 TEST_F(ViewCli, NotCurvedWithoutGeometryIsAnInputError) {
   const Result r = run_view(euclidean_file() + " -o " + (dir_ / "x.png").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("not a curved-space file"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--geometry"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
@@ -99,10 +99,10 @@ TEST_F(ViewCli, NotCurvedWithoutGeometryIsAnInputError) {
 
 TEST_F(ViewCli, MissingCameraIsAnInputError) {
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera 5");
-  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("no camera 5"), std::string::npos) << r.output;
   const Result named = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera side");
-  EXPECT_EQ(named.code, 2) << named.output;
+  EXPECT_EQ(named.code, 3) << named.output;
   EXPECT_NE(named.output.find("no camera 'side'"), std::string::npos) << named.output;
 }
 
@@ -116,7 +116,7 @@ TEST_F(ViewCli, NoOpenGlIsItsOwnError) {
   // GLVND with no EGL vendor: no display can be created.
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string(),
                     "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
-  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_EQ(r.code, 5) << r.output;
   EXPECT_NE(r.output.find("no OpenGL 3.3"), std::string::npos) << r.output;
 }
 
