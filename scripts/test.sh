@@ -3,17 +3,23 @@
 #   scripts/test.sh              RelWithDebInfo build in build/
 #   scripts/test.sh --sanitize   ASan+UBSan build in build-sanitize/ (clang; the same build
 #                                also holds the fuzzers, see scripts/fuzz.sh)
+#   scripts/test.sh --label L    only the tests labelled L (e.g. shared_assets, web)
 # Exit code: the tests' result.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 build_dir=build
 cmake_args=()
-for arg in "$@"; do
-  case "$arg" in
+ctest_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
     --sanitize) build_dir=build-sanitize; cmake_args+=($(bash scripts/sanitize-args.sh)) ;;
-    *) echo "test.sh: unknown option '$arg' (use --sanitize)" >&2; exit 1 ;;
+    --label)
+      [ $# -ge 2 ] || { echo "test.sh: --label needs a label" >&2; exit 1; }
+      ctest_args+=(-L "$2"); shift ;;
+    *) echo "test.sh: unknown option '$1' (use --sanitize or --label L)" >&2; exit 1 ;;
   esac
+  shift
 done
 
 bash scripts/setup.sh
@@ -45,4 +51,5 @@ if [ "$build_dir" = build-sanitize ]; then
   # more, so that only a finding that repeats (every real one does) fails the suite.
   retry=(--repeat until-pass:2)
 fi
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" ${retry[@]+"${retry[@]}"}
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" ${retry[@]+"${retry[@]}"} \
+  ${ctest_args[@]+"${ctest_args[@]}"}

@@ -161,8 +161,8 @@ TEST(ConvertExact, NodeTranslationBecomesBoost) {
 TEST(ConvertExact, NodeRotationAndTranslation) {
   Scene s = empty_scene();
   const double a = std::numbers::pi / 2;  // 90 degrees about z
-  const int n = add_node(s, add_mesh(s, one_triangle()), {0, 2, 0},
-                         {0, 0, std::sin(a / 2), std::cos(a / 2)});
+  const int n =
+      add_node(s, add_mesh(s, one_triangle()), {0, 2, 0}, {0, 0, std::sin(a / 2), std::cos(a / 2)});
   ConvertOptions o;
   o.geometry = Geometry::spherical;
   o.radius = 2;
@@ -229,8 +229,8 @@ TEST(ConvertExact, ParentScaleMovesChildAndDuplicatesSharedMesh) {
   const AccessorData& pos =
       s.accessor(s.document.meshes[scaled].primitives[0].attributes.at("POSITION"));
   EXPECT_EQ(pos.get(0, 0), 4);  // (2, 0, 0) scaled by 2 in x
-  const AccessorData& plain_pos =
-      s.accessor(s.document.meshes[s.document.nodes[plain].mesh].primitives[0].attributes.at("POSITION"));
+  const AccessorData& plain_pos = s.accessor(
+      s.document.meshes[s.document.nodes[plain].mesh].primitives[0].attributes.at("POSITION"));
   EXPECT_EQ(plain_pos.get(0, 0), 2);
   expect_valid(s, 0);
 }
@@ -259,7 +259,9 @@ TEST(ConvertExact, WorldPlacementFrame) {
   // exponential map stretches it), far less than the frame's own distance (4.1).
   const AccessorData& p4 = s.accessor(prim.attributes.at("_POSITION4D"));
   for (std::size_t i = 0; i < p4.count; ++i)
-    EXPECT_LT(distance(Geometry::hyperbolic, origin(), Point4{{p4.get(i, 0), p4.get(i, 1), p4.get(i, 2), p4.get(i, 3)}}), 1.5);
+    EXPECT_LT(distance(Geometry::hyperbolic, origin(),
+                       Point4{{p4.get(i, 0), p4.get(i, 1), p4.get(i, 2), p4.get(i, 3)}}),
+              1.5);
   // The fallback: positions in world coordinates (the cube's first corner is (-1, -1, 1)).
   EXPECT_EQ(s.accessor(prim.attributes.at("POSITION")).get(0, 0), 39);
   EXPECT_EQ(s.accessor(prim.attributes.at("POSITION")).get(0, 2), 11);
@@ -303,7 +305,8 @@ TEST(ConvertExact, FarFloorAdaptiveMeetsToleranceAndBeatsUniform) {
       if (count != 1) continue;
       const auto [x0, y0, z0] = edge.first;
       const auto [x1, y1, z1] = edge.second;
-      const bool border = (x0 == x1 && (x0 == 10 || x0 == 50)) || (z0 == z1 && (z0 == -20 || z0 == 20));
+      const bool border =
+          (x0 == x1 && (x0 == 10 || x0 == 50)) || (z0 == z1 && (z0 == -20 || z0 == 20));
       EXPECT_TRUE(border) << "interior boundary edge at " << x0 << " " << z0;
     }
     triangles[mode == Refine::adaptive ? 0 : 1] = r.triangles_out;
@@ -479,7 +482,8 @@ TEST(ConvertExact, NonManifoldAndDegenerateFacesAreKept) {
     std::size_t degenerate = 0;
     for (std::size_t t = 0; t < idx.size(); t += 3) {
       Vec3 p[3];
-      for (int k = 0; k < 3; ++k) p[k] = {pos.get(idx[t + k], 0), pos.get(idx[t + k], 1), pos.get(idx[t + k], 2)};
+      for (int k = 0; k < 3; ++k)
+        p[k] = {pos.get(idx[t + k], 0), pos.get(idx[t + k], 1), pos.get(idx[t + k], 2)};
       area += 0.5 * length(cross(p[1] - p[0], p[2] - p[0]));
       degenerate += p[0] == p[1] || p[1] == p[2] || p[0] == p[2];
     }
@@ -511,10 +515,10 @@ TEST(ConvertExact, NonManifoldAndDegenerateFacesAreKept) {
 // again at a short edge by their neighbours' choices, slivers converging onto a long edge) until
 // a face across a split edge was first cut at its own longest failing edge.
 TEST(ConvertExact, SharedEdgePathWithCopiesStaysBounded) {
-  const std::vector<Vec3> positions = {{30, 0, -10}, {30, 0, 10}, {45, 0, 0},
+  const std::vector<Vec3> positions = {{30, 0, -10}, {30, 0, 10},  {45, 0, 0},
                                        {20, 10, 0},  {20, -10, 0}, {40, 5, 5}};
-  const std::vector<std::uint32_t> indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1, 2,
-                                              1, 0, 2, 0, 0, 5, 2, 5, 5};
+  const std::vector<std::uint32_t> indices = {0, 1, 2, 1, 0, 3, 0, 1, 4, 0, 1,
+                                              2, 1, 0, 2, 0, 0, 5, 2, 5, 5};
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic})
     for (const double tolerance : {0.05, 0.01}) {
       RefineParams p = refine_params(g, tolerance, 200'000);
@@ -523,8 +527,7 @@ TEST(ConvertExact, SharedEdgePathWithCopiesStaysBounded) {
       const RefineResult r = refine_triangles({&patch, 1}, p, Refine::adaptive);
       EXPECT_EQ(r.duplicate_faces, 2u);
       const RefinedPatch& out = r.patches[0];
-      EXPECT_LE(worst_deviation(p, positions, out) * p.radius, tolerance * (1 + 1e-6))
-          << tolerance;
+      EXPECT_LE(worst_deviation(p, positions, out) * p.radius, tolerance * (1 + 1e-6)) << tolerance;
       EXPECT_GT(out.indices.size() / 3, 7u * 10);
     }
 }
@@ -593,8 +596,8 @@ TEST(ConvertExact, JointsAndWeightsAreMergedAtNewVertices) {
   j.bytes = joints;
   prim.attributes["JOINTS_0"] = s.add_accessor(j);
   prim.attributes["WEIGHTS_0"] = s.add_accessor(AccessorData::from_floats(
-      TINYGLTF_TYPE_VEC4, std::vector<float>{.75f, .25f, 0, 0, .75f, .25f, 0, 0, .75f, .25f, 0, 0,
-                                             .75f, .25f, 0, 0}));
+      TINYGLTF_TYPE_VEC4,
+      std::vector<float>{.75f, .25f, 0, 0, .75f, .25f, 0, 0, .75f, .25f, 0, 0, .75f, .25f, 0, 0}));
   tinygltf::Skin skin;
   for (int k = 0; k < 5; ++k) skin.joints.push_back(add_node(s, -1));
   s.document.skins.push_back(skin);
@@ -639,7 +642,13 @@ TEST(ConvertExact, MaxTrianglesStopsWithAClearError) {
     convert_scene(s, o);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--max-triangles"), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::budget) << e.what();
+    EXPECT_EQ(e.limit(), Limit::triangles) << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than 1000 triangles, the triangle limit"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos)
+        << "the library names no flag: " << e.what();
   }
 }
 
@@ -680,7 +689,8 @@ TEST(ConvertExact, DirectionalLightBecomesPointLight) {
   sun.type = "directional";
   sun.intensity = 3;
   s.document.lights.push_back(sun);
-  const int node = add_node(s, -1, {}, {-std::sin(std::numbers::pi / 4), 0, 0, std::cos(std::numbers::pi / 4)});
+  const int node =
+      add_node(s, -1, {}, {-std::sin(std::numbers::pi / 4), 0, 0, std::cos(std::numbers::pi / 4)});
   tinygltf::Value::Object ref;
   ref["light"] = tinygltf::Value(0);
   s.document.nodes[node].extensions["KHR_lights_punctual"] = tinygltf::Value(ref);
@@ -712,8 +722,10 @@ TEST(ConvertExact, TranslationKeysFollowTheBakedParentScale) {
   const int child = add_node(s, add_mesh(s, one_triangle()), {1, 0, 0}, {}, {1, 1, 1}, parent);
   tinygltf::Animation anim;
   tinygltf::AnimationSampler sampler;
-  sampler.input = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
-  sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, std::vector<float>{1, 0, 0, 2, 0, 0}));
+  sampler.input =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
+  sampler.output = s.add_accessor(
+      AccessorData::from_floats(TINYGLTF_TYPE_VEC3, std::vector<float>{1, 0, 0, 2, 0, 0}));
   anim.samplers.push_back(sampler);
   tinygltf::AnimationChannel ch;
   ch.sampler = 0;
@@ -760,13 +772,13 @@ TEST(ConvertExact, MaxEdgeBoundsEveryEdge) {
         auto point = [&](std::uint32_t v) {
           return project_to_geometry(g, {p4.get(v, 0), p4.get(v, 1), p4.get(v, 2), p4.get(v, 3)});
         };
-        longest = std::max(longest, distance(g, point(idx[t + e]), point(idx[t + (e + 1) % 3])) * 10);
+        longest =
+            std::max(longest, distance(g, point(idx[t + e]), point(idx[t + (e + 1) % 3])) * 10);
       }
     EXPECT_LE(longest, 0.7 * (1 + 1e-5)) << geometry_name(g);
     EXPECT_GT(longest, 0.3) << geometry_name(g);
   }
 }
-
 
 }  // namespace
 }  // namespace curvify::test

@@ -486,6 +486,37 @@ TEST(ObjReader, OutOfRangeIndicesAreErrorsNamingFileAndLine) {
             "forward.obj: line 1: face index 1 out of range (0 vertices)");
 }
 
+TEST(ObjReader, ErrorsCarryKindAndPlaceAsFields) {
+  TempFolder folder;
+  const fs::path bad = folder.write("chair.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  try {
+    read_scene(bad);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::input);
+    EXPECT_EQ(e.limit(), Limit::none);
+    EXPECT_EQ(fs::path(e.place().file).filename(), "chair.obj");
+    EXPECT_EQ(e.place().where, "line 4");
+    EXPECT_EQ(e.detail(), "face index 9 out of range (3 vertices)");
+  }
+  try {
+    read_scene(folder.path() / "missing.obj");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::io) << e.what();
+    EXPECT_EQ(e.detail(), "file not found") << e.what();
+  }
+  ReadOptions small;
+  small.max_bytes = 16;
+  try {
+    read_scene(bad, small);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::budget) << e.what();
+    EXPECT_EQ(e.limit(), Limit::bytes) << e.what();
+  }
+}
+
 TEST(ObjReader, MalformedStatementsAreErrors) {
   TempFolder folder;
   EXPECT_EQ(read_error(folder.write("a.obj", "v 0 0 0\nv 1 abc 0\n")),

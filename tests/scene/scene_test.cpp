@@ -36,7 +36,8 @@ Scene triangle() {
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
   const std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  p.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions), "pos");
+  p.attributes["POSITION"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions), "pos");
   const std::vector<std::uint32_t> indices = {0, 1, 2};
   p.indices = s.add_accessor(AccessorData::from_indices(indices));
   tinygltf::Mesh mesh;
@@ -65,7 +66,8 @@ TEST(ComponentSizes, MatchGltf) {
 }
 
 TEST(AccessorData, NormalizedIntegersFollowGltfRules) {
-  const auto ub = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, true, {0, 51, 255});
+  const auto ub =
+      raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, true, {0, 51, 255});
   EXPECT_DOUBLE_EQ(ub.get(0, 0), 0.0);
   EXPECT_DOUBLE_EQ(ub.get(1, 0), 0.2);
   EXPECT_DOUBLE_EQ(ub.get(2, 0), 1.0);
@@ -74,16 +76,18 @@ TEST(AccessorData, NormalizedIntegersFollowGltfRules) {
   EXPECT_DOUBLE_EQ(sb.get(0, 0), -1.0);
   EXPECT_DOUBLE_EQ(sb.get(1, 0), -1.0);
   EXPECT_DOUBLE_EQ(sb.get(2, 0), 1.0);
-  const auto us = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, true, {0xFF, 0xFF});
+  const auto us =
+      raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, true, {0xFF, 0xFF});
   EXPECT_DOUBLE_EQ(us.get(0, 0), 1.0);
-  const auto plain = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, false, {0x34, 0x12});
+  const auto plain =
+      raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, false, {0x34, 0x12});
   EXPECT_DOUBLE_EQ(plain.get(0, 0), 0x1234);
 }
 
 TEST(AccessorData, SetQuantizesRoundsAndClamps) {
   auto ub = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC2, true, {0, 0});
-  ub.set(0, 0, 0.5);   // 127.5 rounds to 128
-  ub.set(0, 1, 7.0);   // clamped to 1
+  ub.set(0, 0, 0.5);  // 127.5 rounds to 128
+  ub.set(0, 1, 7.0);  // clamped to 1
   EXPECT_EQ(ub.bytes[0], 128);
   EXPECT_EQ(ub.bytes[1], 255);
   auto sb = raw(TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_SCALAR, true, {0});
@@ -118,7 +122,8 @@ TEST(AccessorData, FromFloatsNeedsWholeElements) {
 }
 
 TEST(AccessorData, IndicesAndDoublesConvert) {
-  const auto us = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, false, {1, 0, 0xFF, 0xFF});
+  const auto us =
+      raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_SCALAR, false, {1, 0, 0xFF, 0xFF});
   EXPECT_EQ(us.to_indices(), (std::vector<std::uint32_t>{1, 65535}));
   const auto ub = raw(TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, false, {7, 9});
   EXPECT_EQ(ub.to_indices(), (std::vector<std::uint32_t>{7, 9}));
@@ -135,7 +140,8 @@ TEST(AccessorData, IndicesAndDoublesConvert) {
 
 TEST(Scene, AddAccessorKeepsDocumentAndDataInStep) {
   Scene s;
-  const int a = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, std::vector<float>{1, 2, 3, 4}), "uv");
+  const int a = s.add_accessor(
+      AccessorData::from_floats(TINYGLTF_TYPE_VEC2, std::vector<float>{1, 2, 3, 4}), "uv");
   EXPECT_EQ(a, 0);
   ASSERT_EQ(s.document.accessors.size(), 1u);
   EXPECT_EQ(s.document.accessors[0].name, "uv");
@@ -148,12 +154,15 @@ TEST(Scene, AddAccessorKeepsDocumentAndDataInStep) {
   EXPECT_NO_THROW(check_scene(s, "t"));
 }
 
-TEST(CheckScene, AcceptsATriangle) { EXPECT_EQ(error_of(triangle()), ""); }
+TEST(CheckScene, AcceptsATriangle) {
+  EXPECT_EQ(error_of(triangle()), "");
+}
 
 TEST(CheckScene, RefusesDataThatDisagreesWithTheDocument) {
   Scene s = triangle();
   s.document.accessors[0].count = 4;
-  EXPECT_NE(error_of(s).find("t.gltf: accessors[0]: count 4 differs"), std::string::npos) << error_of(s);
+  EXPECT_NE(error_of(s).find("t.gltf: accessors[0]: count 4 differs"), std::string::npos)
+      << error_of(s);
   s = triangle();
   s.data.pop_back();
   EXPECT_NE(error_of(s).find("2 accessors but 1 data arrays"), std::string::npos) << error_of(s);
@@ -162,7 +171,9 @@ TEST(CheckScene, RefusesDataThatDisagreesWithTheDocument) {
 TEST(CheckScene, RefusesOutOfRangeReferences) {
   Scene s = triangle();
   s.document.meshes[0].primitives[0].attributes["NORMAL"] = 9;
-  EXPECT_EQ(error_of(s), "t.gltf: meshes[0].primitives[0]: attributes.NORMAL refers to accessors[9] but there are 2 accessors");
+  EXPECT_EQ(error_of(s),
+            "t.gltf: meshes[0].primitives[0]: attributes.NORMAL refers to accessors[9] but there "
+            "are 2 accessors");
   s = triangle();
   s.document.nodes[0].mesh = 3;
   EXPECT_EQ(error_of(s), "t.gltf: nodes[0]: mesh refers to meshes[3] but there are 1 meshes");
@@ -195,14 +206,38 @@ TEST(CheckScene, RefusesIndicesPastTheVertices) {
   Scene s = triangle();
   std::uint32_t three = 3;
   std::memcpy(s.data[1].bytes.data() + 8, &three, 4);
-  EXPECT_EQ(error_of(s), "t.gltf: meshes[0].primitives[0]: index 3 in accessors[1] is not below the vertex count 3");
+  EXPECT_EQ(
+      error_of(s),
+      "t.gltf: meshes[0].primitives[0]: index 3 in accessors[1] is not below the vertex count 3");
 }
 
 TEST(CheckScene, RefusesAttributesOfDifferentCounts) {
   Scene s = triangle();
   s.document.meshes[0].primitives[0].attributes["NORMAL"] =
       s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, std::vector<float>{0, 0, 1}));
-  EXPECT_NE(error_of(s).find("attribute POSITION has 3 elements but NORMAL has 1"), std::string::npos) << error_of(s);
+  EXPECT_NE(error_of(s).find("attribute POSITION has 3 elements but NORMAL has 1"),
+            std::string::npos)
+      << error_of(s);
+}
+
+TEST(Error, WhatJoinsThePlaceAndTheDetail) {
+  const Error full(ErrorKind::budget, {"duck.gltf", "accessors[7]"}, "too big", Limit::bytes);
+  EXPECT_STREQ(full.what(), "duck.gltf: accessors[7]: too big");
+  EXPECT_EQ(full.kind(), ErrorKind::budget);
+  EXPECT_EQ(full.limit(), Limit::bytes);
+  EXPECT_EQ(full.place().file, "duck.gltf");
+  EXPECT_EQ(full.place().where, "accessors[7]");
+  EXPECT_EQ(full.detail(), "too big");
+  EXPECT_STREQ(Error(ErrorKind::io, {"out.glb", ""}, "cannot write").what(),
+               "out.glb: cannot write");
+  EXPECT_STREQ(Error(ErrorKind::input, {"", "meshes[0]"}, "empty").what(), "meshes[0]: empty");
+  const Error text("a.obj: line 3: bad");
+  EXPECT_EQ(text.kind(), ErrorKind::input);
+  EXPECT_STREQ(text.what(), "a.obj: line 3: bad");
+}
+
+TEST(ErrorDeathTest, CheckAbortsNamingTheCondition) {
+  EXPECT_DEATH(CURVIFY_CHECK(1 + 1 == 3), "CURVIFY_CHECK\\(1 \\+ 1 == 3\\) failed");
 }
 
 }  // namespace

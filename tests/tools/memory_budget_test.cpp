@@ -10,12 +10,18 @@
 namespace curvify::test {
 namespace {
 
-std::string error_of(Scene s, const ConvertOptions& o) {
+// The error's text, and the limit it names (Limit::none without an error).
+std::string error_of(Scene s, const ConvertOptions& o, Limit* limit = nullptr) {
   try {
     convert_scene(s, o);
   } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::budget) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos)
+        << "the library names no flag: " << e.what();
+    if (limit) *limit = e.limit();
     return e.what();
   }
+  if (limit) *limit = Limit::none;
   return "";
 }
 
@@ -44,22 +50,26 @@ TEST(MemoryBudget, TriangleCapFromBytes) {
 TEST(MemoryBudget, RefinementStopsWithAnErrorNamingTheBudget) {
   ConvertOptions o = fine();
   o.max_memory = kBytesPerOutputTriangle * 1000;
-  const std::string e = error_of(far_grid(), o);
+  Limit limit{};
+  const std::string e = error_of(far_grid(), o, &limit);
   ASSERT_FALSE(e.empty()) << "no error";
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-  for (const char* part : {"far_grid.gltf", "meshes[0]", "about 1000 triangles",
-                           "memory budget of 165000 bytes", "raise --max-memory"})
+  for (const char* part :
+       {"far_grid.gltf", "meshes[0]", "about 1000 triangles", "memory budget of 165000 bytes"})
     EXPECT_NE(e.find(part), std::string::npos) << part << " not in: " << e;
-  EXPECT_EQ(e.find("--max-triangles"), std::string::npos) << e;
+  EXPECT_EQ(limit, Limit::memory) << e;
+  EXPECT_EQ(e.find("triangle limit"), std::string::npos) << e;
 }
 
 TEST(MemoryBudget, TheSmallerLimitIsNamed) {
   ConvertOptions o = fine();
   o.max_memory = kBytesPerOutputTriangle * 100'000;
   o.max_triangles = 1000;
-  const std::string e = error_of(far_grid(), o);
-  EXPECT_NE(e.find("--max-triangles"), std::string::npos) << e;
-  EXPECT_EQ(e.find("--max-memory"), std::string::npos) << e;
+  Limit limit{};
+  const std::string e = error_of(far_grid(), o, &limit);
+  EXPECT_EQ(limit, Limit::triangles) << e;
+  EXPECT_NE(e.find("the triangle limit"), std::string::npos) << e;
+  EXPECT_EQ(e.find("memory budget"), std::string::npos) << e;
 }
 
 TEST(MemoryBudget, ASceneLargerThanTheBudgetBeforeRefinement) {
@@ -69,10 +79,12 @@ TEST(MemoryBudget, ASceneLargerThanTheBudgetBeforeRefinement) {
   ConvertOptions o;
   o.refine = Refine::none;
   o.max_memory = kBytesPerOutputTriangle * 10;
-  const std::string e = error_of(s, o);
-  for (const char* part : {"cube.gltf", "the scene has 12 triangles", "about 10 triangles",
-                           "--max-memory"})
+  Limit limit{};
+  const std::string e = error_of(s, o, &limit);
+  for (const char* part :
+       {"cube.gltf", "the scene has 12 triangles", "about 10 triangles", "memory budget"})
     EXPECT_NE(e.find(part), std::string::npos) << part << " not in: " << e;
+  EXPECT_EQ(limit, Limit::memory) << e;
 }
 
 TEST(MemoryBudget, ConversionsWithinTheBudgetAreUnchanged) {
@@ -97,7 +109,9 @@ TEST(MemoryBudget, ConversionsWithinTheBudgetAreUnchanged) {
   // One triangle less than it needs, and it stops.
   o.max_memory = kBytesPerOutputTriangle * (a.triangles_out - 1);
   Scene again = near_cube();
-  EXPECT_NE(error_of(std::move(again), o).find("--max-memory"), std::string::npos);
+  Limit limit{};
+  EXPECT_NE(error_of(std::move(again), o, &limit).find("memory budget"), std::string::npos);
+  EXPECT_EQ(limit, Limit::memory);
 }
 
 }  // namespace

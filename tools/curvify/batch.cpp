@@ -91,8 +91,9 @@ void refuse_collisions(std::vector<Job>& jobs) {
   auto collision = [&](const fs::path& written) -> std::string {
     const auto it = read.find(written);
     if (it == read.end()) return {};
-    return it->first == it->second ? "it is an input"
-                                   : "it is a file that the input " + it->second.string() + " reads";
+    return it->first == it->second
+               ? "it is an input"
+               : "it is a file that the input " + it->second.string() + " reads";
   };
   for (Job& j : jobs) {
     if (!j.error.empty()) continue;
@@ -108,8 +109,9 @@ void refuse_collisions(std::vector<Job>& jobs) {
     if (!j.error.empty() || !gltf) continue;
     for (const auto& [file, input] : read)
       if (is_image_of(file, out)) {
-        j.error = j.input.string() + ": refusing to write " + out.string() + ": its images take names like " +
-                  file.filename().string() + ", " + collision(file) + "; choose another output name";
+        j.error = j.input.string() + ": refusing to write " + out.string() +
+                  ": its images take names like " + file.filename().string() + ", " +
+                  collision(file) + "; choose another output name";
         break;
       }
   }
@@ -178,8 +180,8 @@ std::vector<Job> plan_jobs(const BatchOptions& o) {
       Job job{f, o.output / rel.replace_extension(ext), {}};
       const auto [it, fresh] = produced.emplace(normal(job.output), f);
       if (!fresh)
-        job.error = f.string() + ": its output " + job.output.string() +
-                    " is also the output of " + it->second.string() + "; convert it separately";
+        job.error = f.string() + ": its output " + job.output.string() + " is also the output of " +
+                    it->second.string() + "; convert it separately";
       jobs.push_back(std::move(job));
     }
   }
@@ -240,20 +242,28 @@ class Console {
   std::size_t total_, done_ = 0, failed_ = 0;
 };
 
-// A read that stopped at the memory budget says how to raise it.
-Scene read_within_budget(const BatchOptions& o, const Job& job, const WarningSink& warn) {
+// The library's budget errors say which limit they met (Error::limit); the tool names the flag
+// that raises it.
+std::string budget_advice(const Error& e, const BatchOptions& o) {
+  if (e.kind() != ErrorKind::budget) return "";
+  switch (e.limit()) {
+    case Limit::triangles:
+      return "; raise --max-triangles or --tolerance";
+    case Limit::memory:
+      return "; raise --max-memory or --tolerance";
+    case Limit::bytes:
+      return " (the --max-memory budget, " + format_byte_size(o.read.max_bytes) +
+             "; raise --max-memory to convert this file)";
+    case Limit::none:
+      break;
+  }
+  return "";
+}
+
+Scene read_input(const BatchOptions& o, const Job& job, const WarningSink& warn) {
   ReadOptions read = o.read;
   read.warn = warn;
-  try {
-    return read_scene(job.input, read);
-  } catch (const Error& e) {
-    const std::string what = e.what(), limit = std::to_string(read.max_bytes);
-    if (what.find("limit of " + limit) == std::string::npos &&
-        what.find("from the " + limit + "-byte limit") == std::string::npos)
-      throw;
-    throw Error(what + " (the --max-memory budget, " + format_byte_size(read.max_bytes) +
-                "; raise --max-memory to convert this file)");
-  }
+  return read_scene(job.input, read);
 }
 
 // A quantized (Draco) file is read back and inspected as a pipeline's gate would: it must pass
@@ -274,7 +284,8 @@ double check_compressed_output(const BatchOptions& o, const Job& job) {
     std::snprintf(what, sizeof what, "%s: %g > %g %s at %s", c.name.c_str(), c.max_error, c.limit,
                   c.unit.c_str(), c.worst.c_str());
     throw Error(job.input.string() + ": its Draco-compressed output " + job.output.string() +
-                " fails curvify-inspect (" + what + "): the quantization is too coarse; raise "
+                " fails curvify-inspect (" + what +
+                "): the quantization is too coarse; raise "
                 "--draco-bits (the output is removed)");
   }
   return placement;
@@ -298,18 +309,18 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
   };
   try {
     if (!job.error.empty()) throw Error(job.error);
-    Scene scene = read_within_budget(o, job, warn);
+    Scene scene = read_input(o, job, warn);
     ConvertOptions convert = o.convert;
     convert.warn = warn;
     const ConvertReport report = convert_scene(scene, convert);
     if (delay_ms) {
       // Says when it pauses, so that a test can send its signal while this file is in progress.
-      std::fprintf(stderr, "test delay: %u ms before writing %s\n", delay_ms, job.output.string().c_str());
+      std::fprintf(stderr, "test delay: %u ms before writing %s\n", delay_ms,
+                   job.output.string().c_str());
       std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     }
-    std::filesystem::create_directories(job.output.parent_path().empty()
-                                            ? fs::path(".")
-                                            : job.output.parent_path());
+    std::filesystem::create_directories(
+        job.output.parent_path().empty() ? fs::path(".") : job.output.parent_path());
     WriteOptions write = o.write;
     write.warn = warn;
     write_scene(scene, job.output, write);
@@ -324,7 +335,7 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
   } catch (const Error& e) {
     // Every error line names the file (library messages do; a message from deeper down, e.g.
     // about an output path or an internal limit, is prefixed rather than left anonymous).
-    r.error = e.what();
+    r.error = e.what() + budget_advice(e, o);
     const std::string input = job.input.string();
     auto names = [&](const std::filesystem::path& p) {
       return r.error.rfind(p.string(), 0) == 0 || r.error.rfind(p.filename().string(), 0) == 0;
@@ -341,10 +352,13 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
   if (o.verbose && r.status == "ok") {
     char line[512];
     char placement[64] = "";
-    if (r.placement_error) std::snprintf(placement, sizeof placement, ", placement error %.3g", *r.placement_error);
-    std::snprintf(line, sizeof line, "%s -> %s: %zu -> %zu triangles, R %g, max deviation %s%s, "
-                  "%.3f s, %.1f MB", job.input.string().c_str(), job.output.string().c_str(),
-                  r.triangles_in, r.triangles_out, r.radius,
+    if (r.placement_error)
+      std::snprintf(placement, sizeof placement, ", placement error %.3g", *r.placement_error);
+    std::snprintf(line, sizeof line,
+                  "%s -> %s: %zu -> %zu triangles, R %g, max deviation %s%s, "
+                  "%.3f s, %.1f MB",
+                  job.input.string().c_str(), job.output.string().c_str(), r.triangles_in,
+                  r.triangles_out, r.radius,
                   r.max_deviation ? std::to_string(*r.max_deviation).c_str() : "-", placement,
                   r.seconds, double(r.peak_memory) / 1e6);
     console.message(line);
@@ -362,10 +376,10 @@ nlohmann::ordered_json to_json(const Job& job, const Record& r) {
   j["triangles_out"] = r.triangles_out;
   j["vertices_in"] = r.vertices_in;
   j["vertices_out"] = r.vertices_out;
-  j["max_deviation"] = r.max_deviation ? nlohmann::ordered_json(*r.max_deviation)
-                                       : nlohmann::ordered_json();
-  j["placement_error"] = r.placement_error ? nlohmann::ordered_json(*r.placement_error)
-                                           : nlohmann::ordered_json();
+  j["max_deviation"] =
+      r.max_deviation ? nlohmann::ordered_json(*r.max_deviation) : nlohmann::ordered_json();
+  j["placement_error"] =
+      r.placement_error ? nlohmann::ordered_json(*r.placement_error) : nlohmann::ordered_json();
   j["seconds"] = r.seconds;
   j["peak_memory"] = r.peak_memory;
   j["warnings"] = r.warnings;
@@ -378,8 +392,11 @@ enum class JobState { waiting, running, done };
 // What the workers, the main thread and the signal watcher share.
 struct Batch {
   Batch(const BatchOptions& options, const std::vector<Job>& job_list)
-      : o(options), jobs(job_list), console(options, job_list.size()),
-        records(job_list.size()), state(job_list.size(), JobState::waiting) {}
+      : o(options),
+        jobs(job_list),
+        console(options, job_list.size()),
+        records(job_list.size()),
+        state(job_list.size(), JobState::waiting) {}
 
   const BatchOptions& o;
   const std::vector<Job>& jobs;
@@ -419,12 +436,12 @@ struct Batch {
     doc["failed"] = failed;
     doc["cancelled"] = cancelled;
     const int signo = stop_signal;
-    doc["interrupted"] = signo ? nlohmann::ordered_json(stop_signal_name(signo))
-                               : nlohmann::ordered_json();
+    doc["interrupted"] =
+        signo ? nlohmann::ordered_json(stop_signal_name(signo)) : nlohmann::ordered_json();
     const std::string text = doc.dump(2) + "\n";
     try {
-      write_file_atomically(*o.report, std::span(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                                 text.size()));
+      write_file_atomically(
+          *o.report, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
       return true;
     } catch (const std::exception& e) {
       console.message(std::string("error: cannot write the report: ") + e.what(), true);

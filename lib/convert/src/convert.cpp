@@ -12,10 +12,14 @@ namespace curvify {
 
 std::string_view refine_name(Refine r) {
   switch (r) {
-    case Refine::adaptive: return "adaptive";
-    case Refine::compact: return "compact";
-    case Refine::uniform: return "uniform";
-    case Refine::none: return "none";
+    case Refine::adaptive:
+      return "adaptive";
+    case Refine::compact:
+      return "compact";
+    case Refine::uniform:
+      return "uniform";
+    case Refine::none:
+      return "none";
   }
   return "adaptive";
 }
@@ -44,7 +48,9 @@ void Converter::warn(const std::string& what) {
   if (options.warn) options.warn(prefix() + what);
 }
 
-void Converter::fail(const std::string& what) const { throw Error(prefix() + what); }
+void Converter::fail(const std::string& what) const {
+  throw Error(ErrorKind::input, {file, ""}, what);
+}
 
 Isometry Converter::node_matrix(int node) const {
   const NodePlacement& np = nodes[node];
@@ -79,19 +85,26 @@ void for_each_accessor_reference(tinygltf::Model& doc, F&& f) {
 
 std::size_t triangles_of(const tinygltf::Primitive& p, std::size_t n) {
   switch (p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode) {
-    case TINYGLTF_MODE_TRIANGLES: return n / 3;
+    case TINYGLTF_MODE_TRIANGLES:
+      return n / 3;
     case TINYGLTF_MODE_TRIANGLE_STRIP:
-    case TINYGLTF_MODE_TRIANGLE_FAN: return n >= 3 ? n - 2 : 0;
-    default: return 0;
+    case TINYGLTF_MODE_TRIANGLE_FAN:
+      return n >= 3 ? n - 2 : 0;
+    default:
+      return 0;
   }
 }
 
 std::size_t segments_of(const tinygltf::Primitive& p, std::size_t n) {
   switch (p.mode) {
-    case TINYGLTF_MODE_LINE: return n / 2;
-    case TINYGLTF_MODE_LINE_STRIP: return n >= 2 ? n - 1 : 0;
-    case TINYGLTF_MODE_LINE_LOOP: return n >= 2 ? n : 0;
-    default: return 0;
+    case TINYGLTF_MODE_LINE:
+      return n / 2;
+    case TINYGLTF_MODE_LINE_STRIP:
+      return n >= 2 ? n - 1 : 0;
+    case TINYGLTF_MODE_LINE_LOOP:
+      return n >= 2 ? n : 0;
+    default:
+      return 0;
   }
 }
 
@@ -212,8 +225,8 @@ void fit_radius(Converter& c) {
     c.radius = c.farthest / d;
     // Object placement composes node isometries: the curved distance of a vertex is not
     // |world x| / R. Iterate R <- R f(R) / d on the exact distances (f ~ 1/R, so a few steps).
-    const bool measurable = c.g == Geometry::hyperbolic ||
-                            (c.g != Geometry::euclidean && d < 0.95 * std::numbers::pi);
+    const bool measurable =
+        c.g == Geometry::hyperbolic || (c.g != Geometry::euclidean && d < 0.95 * std::numbers::pi);
     if (c.placement == Placement::object && measurable) {
       for (int it = 0; it < 30; ++it) {
         const double f = farthest_curved(c, c.radius, closed_form_max);
@@ -227,8 +240,8 @@ void fit_radius(Converter& c) {
   if (c.refine == Refine::none) {
     c.tolerance = 0;
   } else {
-    c.tolerance = c.options.tolerance.value_or(
-        kDefaultRelativeTolerance * (diagonal > 0 ? diagonal : c.radius));
+    c.tolerance = c.options.tolerance.value_or(kDefaultRelativeTolerance *
+                                               (diagonal > 0 ? diagonal : c.radius));
   }
   c.max_edge = c.options.max_edge.value_or(INFINITY);
 }
@@ -269,22 +282,24 @@ std::size_t memory_triangle_cap(std::uint64_t max_memory) {
 namespace {
 
 // What the memory budget allows, for messages: "about 6355 triangles, what the memory budget
-// of 1048576 bytes (--max-memory) allows at 165 bytes a triangle".
+// of 1048576 bytes allows at 165 bytes a triangle".
 std::string memory_limit_text(std::uint64_t max_memory) {
   return "about " + std::to_string(memory_triangle_cap(max_memory)) +
          " triangles, what the memory budget of " + std::to_string(max_memory) +
-         " bytes (--max-memory) allows at " + std::to_string(kBytesPerOutputTriangle) +
-         " bytes a triangle";
+         " bytes allows at " + std::to_string(kBytesPerOutputTriangle) + " bytes a triangle";
 }
 
-// Refinement's errors at the triangle cap end in "(the --max-triangles limit)..." (refine.cpp,
-// uniform.cpp, lines.cpp); when the cap came from the memory budget, say so instead.
+// A refinement that met the triangle cap (Limit::triangles), when the cap came from the memory
+// budget: the same error, as the memory budget's.
 [[noreturn]] void rethrow_for_memory(const Error& e, std::uint64_t max_memory) {
-  const std::string what = e.what();
-  const std::size_t at = what.find(" (the --max-triangles limit)");
-  if (at == std::string::npos) throw e;
-  throw Error(what.substr(0, at) + " (" + memory_limit_text(max_memory) +
-              "); raise --max-memory or the tolerance");
+  if (e.kind() != ErrorKind::budget || e.limit() != Limit::triangles) throw e;
+  std::string detail = e.detail();
+  const std::string cap = ", the triangle limit";
+  if (detail.size() >= cap.size() &&
+      detail.compare(detail.size() - cap.size(), cap.size(), cap) == 0)
+    detail.resize(detail.size() - cap.size());
+  throw Error(ErrorKind::budget, e.place(), detail + " (" + memory_limit_text(max_memory) + ")",
+              Limit::memory);
 }
 
 }  // namespace
@@ -314,11 +329,13 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
     for (const auto& p : c.doc.meshes[u.mesh].primitives)
       c.pending_triangles += triangles_of(p, element_count(scene, p));
   if (c.pending_triangles > options.max_triangles)
-    c.fail("the scene has " + std::to_string(c.pending_triangles) +
-           " triangles (meshes duplicated by placement counted once per copy), more than " +
-           (memory_bound ? memory_limit_text(requested.max_memory) + "; raise --max-memory"
-                         : "the limit of " + std::to_string(options.max_triangles) +
-                               " (--max-triangles)"));
+    throw Error(
+        ErrorKind::budget, {c.file, ""},
+        "the scene has " + std::to_string(c.pending_triangles) +
+            " triangles (meshes duplicated by placement counted once per copy), more than " +
+            (memory_bound ? memory_limit_text(requested.max_memory)
+                          : "the triangle limit of " + std::to_string(options.max_triangles)),
+        memory_bound ? Limit::memory : Limit::triangles);
   try {
     convert_meshes(c);
   } catch (const Error& e) {
@@ -341,7 +358,7 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
     c.warn("the scene reaches curved distance " + std::to_string(reach) +
            ", past the injective radius " + std::to_string(limit) + " of " +
            std::string(geometry_name(c.g)) +
-           " space: points beyond it wrap around; use a larger radius or a smaller --fit");
+           " space: points beyond it wrap around; use a larger radius or a smaller fit");
 
   const Counts out = count(scene);
   report.triangles_out = out.triangles, report.segments_out = out.segments,

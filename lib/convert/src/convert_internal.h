@@ -117,17 +117,23 @@ inline AccessorData float_accessor(int type, std::size_t count) {
   d.bytes.resize(count * std::size_t(d.components()) * 4);
   return d;
 }
-inline float* float_data(AccessorData& d) { return reinterpret_cast<float*>(d.bytes.data()); }
+inline float* float_data(AccessorData& d) {
+  return reinterpret_cast<float*>(d.bytes.data());
+}
 
 // ---------------------------------------------------------------------------------------------
 // Numbers
 
-inline double round_to_float(double x) { return double(float(x)); }
+inline double round_to_float(double x) {
+  return double(float(x));
+}
 inline Vec3 round_to_float(const Vec3& v) {
   return {round_to_float(v.x), round_to_float(v.y), round_to_float(v.z)};
 }
 // Adds 0.0 so that -0.0 becomes +0.0 (welding compares bit patterns).
-inline Vec3 canonical_zero(const Vec3& v) { return {v.x + 0.0, v.y + 0.0, v.z + 0.0}; }
+inline Vec3 canonical_zero(const Vec3& v) {
+  return {v.x + 0.0, v.y + 0.0, v.z + 0.0};
+}
 
 inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -162,7 +168,9 @@ struct HugeAllocator {
       std::allocator<T>{}.deallocate(p, n);
   }
   template <typename U>
-  bool operator==(const HugeAllocator<U>&) const { return true; }
+  bool operator==(const HugeAllocator<U>&) const {
+    return true;
+  }
 };
 template <typename T>
 using HugeVector = std::vector<T, HugeAllocator<T>>;
@@ -219,7 +227,7 @@ inline DeviationMeasure deviation_measure(const RefineParams& p) {
 }
 
 // The error of a refinement that would pass RefineParams::max_triangles: "<what> needs more than
-// <limit> <unit> (the --max-triangles limit); raise the tolerance or the limit".
+// <limit> <unit>, the triangle limit", a budget error of Limit::triangles.
 [[noreturn]] void throw_over_triangle_budget(const std::string& what, std::size_t limit,
                                              const char* unit);
 
@@ -231,8 +239,8 @@ struct VertexData {
     std::string name;
     AccessorData data;
   };
-  std::vector<Attribute> attributes;                // the primitive's attributes
-  std::vector<std::vector<Attribute>> targets;      // morph targets
+  std::vector<Attribute> attributes;            // the primitive's attributes
+  std::vector<std::vector<Attribute>> targets;  // morph targets
   const AccessorData* find(std::string_view name) const;
   AccessorData* find(std::string_view name);
   std::size_t count() const;

@@ -22,7 +22,9 @@ std::string prim_name(int mesh, std::size_t prim) {
   return "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(prim) + "]";
 }
 
-int mode_of(const tinygltf::Primitive& p) { return p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode; }
+int mode_of(const tinygltf::Primitive& p) {
+  return p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+}
 
 // The primitive's vertex indices (an explicit list for non-indexed primitives).
 std::vector<std::uint32_t> indices_of(const Converter& c, const tinygltf::Primitive& p,
@@ -113,8 +115,12 @@ int UnitConverter::bake(int acc, Role role, int base, const std::string& where) 
   for (std::size_t i = 0; i < in.count; ++i) {
     Vec3 v = read_vec3(in, i), r;
     switch (role) {
-      case Role::position: r = u_.bake.apply(v); break;
-      case Role::position_delta: r = lin * v; break;
+      case Role::position:
+        r = u_.bake.apply(v);
+        break;
+      case Role::position_delta:
+        r = lin * v;
+        break;
       case Role::normal:
       case Role::tangent: {
         const Mat3& m = role == Role::normal ? normal_map_ : lin;
@@ -160,8 +166,10 @@ void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string&
     for (std::size_t i = 0; i < in.count; ++i) {
       const Vec3 v = read_vec3(in, i);
       const double l2 = dot(v, v);
-      if (!(l2 > 1e-24) || !std::isfinite(l2)) zero.push_back(i), change = true;
-      else if (std::abs(l2 - 1) > 1e-6) change = true;
+      if (!(l2 > 1e-24) || !std::isfinite(l2))
+        zero.push_back(i), change = true;
+      else if (std::abs(l2 - 1) > 1e-6)
+        change = true;
       if (n == 4 && std::abs(in.get(i, 3)) != 1) change = true;
     }
     if (!change) continue;
@@ -174,8 +182,7 @@ void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string&
         const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
         for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
           Vec3 q[3];
-          for (int k = 0; k < 3; ++k)
-            q[k] = read_vec3(pos, idx[t + k]);
+          for (int k = 0; k < 3; ++k) q[k] = read_vec3(pos, idx[t + k]);
           Vec3 face = cross(q[1] - q[0], q[2] - q[0]);
           if (flip_) face = -face;  // the winding is reversed later
           if (std::string(name) == "TANGENT") face = normalize(q[1] - q[0]) * length(face);
@@ -199,8 +206,7 @@ void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string&
     const std::string acc_name = c_.doc.accessors[it->second].name;
     it->second = c_.replace_accessor(
         it->second,
-        AccessorData::from_floats(n == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, out),
-        acc_name);
+        AccessorData::from_floats(n == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, out), acc_name);
   }
 }
 
@@ -245,9 +251,8 @@ void UnitConverter::run() {
       }
     repair_directions(p, where);
   }
-  if (!mesh.primitives.empty() &&
-      std::any_of(mesh.primitives.begin(), mesh.primitives.end(),
-                  [](const auto& p) { return !p.targets.empty(); }))
+  if (!mesh.primitives.empty() && std::any_of(mesh.primitives.begin(), mesh.primitives.end(),
+                                              [](const auto& p) { return !p.targets.empty(); }))
     c_.warn("meshes[" + std::to_string(u_.mesh) +
             "]: morph targets apply to the Euclidean fallback only; the base pose is ported");
 
@@ -298,7 +303,8 @@ void UnitConverter::certify(std::size_t prim) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
     const std::size_t step = mode == TINYGLTF_MODE_LINE ? 2 : 1;
     for (std::size_t i = 0; i + 1 < idx.size(); i += step) segments.push_back({idx[i], idx[i + 1]});
-    if (mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2) segments.push_back({idx.back(), idx.front()});
+    if (mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2)
+      segments.push_back({idx.back(), idx.front()});
     for (std::size_t k = 0; k < segments.size(); ++k) {
       const auto [a, b] = segments[k];
       record(ctx.segment_s2(x[a], x[b], ported[a], ported[b]), k);
@@ -310,8 +316,8 @@ void UnitConverter::certify(std::size_t prim) {
   // of its comparisons (s2 against the tolerance's s2).
   if (deviation > c_.tolerance * (1 + 1e-9))
     c_.fail(where + ": " + (triangles ? "triangle " : "segment ") + std::to_string(worst_element) +
-            " deviates " + std::to_string(deviation) + " from its ideal surface, more than the tolerance " +
-            std::to_string(c_.tolerance) +
+            " deviates " + std::to_string(deviation) +
+            " from its ideal surface, more than the tolerance " + std::to_string(c_.tolerance) +
             " (source units): float32 positions cannot be split further there; raise the tolerance "
             "or the radius");
 }
@@ -322,7 +328,8 @@ void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kep
                             std::vector<std::uint32_t> indices) {
   tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
   VertexSource in;
-  for (const auto& [name, acc] : p.attributes) in.attributes.push_back({name, &c_.scene.accessor(acc)});
+  for (const auto& [name, acc] : p.attributes)
+    in.attributes.push_back({name, &c_.scene.accessor(acc)});
   for (const auto& target : p.targets) {
     auto& t = in.targets.emplace_back();
     for (const auto& [name, acc] : target) t.push_back({name, &c_.scene.accessor(acc)});
@@ -336,7 +343,8 @@ void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kep
   }
   for (std::size_t t = 0; t < p.targets.size(); ++t) {
     k = 0;
-    for (auto& [name, acc] : p.targets[t]) acc = c_.replace_accessor(acc, std::move(out.targets[t][k++].data));
+    for (auto& [name, acc] : p.targets[t])
+      acc = c_.replace_accessor(acc, std::move(out.targets[t][k++].data));
   }
   p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(indices));
 }
@@ -377,8 +385,7 @@ void UnitConverter::refine_triangles_of_unit() {
     for (std::size_t i = 0; i < idx.size(); ++i) in.indices[i] = remap[idx[i]];
     const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
     in.positions.reserve(in.kept.size());
-    for (const std::uint32_t v : in.kept)
-      in.positions.push_back(canonical_zero(read_vec3(pos, v)));
+    for (const std::uint32_t v : in.kept) in.positions.push_back(canonical_zero(read_vec3(pos, v)));
     inputs.push_back(std::move(in));
   }
   c_.pending_triangles -= triangles_in;
@@ -400,7 +407,8 @@ void UnitConverter::refine_triangles_of_unit() {
   try {
     r = refine_triangles(patches, params, c_.refine);
   } catch (const Error& e) {
-    c_.fail("meshes[" + std::to_string(u_.mesh) + "]: " + e.what());
+    throw Error(e.kind(), {c_.file, "meshes[" + std::to_string(u_.mesh) + "]"}, e.what(),
+                e.limit());
   }
   if (r.nonmanifold_edges || r.degenerate_faces || r.duplicate_faces)
     c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " + std::to_string(r.nonmanifold_edges) +
@@ -440,8 +448,7 @@ void UnitConverter::refine_lines_of(std::size_t prim) {
   for (std::size_t i = 0; i < idx.size(); ++i) local[i] = remap[idx[i]];
   const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
   std::vector<Vec3> positions;
-  for (const std::uint32_t v : kept)
-    positions.push_back(canonical_zero(read_vec3(pos, v)));
+  for (const std::uint32_t v : kept) positions.push_back(canonical_zero(read_vec3(pos, v)));
   RefineParams params;
   params.geometry = c_.g;
   params.radius = c_.radius;
@@ -452,7 +459,7 @@ void UnitConverter::refine_lines_of(std::size_t prim) {
   try {
     r = refine_lines(positions, local, mode_of(p), params, c_.refine);
   } catch (const Error& e) {
-    c_.fail(where + ": " + e.what());
+    throw Error(e.kind(), {c_.file, where}, e.what(), e.limit());
   }
   if (r.new_vertices.empty()) return;
   rebuild(prim, kept, r.new_vertices, r.new_positions, std::move(r.indices));

@@ -7,8 +7,10 @@ namespace curvify {
 namespace convert_detail {
 
 void throw_over_triangle_budget(const std::string& what, std::size_t limit, const char* unit) {
-  throw Error(what + " needs more than " + std::to_string(limit) + " " + unit +
-              " (the --max-triangles limit); raise the tolerance or the limit");
+  throw Error(
+      ErrorKind::budget, {},
+      what + " needs more than " + std::to_string(limit) + " " + unit + ", the triangle limit",
+      Limit::triangles);
 }
 
 }  // namespace convert_detail

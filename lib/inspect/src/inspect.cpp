@@ -23,7 +23,8 @@ Mat4 euclidean_local(const tinygltf::Node& node) {
     return m;
   }
   Quat r;
-  if (node.rotation.size() == 4) r = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
+  if (node.rotation.size() == 4)
+    r = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
   const Mat4 rot = rotation(r).m;
   Vec3 s{1, 1, 1};
   if (node.scale.size() == 3) s = {node.scale[0], node.scale[1], node.scale[2]};
@@ -52,7 +53,9 @@ double max_abs_entry(const Mat4& m) {
   return e;
 }
 
-Vec4 sub(const Vec4& a, const Vec4& b) { return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}; }
+Vec4 sub(const Vec4& a, const Vec4& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w};
+}
 
 // Accumulates one check over many elements.
 class Check {
@@ -91,7 +94,8 @@ class Check {
 
 std::vector<Vec3> read_vec3(const AccessorData& data) {
   std::vector<Vec3> out(data.count);
-  for (std::size_t i = 0; i < data.count; ++i) out[i] = {data.get(i, 0), data.get(i, 1), data.get(i, 2)};
+  for (std::size_t i = 0; i < data.count; ++i)
+    out[i] = {data.get(i, 0), data.get(i, 1), data.get(i, 2)};
   return out;
 }
 
@@ -133,8 +137,13 @@ constexpr double kMinHeight = 0.02;
 class Inspector {
  public:
   Inspector(const Scene& scene, const InspectOptions& options, InspectReport& report)
-      : scene_(scene), doc_(scene.document), options_(options), report_(report), g_(report.geometry),
-        R_(report.radius), L_(curvature_sign(report.geometry)) {}
+      : scene_(scene),
+        doc_(scene.document),
+        options_(options),
+        report_(report),
+        g_(report.geometry),
+        R_(report.radius),
+        L_(curvature_sign(report.geometry)) {}
 
   void run() {
     const bool object = report_.placement == "object";
@@ -147,8 +156,9 @@ class Inspector {
       for (std::size_t p = 0; p < doc_.meshes[std::size_t(mesh)].primitives.size(); ++p)
         check_primitive(node, mesh, p, worlds.first, worlds.second, object, first);
     }
-    for (Check* c : {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
-                     &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
+    for (Check* c :
+         {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
+          &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
     if (options_.reference) {
       check_closed_meshes(*options_.reference);
@@ -218,7 +228,8 @@ class Inspector {
         rigid_error = std::max(rigid_error, std::abs(d - (a == b ? 1.0 : 0.0)));
       }
     if (rigid_error > 1e-5) {
-      node_rule_.record(rigid_error, 1e-5, [&] { return node_label(doc_, n) + ": fallback transform has scale"; });
+      node_rule_.record(rigid_error, 1e-5,
+                        [&] { return node_label(doc_, n) + ": fallback transform has scale"; });
       return;
     }
     Isometry rot;
@@ -227,7 +238,8 @@ class Inspector {
     const Vec3 t{w(0, 3), w(1, 3), w(2, 3)};
     const Isometry expected = translation(g_, exp_map(g_, t / R_)) * rot;
     double diff = 0;
-    for (int i = 0; i < 16; ++i) diff = std::max(diff, std::abs(expected.m.m[std::size_t(i)] - m->m[std::size_t(i)]));
+    for (int i = 0; i < 16; ++i)
+      diff = std::max(diff, std::abs(expected.m.m[std::size_t(i)] - m->m[std::size_t(i)]));
     node_rule_.record(diff / scale, 1e-9, [&] { return node_label(doc_, n); });
   }
 
@@ -235,8 +247,8 @@ class Inspector {
                        bool first_instance) {
     const tinygltf::Primitive& prim = doc_.meshes[std::size_t(mesh)].primitives[p];
     auto where = [&](std::size_t v) {
-      return mesh_label(doc_, mesh) + ", primitive " + std::to_string(p) + ", vertex " + std::to_string(v) +
-             " (via " + node_label(doc_, node) + ")";
+      return mesh_label(doc_, mesh) + ", primitive " + std::to_string(p) + ", vertex " +
+             std::to_string(v) + " (via " + node_label(doc_, node) + ")";
     };
     const std::string prim_label = mesh_label(doc_, mesh) + ", primitive " + std::to_string(p);
     const int pos_i = attribute(prim, "POSITION"), p4_i = attribute(prim, "_POSITION4D");
@@ -263,12 +275,12 @@ class Inspector {
 
     Mat4 F = Mat4::identity();
     if (const std::optional<Mat4> f = curved_space::primitive_frame(prim)) {
-        F = *f;
-        if (first_instance) {
-          const double s = std::max(1.0, max_abs_entry(F));
-          frames_.record(check_isometry(g_, Isometry{F}) / (s * s), 1e-9, [&] { return prim_label; });
-        }
+      F = *f;
+      if (first_instance) {
+        const double s = std::max(1.0, max_abs_entry(F));
+        frames_.record(check_isometry(g_, Isometry{F}) / (s * s), 1e-9, [&] { return prim_label; });
       }
+    }
     const double tol = options_.float_tolerance;
     std::vector<Vec4> n4, t4;
     if (n4_i >= 0) n4 = read_vec4(scene_.accessor(n4_i));
@@ -278,14 +290,17 @@ class Inspector {
       for (std::size_t v = 0; v < p4.size(); ++v) {
         const double m = std::max(1.0, max_abs(p4[v]));
         // Euclidean points are (x, y, z, 1) and vectors (x, y, z, 0), unit in xyz.
-        const double on_manifold = flat ? std::abs(p4[v].w - 1) : std::abs(metric_dot(g_, p4[v], p4[v]) - L_);
+        const double on_manifold =
+            flat ? std::abs(p4[v].w - 1) : std::abs(metric_dot(g_, p4[v], p4[v]) - L_);
         manifold_.record(on_manifold, tol * m * m, [&] { return where(v); });
         auto tangent_error = [&](const Vec4& x) {
           const double unit = std::abs(metric_dot(g_, x, x) - 1) / m;
           return std::max(flat ? std::abs(x.w) : std::abs(metric_dot(g_, p4[v], x)) / m, unit);
         };
-        if (v < n4.size()) normals_.record(tangent_error(n4[v]), tol * m * 4, [&] { return where(v); });
-        if (v < t4.size()) tangents_.record(tangent_error(t4[v]), tol * m * 4, [&] { return where(v); });
+        if (v < n4.size())
+          normals_.record(tangent_error(n4[v]), tol * m * 4, [&] { return where(v); });
+        if (v < t4.size())
+          tangents_.record(tangent_error(t4[v]), tol * m * 4, [&] { return where(v); });
       }
     }
     // The placement rule: C F p4 = exp(X), X = P/R (object: independent of the node, so once
@@ -301,8 +316,8 @@ class Inspector {
     std::vector<Vec3> X(P.size());
     for (std::size_t v = 0; v < P.size(); ++v) X[v] = object ? P[v] : transform_point(W, P[v]);
     const bool transported = report_.version < 2;
-    auto check_rule = [&](Check& check, bool normal, const Vec3& euclidean, const Vec4& stored, const Vec3& x,
-                          const Point4& at, double m, std::size_t v) {
+    auto check_rule = [&](Check& check, bool normal, const Vec3& euclidean, const Vec4& stored,
+                          const Vec3& x, const Point4& at, double m, std::size_t v) {
       const double len = length(euclidean);
       if (!(len > 0)) return;  // zero-length input vectors have no direction to map
       const Tangent4 want = transported ? transport_from_origin(g_, at, euclidean / len)
@@ -315,13 +330,17 @@ class Inspector {
       const Point4 expected = exp_map(g_, X[v] / R_);
       const Vec4 stored = CF * p4[v];
       const double m = std::max(1.0, max_abs(expected.v));
-      placement_.record(R_ * distance(g_, Point4{stored}, expected), R_ * tol * m, [&] { return where(v); });
+      placement_.record(R_ * distance(g_, Point4{stored}, expected), R_ * tol * m,
+                        [&] { return where(v); });
       if (v < N.size())
-        check_rule(normal_rule_, true, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v], X[v], expected, m, v);
+        check_rule(normal_rule_, true, object ? N[v] : inverse_transpose_apply(W, N[v]), n4[v],
+                   X[v], expected, m, v);
       if (v < T.size())
-        check_rule(tangent_rule_, false, object ? T[v] : linear_apply(W, T[v]), t4[v], X[v], expected, m, v);
+        check_rule(tangent_rule_, false, object ? T[v] : linear_apply(W, T[v]), t4[v], X[v],
+                   expected, m, v);
     }
-    if (!N.empty()) check_normal_direction(prim, P, N, n4, CF, object ? Mat4::identity() : W, prim_label);
+    if (!N.empty())
+      check_normal_direction(prim, P, N, n4, CF, object ? Mat4::identity() : W, prim_label);
     measure_surface(prim, P.size(), X, prim_label);
   }
 
@@ -370,8 +389,9 @@ class Inspector {
   // sliver (height at least kMinHeight of its longest edge). Elsewhere the map's distortion
   // (the drawn plane of a thin triangle may tilt about its long side by up to the deviation over
   // the height) or float rounding of a sliver's positions can put a right normal on either side.
-  void check_normal_direction(const tinygltf::Primitive& prim, const std::vector<Vec3>& P, const std::vector<Vec3>& N,
-                              const std::vector<Vec4>& n4, const Mat4& CF, const Mat4& W, const std::string& label) {
+  void check_normal_direction(const tinygltf::Primitive& prim, const std::vector<Vec3>& P,
+                              const std::vector<Vec3>& N, const std::vector<Vec4>& n4,
+                              const Mat4& CF, const Mat4& W, const std::string& label) {
     if (prim.mode != TINYGLTF_MODE_TRIANGLES) return;
     const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, P.size());
     const AccessorData& p4_data = scene_.accessor(attribute(prim, "_POSITION4D"));
@@ -382,24 +402,29 @@ class Inspector {
       Vec4 q[3];
       for (int k = 0; k < 3; ++k) {
         x[k] = transform_point(W, P[c[k]]);
-        q[k] = CF * Vec4{p4_data.get(c[k], 0), p4_data.get(c[k], 1), p4_data.get(c[k], 2), p4_data.get(c[k], 3)};
+        q[k] = CF * Vec4{p4_data.get(c[k], 0), p4_data.get(c[k], 1), p4_data.get(c[k], 2),
+                         p4_data.get(c[k], 3)};
       }
       const Vec3 flat = cross(x[1] - x[0], x[2] - x[0]);
       const double flat_len = length(flat);
-      const double longest2 = std::max({dot(x[1] - x[0], x[1] - x[0]), dot(x[2] - x[1], x[2] - x[1]),
-                                        dot(x[0] - x[2], x[0] - x[2])});
+      const double longest2 =
+          std::max({dot(x[1] - x[0], x[1] - x[0]), dot(x[2] - x[1], x[2] - x[1]),
+                    dot(x[0] - x[2], x[0] - x[2])});
       // height / longest = |flat| / longest^2
       if (!(flat_len > kMinHeight * longest2)) continue;
       const Vec4 drawn = plane_through(g_, Point4{q[0]}, Point4{q[1]}, Point4{q[2]});
       if (drawn == Vec4{}) continue;
       for (int k = 0; k < 3; ++k) {
-        const Vec3 n = normalize(W.m == Mat4::identity().m ? N[c[k]] : inverse_transpose_apply(W, N[c[k]]));
+        const Vec3 n =
+            normalize(W.m == Mat4::identity().m ? N[c[k]] : inverse_transpose_apply(W, N[c[k]]));
         const double flat_side = dot(n, flat) / flat_len;
         if (std::abs(flat_side) < kNormalSideMin) continue;
         const Vec4 stored = CF * n4[c[k]];
-        const double drawn_side = metric_dot(g_, stored, drawn) / std::sqrt(std::max(1e-300, metric_dot(g_, drawn, drawn)));
+        const double drawn_side = metric_dot(g_, stored, drawn) /
+                                  std::sqrt(std::max(1e-300, metric_dot(g_, drawn, drawn)));
         // The error is how far the stored normal is on the wrong side (0 when on the right one).
-        const double error = (flat_side > 0) == (drawn_side > 0) ? 0.0 : std::abs(drawn_side) + std::abs(flat_side);
+        const double error =
+            (flat_side > 0) == (drawn_side > 0) ? 0.0 : std::abs(drawn_side) + std::abs(flat_side);
         normal_direction_.record(error, 0, [&] {
           return label + ", triangle " + std::to_string(t / 3) + ", vertex " + std::to_string(c[k]);
         });
@@ -408,14 +433,15 @@ class Inspector {
   }
 
   static Vec3 linear_apply(const Mat4& W, const Vec3& v) {
-    return {W(0, 0) * v.x + W(0, 1) * v.y + W(0, 2) * v.z, W(1, 0) * v.x + W(1, 1) * v.y + W(1, 2) * v.z,
+    return {W(0, 0) * v.x + W(0, 1) * v.y + W(0, 2) * v.z,
+            W(1, 0) * v.x + W(1, 1) * v.y + W(1, 2) * v.z,
             W(2, 0) * v.x + W(2, 1) * v.y + W(2, 2) * v.z};
   }
 
   static Vec3 inverse_transpose_apply(const Mat4& W, const Vec3& n) {
     // cofactor matrix of the 3x3 block: proportional to the inverse transpose, sign kept by det.
-    const double a = W(0, 0), b = W(0, 1), c = W(0, 2), d = W(1, 0), e = W(1, 1), f = W(1, 2), g = W(2, 0),
-                 h = W(2, 1), i = W(2, 2);
+    const double a = W(0, 0), b = W(0, 1), c = W(0, 2), d = W(1, 0), e = W(1, 1), f = W(1, 2),
+                 g = W(2, 0), h = W(2, 1), i = W(2, 2);
     const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
     const double s = det < 0 ? -1.0 : 1.0;
     return Vec3{(e * i - f * h) * n.x + (f * g - d * i) * n.y + (d * h - e * g) * n.z,
@@ -425,8 +451,8 @@ class Inspector {
   }
 
   // Tolerance on every triangle and segment, and the distortion of lengths and angles.
-  void measure_surface(const tinygltf::Primitive& prim, std::size_t vertex_count, const std::vector<Vec3>& X,
-                       const std::string& label) {
+  void measure_surface(const tinygltf::Primitive& prim, std::size_t vertex_count,
+                       const std::vector<Vec3>& X, const std::string& label) {
     const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, vertex_count);
     const double limit = report_.tolerance >= 0 ? report_.tolerance * 1.001 + R_ * 1e-6 : 0;
     auto& d = report_.distortion;
@@ -437,14 +463,16 @@ class Inspector {
         const Vec3 a = X[i0], b = X[i1], c = X[i2];
         const double dev = R_ * triangle_deviation(g_, R_, a, b, c);
         if (report_.tolerance >= 0)
-          tolerance_.record(dev, limit, [&] { return label + ", triangle " + std::to_string(t / 3); });
+          tolerance_.record(dev, limit,
+                            [&] { return label + ", triangle " + std::to_string(t / 3); });
         ++d.triangles;
         deviation_sum_ += dev;
         d.max_deviation = std::max(d.max_deviation, dev);
         const Vec3 corners[3] = {a, b, c};
         for (int k = 0; k < 3; ++k) {
           measure_edge(corners[k], corners[(k + 1) % 3]);
-          const double change = angle_change(corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
+          const double change =
+              angle_change(corners[k], corners[(k + 1) % 3], corners[(k + 2) % 3]);
           angle_sum_ += change;
           d.max_angle_change = std::max(d.max_angle_change, change);
         }
@@ -453,10 +481,12 @@ class Inspector {
                prim.mode == TINYGLTF_MODE_LINE_LOOP) {
       std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
       if (prim.mode == TINYGLTF_MODE_LINE) {
-        for (std::size_t s = 0; s + 1 < idx.size(); s += 2) segments.push_back({idx[s], idx[s + 1]});
+        for (std::size_t s = 0; s + 1 < idx.size(); s += 2)
+          segments.push_back({idx[s], idx[s + 1]});
       } else {
         for (std::size_t s = 0; s + 1 < idx.size(); ++s) segments.push_back({idx[s], idx[s + 1]});
-        if (prim.mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2) segments.push_back({idx.back(), idx.front()});
+        if (prim.mode == TINYGLTF_MODE_LINE_LOOP && idx.size() > 2)
+          segments.push_back({idx.back(), idx.front()});
       }
       for (std::size_t s = 0; s < segments.size(); ++s) {
         const auto [i0, i1] = segments[s];
@@ -488,7 +518,8 @@ class Inspector {
     if (!(lu > 0) || !(lv > 0)) return 0;
     const double flat = std::acos(std::clamp(dot(u, v) / (lu * lv), -1.0, 1.0));
     const Point4 pa = exp_map(g_, a / R_);
-    const Tangent4 du = direction(g_, pa, exp_map(g_, b / R_)), dv = direction(g_, pa, exp_map(g_, c / R_));
+    const Tangent4 du = direction(g_, pa, exp_map(g_, b / R_)),
+                   dv = direction(g_, pa, exp_map(g_, c / R_));
     const double nu = metric_norm(g_, du), nv = metric_norm(g_, dv);
     if (!(nu > 0) || !(nv > 0)) return 0;
     const double curved = std::acos(std::clamp(metric_dot(g_, du.v, dv.v) / (nu * nv), -1.0, 1.0));
@@ -504,26 +535,44 @@ class Inspector {
   std::map<int, std::pair<Mat4, Mat4>> instances_;  // mesh node -> (C, W)
   double deviation_sum_ = 0, ratio_sum_ = 0, angle_sum_ = 0;
 
-  Check attributes_{"attributes", "every primitive has _POSITION4D (and _NORMAL4D/_TANGENT4D with NORMAL/TANGENT), counts equal", 0, ""};
-  Check isometries_{"node_isometries", "every node has an extension matrix M with M^T J M = J", 1e-9, "relative"};
-  Check node_rule_{"node_placement", "object placement: M = T(exp(t/R)) Rot(r) of the rigid fallback TRS", 1e-9, "relative"};
+  Check attributes_{"attributes",
+                    "every primitive has _POSITION4D (and _NORMAL4D/_TANGENT4D with "
+                    "NORMAL/TANGENT), counts equal",
+                    0, ""};
+  Check isometries_{"node_isometries", "every node has an extension matrix M with M^T J M = J",
+                    1e-9, "relative"};
+  Check node_rule_{"node_placement",
+                   "object placement: M = T(exp(t/R)) Rot(r) of the rigid fallback TRS", 1e-9,
+                   "relative"};
   Check frames_{"frame_isometries", "every primitive frame F is an isometry", 1e-9, "relative"};
-  Check manifold_{"points_on_manifold", "<p4,p4> = L for every stored point", options_.float_tolerance, "relative"};
-  Check normals_{"normals_tangent_unit", "<p4,n4> = 0 and <n4,n4> = 1 for every stored normal", options_.float_tolerance * 4, "relative"};
-  Check tangents_{"tangents_tangent_unit", "<p4,t4> = 0 and <t4,t4> = 1 for every stored tangent", options_.float_tolerance * 4, "relative"};
-  Check placement_{"placement_rule", "C F p4 = exp(X / R) for every vertex (docs/format.md section 5)", options_.float_tolerance, "source units"};
+  Check manifold_{"points_on_manifold", "<p4,p4> = L for every stored point",
+                  options_.float_tolerance, "relative"};
+  Check normals_{"normals_tangent_unit", "<p4,n4> = 0 and <n4,n4> = 1 for every stored normal",
+                 options_.float_tolerance * 4, "relative"};
+  Check tangents_{"tangents_tangent_unit", "<p4,t4> = 0 and <t4,t4> = 1 for every stored tangent",
+                  options_.float_tolerance * 4, "relative"};
+  Check placement_{"placement_rule",
+                   "C F p4 = exp(X / R) for every vertex (docs/format.md section 5)",
+                   options_.float_tolerance, "source units"};
   Check normal_rule_{"normal_rule",
-                     "C F n4 = T(exp(X/R)) normalize(N_r + N_perp / sigma) for every normal (version 1: T(exp(X/R)) (N, 0))",
+                     "C F n4 = T(exp(X/R)) normalize(N_r + N_perp / sigma) for every normal "
+                     "(version 1: T(exp(X/R)) (N, 0))",
                      options_.float_tolerance * 16, "relative"};
   Check tangent_rule_{"tangent_rule",
-                      "C F t4 = T(exp(X/R)) normalize(T_r + sigma T_perp) for every tangent (version 1: T(exp(X/R)) (T, 0))",
+                      "C F t4 = T(exp(X/R)) normalize(T_r + sigma T_perp) for every tangent "
+                      "(version 1: T(exp(X/R)) (T, 0))",
                       options_.float_tolerance * 16, "relative"};
   Check normal_direction_{"normal_direction",
-                          "every stored normal faces the same side of its drawn triangles as NORMAL faces the flat ones",
+                          "every stored normal faces the same side of its drawn triangles as "
+                          "NORMAL faces the flat ones",
                           0, "metric"};
-  Check closed_{"closed_meshes", "every closed input mesh (--reference) is drawn closed: no boundary edge by position",
+  Check closed_{"closed_meshes",
+                "every closed input mesh (of the reference scene) is drawn closed: no boundary "
+                "edge by position",
                 0, "edges"};
-  Check tolerance_{"tolerance", "every triangle and segment deviates at most `tolerance` (math.md measure)", 0, "source units"};
+  Check tolerance_{"tolerance",
+                   "every triangle and segment deviates at most `tolerance` (math.md measure)", 0,
+                   "source units"};
 };
 
 }  // namespace
@@ -534,7 +583,8 @@ bool InspectReport::passed() const {
 
 InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
   const tinygltf::Model& doc = scene.document;
-  const std::string file = scene.source.empty() ? std::string("scene") : scene.source.filename().string();
+  const std::string file =
+      scene.source.empty() ? std::string("scene") : scene.source.filename().string();
   InspectReport report;
   report.file = scene.source.string();
   report.extensions_used = doc.extensionsUsed;
@@ -556,14 +606,21 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
       const int pos = attribute(prim, "POSITION");
       const std::size_t n = pos >= 0 ? scene.accessor(pos).count : 0;
       vertices += n;
-      if (prim.mode == TINYGLTF_MODE_TRIANGLES) triangles += (prim.indices >= 0 ? scene.accessor(prim.indices).count : n) / 3;
+      if (prim.mode == TINYGLTF_MODE_TRIANGLES)
+        triangles += (prim.indices >= 0 ? scene.accessor(prim.indices).count : n) / 3;
     }
-  report.counts = {{"nodes", doc.nodes.size()},         {"meshes", doc.meshes.size()},
-                   {"primitives", primitives},          {"triangles", triangles},
-                   {"vertices", vertices},              {"materials", doc.materials.size()},
-                   {"textures", doc.textures.size()},   {"images", doc.images.size()},
-                   {"animations", doc.animations.size()}, {"cameras", doc.cameras.size()},
-                   {"lights", doc.lights.size()},       {"skins", doc.skins.size()}};
+  report.counts = {{"nodes", doc.nodes.size()},
+                   {"meshes", doc.meshes.size()},
+                   {"primitives", primitives},
+                   {"triangles", triangles},
+                   {"vertices", vertices},
+                   {"materials", doc.materials.size()},
+                   {"textures", doc.textures.size()},
+                   {"images", doc.images.size()},
+                   {"animations", doc.animations.size()},
+                   {"cameras", doc.cameras.size()},
+                   {"lights", doc.lights.size()},
+                   {"skins", doc.skins.size()}};
   Inspector(scene, options, report).run();
   return report;
 }

@@ -49,9 +49,10 @@ void read_exact(int fd, std::uint64_t offset, std::uint8_t* out, std::size_t len
     const ssize_t n = ::pread(fd, out + done, chunk, off_t(offset + done));
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw Error(what + ": cannot read: " + errno_text());
+      throw Error(ErrorKind::io, {what, ""}, "cannot read: " + errno_text());
     }
-    if (n == 0) throw Error(what + ": file ended early (it changed while being read?)");
+    if (n == 0)
+      throw Error(ErrorKind::io, {what, ""}, "file ended early (it changed while being read?)");
     done += std::size_t(n);
   }
 }
@@ -61,17 +62,20 @@ std::vector<std::uint8_t> read_file(const fs::path& file, std::uint64_t max_byte
   // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
   Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
-    if (errno == ENOENT) throw Error(what + ": file not found");
-    throw Error(what + ": cannot open: " + errno_text());
+    if (errno == ENOENT) throw Error(ErrorKind::io, {what, ""}, "file not found");
+    throw Error(ErrorKind::io, {what, ""}, "cannot open: " + errno_text());
   }
   struct stat st {};
-  if (::fstat(fd.get(), &st) != 0) throw Error(what + ": cannot stat: " + errno_text());
-  if (S_ISDIR(st.st_mode)) throw Error(what + ": is a directory, not a file");
-  if (!S_ISREG(st.st_mode)) throw Error(what + ": is not a regular file");
+  if (::fstat(fd.get(), &st) != 0)
+    throw Error(ErrorKind::io, {what, ""}, "cannot stat: " + errno_text());
+  if (S_ISDIR(st.st_mode)) throw Error(ErrorKind::io, {what, ""}, "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) throw Error(ErrorKind::io, {what, ""}, "is not a regular file");
   const auto size = std::uint64_t(st.st_size);
   if (size > max_bytes)
-    throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
-                std::to_string(max_bytes));
+    throw Error(ErrorKind::budget, {what, ""},
+                "file is " + std::to_string(size) + " bytes, more than the limit of " +
+                    std::to_string(max_bytes),
+                Limit::bytes);
   std::vector<std::uint8_t> bytes(size);
   read_exact(fd.get(), 0, bytes.data(), bytes.size(), what);
   return bytes;
@@ -82,20 +86,23 @@ MappedFile::MappedFile(const fs::path& file, std::uint64_t max_bytes, const std:
   // O_NONBLOCK: opening a FIFO would otherwise wait for a writer (no effect on files).
   Fd fd(::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
-    if (errno == ENOENT) throw Error(what + ": file not found");
-    throw Error(what + ": cannot open: " + errno_text());
+    if (errno == ENOENT) throw Error(ErrorKind::io, {what, ""}, "file not found");
+    throw Error(ErrorKind::io, {what, ""}, "cannot open: " + errno_text());
   }
   struct stat st {};
-  if (::fstat(fd.get(), &st) != 0) throw Error(what + ": cannot stat: " + errno_text());
-  if (S_ISDIR(st.st_mode)) throw Error(what + ": is a directory, not a file");
-  if (!S_ISREG(st.st_mode)) throw Error(what + ": is not a regular file");
+  if (::fstat(fd.get(), &st) != 0)
+    throw Error(ErrorKind::io, {what, ""}, "cannot stat: " + errno_text());
+  if (S_ISDIR(st.st_mode)) throw Error(ErrorKind::io, {what, ""}, "is a directory, not a file");
+  if (!S_ISREG(st.st_mode)) throw Error(ErrorKind::io, {what, ""}, "is not a regular file");
   const auto size = std::uint64_t(st.st_size);
   if (size > max_bytes)
-    throw Error(what + ": file is " + std::to_string(size) + " bytes, more than the limit of " +
-                std::to_string(max_bytes));
+    throw Error(ErrorKind::budget, {what, ""},
+                "file is " + std::to_string(size) + " bytes, more than the limit of " +
+                    std::to_string(max_bytes),
+                Limit::bytes);
   if (size == 0) return;
   void* p = ::mmap(nullptr, std::size_t(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd.get(), 0);
-  if (p == MAP_FAILED) throw Error(what + ": cannot map: " + errno_text());
+  if (p == MAP_FAILED) throw Error(ErrorKind::io, {what, ""}, "cannot map: " + errno_text());
   data_ = static_cast<const std::uint8_t*>(p);
   size_ = std::size_t(size);
   if (access == Access::sequential) ::madvise(p, size_, MADV_SEQUENTIAL);
@@ -140,7 +147,7 @@ void write_all(int fd, const std::uint8_t* p, std::size_t n, const fs::path& fil
     const ssize_t w = ::write(fd, p, std::min<std::size_t>(n, std::size_t(1) << 30));
     if (w < 0) {
       if (errno == EINTR) continue;
-      throw Error(file.string() + ": cannot write: " + errno_text());
+      throw Error(ErrorKind::io, {file.string(), ""}, "cannot write: " + errno_text());
     }
     p += w;
     n -= std::size_t(w);
@@ -153,7 +160,7 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
   const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   std::error_code ec;
   if (fs::is_directory(target_, ec))
-    throw Error(target_.string() + ": cannot write: it is a directory");
+    throw Error(ErrorKind::io, {target_.string(), ""}, "cannot write: it is a directory");
   // A hidden name in the same folder, unique per process and call.
   temp_ = folder / ("." + target_.filename().string() + ".tmp" + std::to_string(::getpid()) + "." +
                     std::to_string(temp_counter++));
@@ -167,8 +174,9 @@ AtomicFile::AtomicFile(fs::path target) : target_(std::move(target)) {
       open_errno = errno;
   }
   if (fd_ < 0)
-    throw Error(target_.string() + ": cannot create a temporary file in " + folder.string() + ": " +
-                std::strerror(open_errno));
+    throw Error(
+        ErrorKind::io, {target_.string(), ""},
+        "cannot create a temporary file in " + folder.string() + ": " + std::strerror(open_errno));
   buffer_.reserve(kBufferSize);
 }
 
@@ -207,7 +215,8 @@ void AtomicFile::write_zeros(std::size_t n) {
 
 void AtomicFile::commit() {
   flush();
-  if (::fsync(fd_) != 0) throw Error(target_.string() + ": cannot sync: " + errno_text());
+  if (::fsync(fd_) != 0)
+    throw Error(ErrorKind::io, {target_.string(), ""}, "cannot sync: " + errno_text());
   const bool closed = ::close(fd_) == 0;
   const std::string close_error = closed ? "" : errno_text();
   fd_ = -1;
@@ -220,8 +229,9 @@ void AtomicFile::commit() {
     }
     temporaries().erase(temp_.string());
   }
-  if (!closed) throw Error(target_.string() + ": cannot close: " + close_error);
-  if (!rename_error.empty()) throw Error(target_.string() + ": cannot replace: " + rename_error);
+  if (!closed) throw Error(ErrorKind::io, {target_.string(), ""}, "cannot close: " + close_error);
+  if (!rename_error.empty())
+    throw Error(ErrorKind::io, {target_.string(), ""}, "cannot replace: " + rename_error);
   // Make the rename itself durable.
   const fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   Fd dir(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));

@@ -15,7 +15,9 @@ namespace curvify::io {
 
 namespace {
 
-std::string status_text(const draco::Status& s) { return s.error_msg_string(); }
+std::string status_text(const draco::Status& s) {
+  return s.error_msg_string();
+}
 
 template <typename T>
 bool convert_points(const draco::PointAttribute& att, std::size_t points, int components,
@@ -24,7 +26,8 @@ bool convert_points(const draco::PointAttribute& att, std::size_t points, int co
   for (std::size_t i = 0; i < points; ++i) {
     const auto index = att.mapped_index(draco::PointIndex(draco::PointIndex::ValueType(i)));
     if (!att.ConvertValue<T>(index, std::int8_t(components), values)) return false;
-    std::memcpy(out + i * sizeof(T) * std::size_t(components), values, sizeof(T) * std::size_t(components));
+    std::memcpy(out + i * sizeof(T) * std::size_t(components), values,
+                sizeof(T) * std::size_t(components));
   }
   return true;
 }
@@ -35,33 +38,47 @@ bool convert_attribute(const draco::PointAttribute& att, std::size_t points, Acc
   const int n = d.components();
   std::uint8_t* out = d.bytes.data();
   switch (d.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return convert_points<float>(att, points, n, out);
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return convert_points<std::int8_t>(att, points, n, out);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return convert_points<std::uint8_t>(att, points, n, out);
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return convert_points<std::int16_t>(att, points, n, out);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return convert_points<std::uint16_t>(att, points, n, out);
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return convert_points<std::uint32_t>(att, points, n, out);
-    default: return false;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return convert_points<float>(att, points, n, out);
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return convert_points<std::int8_t>(att, points, n, out);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return convert_points<std::uint8_t>(att, points, n, out);
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      return convert_points<std::int16_t>(att, points, n, out);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return convert_points<std::uint16_t>(att, points, n, out);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return convert_points<std::uint32_t>(att, points, n, out);
+    default:
+      return false;
   }
 }
 
 void put_index(AccessorData& d, std::size_t i, std::uint32_t v) {
   switch (d.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: d.bytes[i] = std::uint8_t(v); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      d.bytes[i] = std::uint8_t(v);
+      break;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
       const auto s = std::uint16_t(v);
       std::memcpy(d.bytes.data() + 2 * i, &s, 2);
       break;
     }
-    default: std::memcpy(d.bytes.data() + 4 * i, &v, 4); break;
+    default:
+      std::memcpy(d.bytes.data() + 4 * i, &v, 4);
+      break;
   }
 }
 
 std::uint64_t max_for(int component_type) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 0xFF;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 0xFFFF;
-    default: return 0xFFFFFFFFu;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 0xFF;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 0xFFFF;
+    default:
+      return 0xFFFFFFFFu;
   }
 }
 
@@ -77,7 +94,8 @@ void fill_indices(const draco::PointCloud& pc, const draco::Mesh* mesh, Accessor
   d.bytes.resize(d.count * d.element_size());
   for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
     const auto& face = mesh->face(f);
-    for (int k = 0; k < 3; ++k) put_index(d, std::size_t(f.value()) * 3 + std::size_t(k), face[k].value());
+    for (int k = 0; k < 3; ++k)
+      put_index(d, std::size_t(f.value()) * 3 + std::size_t(k), face[k].value());
   }
 }
 
@@ -87,9 +105,9 @@ void fill_indices(const draco::PointCloud& pc, const draco::Mesh* mesh, Accessor
 // per point, for each attribute the glTF primitive names, the decoder's integer values, its
 // attribute buffer and our converted copy.
 void check_declared_counts(const Scene& scene, const tinygltf::Primitive& primitive,
-                           const tinygltf::Value& attributes, std::span<const std::uint8_t> compressed,
-                           const ReadOptions& options, std::uint64_t decoded_bytes,
-                           const std::string& where) {
+                           const tinygltf::Value& attributes,
+                           std::span<const std::uint8_t> compressed, const ReadOptions& options,
+                           std::uint64_t decoded_bytes, const std::string& where) {
   constexpr std::uint64_t kBytesPerFace = 96, kBytesPerPointComponent = 16, kBytesPerPoint = 8;
   const auto counts = read_draco_counts(compressed);
   if (!counts) return;  // libdraco refuses what we cannot read
@@ -97,15 +115,19 @@ void check_declared_counts(const Scene& scene, const tinygltf::Primitive& primit
   for (const auto& name : attributes.Keys()) {
     auto it = primitive.attributes.find(name);
     if (it == primitive.attributes.end()) continue;  // reported after decoding
-    per_point += kBytesPerPointComponent *
-                 std::uint64_t(component_count(scene.document.accessors[std::size_t(it->second)].type));
+    per_point +=
+        kBytesPerPointComponent *
+        std::uint64_t(component_count(scene.document.accessors[std::size_t(it->second)].type));
   }
   std::uint64_t faces_bytes = 0, total = 0;
   if (!mul_add(counts->faces, kBytesPerFace, decoded_bytes, faces_bytes) ||
       !mul_add(counts->points, per_point, faces_bytes, total) || total > options.max_bytes)
-    throw Error(where + ": the Draco data declares " + std::to_string(counts->faces) + " faces and " +
-                std::to_string(counts->points) + " points; decoding them would exceed the limit of " +
-                std::to_string(options.max_bytes) + " bytes");
+    throw Error(ErrorKind::budget, {"", where},
+                "the Draco data declares " + std::to_string(counts->faces) + " faces and " +
+                    std::to_string(counts->points) +
+                    " points; decoding them would exceed the limit of " +
+                    std::to_string(options.max_bytes) + " bytes",
+                Limit::bytes);
 }
 
 }  // namespace
@@ -118,23 +140,27 @@ void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
   const tinygltf::Value& attributes = ext.Get("attributes");
   if (!attributes.IsObject()) throw Error(ext_where + ": 'attributes' is not an object");
 
-  check_declared_counts(scene, primitive, attributes, compressed, options, decoded_bytes, ext_where);
+  check_declared_counts(scene, primitive, attributes, compressed, options, decoded_bytes,
+                        ext_where);
 
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(compressed.data()), compressed.size());
   auto geometry = draco::Decoder::GetEncodedGeometryType(&buffer);
-  if (!geometry.ok()) throw Error(ext_where + ": not Draco data (" + status_text(geometry.status()) + ")");
+  if (!geometry.ok())
+    throw Error(ext_where + ": not Draco data (" + status_text(geometry.status()) + ")");
   draco::Decoder decoder;
   std::unique_ptr<draco::PointCloud> pc;
   const draco::Mesh* mesh = nullptr;
   if (geometry.value() == draco::TRIANGULAR_MESH) {
     auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-    if (!decoded.ok()) throw Error(ext_where + ": Draco decoding failed: " + status_text(decoded.status()));
+    if (!decoded.ok())
+      throw Error(ext_where + ": Draco decoding failed: " + status_text(decoded.status()));
     mesh = decoded.value().get();
     pc = std::move(decoded).value();
   } else if (geometry.value() == draco::POINT_CLOUD) {
     auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
-    if (!decoded.ok()) throw Error(ext_where + ": Draco decoding failed: " + status_text(decoded.status()));
+    if (!decoded.ok())
+      throw Error(ext_where + ": Draco decoding failed: " + status_text(decoded.status()));
     pc = std::move(decoded).value();
   } else {
     throw Error(ext_where + ": unsupported Draco geometry type");
@@ -148,7 +174,8 @@ void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
       throw Error(ext_where + ": attributes." + name + " is not a Draco attribute id");
     auto it = primitive.attributes.find(name);
     if (it == primitive.attributes.end())
-      throw Error(ext_where + ": attribute " + name + " is compressed but not in the primitive's attributes");
+      throw Error(ext_where + ": attribute " + name +
+                  " is compressed but not in the primitive's attributes");
     const auto a = std::size_t(it->second);  // in range: check_document ran
     auto& accessor = doc.accessors[a];
     const draco::PointAttribute* att = pc->GetAttributeByUniqueId(std::uint32_t(id.Get<int>()));
@@ -157,23 +184,27 @@ void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
                   std::to_string(id.Get<int>()));
     const int components = component_count(accessor.type);
     if (att->num_components() != components)
-      throw Error(ext_where + ": attribute " + name + " has " + std::to_string(att->num_components()) +
-                  " components in the Draco data but " + std::to_string(components) + " in " +
-                  index_name("accessors", a));
+      throw Error(ext_where + ": attribute " + name + " has " +
+                  std::to_string(att->num_components()) + " components in the Draco data but " +
+                  std::to_string(components) + " in " + index_name("accessors", a));
     AccessorData d;
     d.component_type = accessor.componentType;
     d.type = accessor.type;
     d.normalized = accessor.normalized;
     std::uint64_t bytes = 0;
     if (!mul_add(points, d.element_size(), decoded_bytes, bytes) || bytes > options.max_bytes)
-      throw Error(ext_where + ": decoded data exceeds the limit of " + std::to_string(options.max_bytes) + " bytes");
+      throw Error(
+          ErrorKind::budget, {"", ext_where},
+          "decoded data exceeds the limit of " + std::to_string(options.max_bytes) + " bytes",
+          Limit::bytes);
     decoded_bytes = bytes;
     if (!convert_attribute(*att, points, d))
-      throw Error(ext_where + ": attribute " + name + " cannot be converted to the component type of " +
-                  index_name("accessors", a));
+      throw Error(ext_where + ": attribute " + name +
+                  " cannot be converted to the component type of " + index_name("accessors", a));
     if (accessor.count != points && options.warn)
       options.warn(ext_where + ": " + index_name("accessors", a) + " declares " +
-                   std::to_string(accessor.count) + " elements, Draco decoded " + std::to_string(points));
+                   std::to_string(accessor.count) + " elements, Draco decoded " +
+                   std::to_string(points));
     accessor.count = points;
     scene.data[a] = std::move(d);
   }
@@ -193,7 +224,10 @@ void decode_draco_primitive(Scene& scene, tinygltf::Primitive& primitive,
     }
     std::uint64_t bytes = 0;
     if (!mul_add(index_count, d.element_size(), decoded_bytes, bytes) || bytes > options.max_bytes)
-      throw Error(ext_where + ": decoded data exceeds the limit of " + std::to_string(options.max_bytes) + " bytes");
+      throw Error(
+          ErrorKind::budget, {"", ext_where},
+          "decoded data exceeds the limit of " + std::to_string(options.max_bytes) + " bytes",
+          Limit::bytes);
     decoded_bytes = bytes;
     fill_indices(*pc, mesh, d);
     if (primitive.indices >= 0) {
@@ -222,23 +256,41 @@ draco::GeometryAttribute::Type draco_type(const std::string& name) {
 
 bool draco_data_type(int component_type, draco::DataType& out) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: out = draco::DT_FLOAT32; return true;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: out = draco::DT_INT8; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out = draco::DT_UINT8; return true;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: out = draco::DT_INT16; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: out = draco::DT_UINT16; return true;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: out = draco::DT_UINT32; return true;
-    default: return false;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      out = draco::DT_FLOAT32;
+      return true;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      out = draco::DT_INT8;
+      return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      out = draco::DT_UINT8;
+      return true;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      out = draco::DT_INT16;
+      return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      out = draco::DT_UINT16;
+      return true;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      out = draco::DT_UINT32;
+      return true;
+    default:
+      return false;
   }
 }
 
 int configured_bits(draco::GeometryAttribute::Type type, const DracoOptions& o) {
   switch (type) {
-    case draco::GeometryAttribute::POSITION: return o.position_bits;
-    case draco::GeometryAttribute::NORMAL: return o.normal_bits;
-    case draco::GeometryAttribute::TEX_COORD: return o.texcoord_bits;
-    case draco::GeometryAttribute::COLOR: return o.color_bits;
-    default: return o.generic_bits;
+    case draco::GeometryAttribute::POSITION:
+      return o.position_bits;
+    case draco::GeometryAttribute::NORMAL:
+      return o.normal_bits;
+    case draco::GeometryAttribute::TEX_COORD:
+      return o.texcoord_bits;
+    case draco::GeometryAttribute::COLOR:
+      return o.color_bits;
+    default:
+      return o.generic_bits;
   }
 }
 
@@ -259,7 +311,8 @@ int auto_bits(const AccessorData& d, bool normal, double precision) {
     }
   double range = 0;
   for (int c = 0; c < n; ++c) range = std::max(range, hi[c] - lo[c]);
-  const double steps = normal ? 2.5 / precision : range / (2 * precision * std::max(magnitude, 1e-30)) + 1;
+  const double steps =
+      normal ? 2.5 / precision : range / (2 * precision * std::max(magnitude, 1e-30)) + 1;
   const int bits = int(std::ceil(std::log2(std::max(steps, 2.0))));
   return std::clamp(bits, 8, 30);
 }
@@ -292,7 +345,8 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
   for (const auto& input : attributes) {
     const AccessorData& d = *input.data;
     draco::DataType dt;
-    if (!draco_data_type(d.component_type, dt)) return skip("attribute " + input.name + " has an unsupported component type");
+    if (!draco_data_type(d.component_type, dt))
+      return skip("attribute " + input.name + " has an unsupported component type");
     if (d.components() > 4) return skip("attribute " + input.name + " is a matrix");
     if (d.count != points) return skip("attribute " + input.name + " has a different count");
     if (d.component_type == TINYGLTF_COMPONENT_TYPE_FLOAT) {
@@ -302,11 +356,13 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
       for (std::size_t k = 0; k < d.bytes.size() / 4; ++k) {
         float v;
         std::memcpy(&v, d.bytes.data() + 4 * k, 4);
-        if (!std::isfinite(v)) return skip("attribute " + input.name + " has values that are not finite");
+        if (!std::isfinite(v))
+          return skip("attribute " + input.name + " has values that are not finite");
         lo = std::min(lo, v);
         hi = std::max(hi, v);
       }
-      if (!std::isfinite(hi - lo)) return skip("attribute " + input.name + " spans more than float's range");
+      if (!std::isfinite(hi - lo))
+        return skip("attribute " + input.name + " spans more than float's range");
     }
     draco::GeometryAttribute ga;
     ga.Init(draco_type(input.name), nullptr, std::uint8_t(d.components()), dt, d.normalized,
@@ -340,7 +396,8 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
   in.Init(buffer.data(), buffer.size());
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&in);
-  if (!decoded.ok()) return skip("Draco cannot decode its own output: " + status_text(decoded.status()));
+  if (!decoded.ok())
+    return skip("Draco cannot decode its own output: " + status_text(decoded.status()));
   const draco::Mesh& back = *decoded.value();
   out.bytes.assign(reinterpret_cast<const std::uint8_t*>(buffer.data()),
                    reinterpret_cast<const std::uint8_t*>(buffer.data()) + buffer.size());
@@ -354,7 +411,8 @@ bool encode_draco_primitive(std::span<const DracoAttributeInput> attributes,
     d.component_type = attributes[k].data->component_type;
     d.type = attributes[k].data->type;
     d.normalized = attributes[k].data->normalized;
-    if (!convert_attribute(*att, back.num_points(), d)) return skip("cannot convert decoded " + attributes[k].name);
+    if (!convert_attribute(*att, back.num_points(), d))
+      return skip("cannot convert decoded " + attributes[k].name);
     out.attribute_ids.push_back(unique_id);
     out.decoded.push_back(std::move(d));
   }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <string_view>
@@ -11,30 +13,67 @@
 
 namespace curvify {
 
+namespace {
+std::string joined(const ErrorPlace& place, const std::string& detail) {
+  std::string text;
+  for (const std::string* part : {&place.file, &place.where, &detail})
+    if (!part->empty()) text += (text.empty() ? "" : ": ") + *part;
+  return text;
+}
+}  // namespace
+
+Error::Error(ErrorKind kind, ErrorPlace place, std::string detail, Limit limit)
+    : std::runtime_error(joined(place, detail)),
+      kind_(kind),
+      limit_(limit),
+      place_(std::move(place)),
+      detail_(std::move(detail)) {}
+
+namespace detail {
+void check_failed(const char* condition, const char* file, int line) {
+  std::fprintf(stderr, "curvify: internal error: CURVIFY_CHECK(%s) failed at %s:%d\n", condition,
+               file, line);
+  std::abort();
+}
+}  // namespace detail
+
 int component_count(int accessor_type) {
   switch (accessor_type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    case TINYGLTF_TYPE_MAT2:
+      return 4;
+    case TINYGLTF_TYPE_MAT3:
+      return 9;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
   }
 }
 
 int component_size(int component_type) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_INT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -75,21 +114,22 @@ std::string index_name(std::string_view kind, std::size_t i) {
 
 void check_element(const AccessorData& a, std::size_t i, int c) {
   if (i >= a.count || c < 0 || c >= a.components())
-    throw Error("AccessorData: element " + std::to_string(i) + " component " +
-                std::to_string(c) + " is out of range (count " + std::to_string(a.count) +
-                ", " + std::to_string(a.components()) + " components)");
+    throw Error("AccessorData: element " + std::to_string(i) + " component " + std::to_string(c) +
+                " is out of range (count " + std::to_string(a.count) + ", " +
+                std::to_string(a.components()) + " components)");
 }
 
 }  // namespace
 
 double AccessorData::get(std::size_t i, int c) const {
   check_element(*this, i, c);
-  const std::uint8_t* p =
-      bytes.data() + (i * std::size_t(components()) + std::size_t(c)) *
-                         std::size_t(component_size(component_type));
+  const std::uint8_t* p = bytes.data() + (i * std::size_t(components()) + std::size_t(c)) *
+                                             std::size_t(component_size(component_type));
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return load<double>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return load<float>(p);
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return load<double>(p);
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
       auto v = load<std::int8_t>(p);
       return normalized ? decode_normalized(v) : v;
@@ -114,7 +154,8 @@ double AccessorData::get(std::size_t i, int c) const {
       auto v = load<std::uint32_t>(p);
       return normalized ? decode_normalized(v) : v;
     }
-    default: throw Error("AccessorData: unknown component type " + std::to_string(component_type));
+    default:
+      throw Error("AccessorData: unknown component type " + std::to_string(component_type));
   }
 }
 
@@ -123,9 +164,15 @@ void AccessorData::set(std::size_t i, int c, double v) {
   std::uint8_t* p = bytes.data() + (i * std::size_t(components()) + std::size_t(c)) *
                                        std::size_t(component_size(component_type));
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: store(p, float(v)); break;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: store(p, v); break;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: store(p, encode_integer<std::int8_t>(v, normalized)); break;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      store(p, float(v));
+      break;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      store(p, v);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      store(p, encode_integer<std::int8_t>(v, normalized));
+      break;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
       store(p, encode_integer<std::uint8_t>(v, normalized));
       break;
@@ -135,17 +182,21 @@ void AccessorData::set(std::size_t i, int c, double v) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
       store(p, encode_integer<std::uint16_t>(v, normalized));
       break;
-    case TINYGLTF_COMPONENT_TYPE_INT: store(p, encode_integer<std::int32_t>(v, normalized)); break;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+      store(p, encode_integer<std::int32_t>(v, normalized));
+      break;
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
       store(p, encode_integer<std::uint32_t>(v, normalized));
       break;
-    default: throw Error("AccessorData: unknown component type " + std::to_string(component_type));
+    default:
+      throw Error("AccessorData: unknown component type " + std::to_string(component_type));
   }
 }
 
 AccessorData AccessorData::from_floats(int type, std::span<const float> values) {
   const int n = component_count(type);
-  if (n == 0) throw Error("AccessorData::from_floats: unknown accessor type " + std::to_string(type));
+  if (n == 0)
+    throw Error("AccessorData::from_floats: unknown accessor type " + std::to_string(type));
   if (values.size() % std::size_t(n) != 0)
     throw Error("AccessorData::from_floats: " + std::to_string(values.size()) +
                 " values are not a whole number of " + std::to_string(n) + "-component elements");
@@ -246,8 +297,7 @@ class RefChecker {
   const std::string& what_;
 };
 
-void check_node_forest(const tinygltf::Model& m, const std::string& what,
-                       const RefChecker& ref) {
+void check_node_forest(const tinygltf::Model& m, const std::string& what, const RefChecker& ref) {
   const std::size_t n = m.nodes.size();
   std::vector<int> parent(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
@@ -257,8 +307,9 @@ void check_node_forest(const tinygltf::Model& m, const std::string& what,
       if (std::size_t(child) == i)
         throw Error(what + ": " + where + ": node is its own child (cycle)");
       if (parent[std::size_t(child)] != -1)
-        throw Error(what + ": " + index_name("nodes", std::size_t(child)) + ": node has two parents (" +
-                    index_name("nodes", std::size_t(parent[std::size_t(child)])) + " and " + where + ")");
+        throw Error(
+            what + ": " + index_name("nodes", std::size_t(child)) + ": node has two parents (" +
+            index_name("nodes", std::size_t(parent[std::size_t(child)])) + " and " + where + ")");
       parent[std::size_t(child)] = int(i);
     }
   }
@@ -275,14 +326,16 @@ void check_node_forest(const tinygltf::Model& m, const std::string& what,
       // i is on the current walk and has a parent we already visited in it: a cycle. It is
       // listed parent to child from i, at most 16 nodes of it (a cycle may hold them all).
       std::vector<std::size_t> cycle;
-      for (std::size_t j = std::size_t(parent[i]); j != i; j = std::size_t(parent[j])) cycle.push_back(j);
+      for (std::size_t j = std::size_t(parent[i]); j != i; j = std::size_t(parent[j]))
+        cycle.push_back(j);
       std::reverse(cycle.begin(), cycle.end());
       std::string loop = index_name("nodes", i);
       const std::size_t shown = std::min<std::size_t>(cycle.size(), 16);
       for (std::size_t k = 0; k < shown; ++k) loop += " -> " + index_name("nodes", cycle[k]);
       loop += shown < cycle.size() ? " -> ... (" + std::to_string(cycle.size() + 1) + " nodes)"
                                    : " -> " + index_name("nodes", i);
-      throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" + loop + ")");
+      throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" + loop +
+                  ")");
     }
     for (std::size_t j = start; state[j] == 1; j = std::size_t(parent[j])) {
       state[j] = 2;
@@ -418,7 +471,8 @@ std::uint32_t max_index(const AccessorData& a) {
       for (std::size_t i = 0; i < a.count; ++i)
         best = std::max(best, load<std::uint32_t>(a.bytes.data() + 4 * i));
       break;
-    default: break;
+    default:
+      break;
   }
   return best;
 }
@@ -479,8 +533,8 @@ void check_scene(const Scene& scene, const std::string& what) {
                     " are not SCALAR unsigned integers");
       if (idx.count > 0 && max_index(idx) >= vertices)
         throw Error(where + ": index " + std::to_string(max_index(idx)) + " in " +
-                    index_name("accessors", std::size_t(p.indices)) + " is not below the vertex count " +
-                    std::to_string(vertices));
+                    index_name("accessors", std::size_t(p.indices)) +
+                    " is not below the vertex count " + std::to_string(vertices));
     }
   }
 }

@@ -7,7 +7,6 @@
 namespace curvify::refine_detail {
 
 RefineResult Refiner::output() {
-
   // Leaders' faces by origin, for the followers.
   const std::uint32_t n_origins = face_base_.back();
   convert_detail::HugeVector<std::uint32_t> start(n_origins + 1, 0);
@@ -74,11 +73,13 @@ RefineResult Refiner::output() {
       return id;
     };
     // Same orientation as the leader's original corners, or reversed?
-    const std::size_t lp = std::upper_bound(face_base_.begin(), face_base_.end(), fl.leader_origin) -
-                           face_base_.begin() - 1;
+    const std::size_t lp =
+        std::upper_bound(face_base_.begin(), face_base_.end(), fl.leader_origin) -
+        face_base_.begin() - 1;
     const std::size_t lt = std::size_t(fl.leader_origin - face_base_[lp]) * 3;
     std::uint32_t lv[3];
-    for (int k = 0; k < 3; ++k) lv[k] = wedge_vertex_[wedge_base_[lp] + patches_[lp].indices[lt + k]];
+    for (int k = 0; k < 3; ++k)
+      lv[k] = wedge_vertex_[wedge_base_[lp] + patches_[lp].indices[lt + k]];
     const std::uint32_t fv0 = corner_of[0][0], fv1 = corner_of[1][0];
     bool reversed = true;
     for (int k = 0; k < 3; ++k)
@@ -99,10 +100,13 @@ RefineResult Refiner::output() {
   // Grouped by the face they came from (counting sort on the origin): untouched faces come out
   // exactly as they were given, refined ones in place of their origin.
   const std::uint32_t n_faces = std::uint32_t(faces_.size());
-  auto origin_of = [&](std::uint32_t f) { return f < n_faces ? faces_[f].origin : out_origin[f - n_faces]; };
+  auto origin_of = [&](std::uint32_t f) {
+    return f < n_faces ? faces_[f].origin : out_origin[f - n_faces];
+  };
   auto corners_of = [&](std::uint32_t f) {
-    return f < n_faces ? std::array<std::uint32_t, 3>{faces_[f].w[0], faces_[f].w[1], faces_[f].w[2]}
-                       : out_w[f - n_faces];
+    return f < n_faces
+               ? std::array<std::uint32_t, 3>{faces_[f].w[0], faces_[f].w[1], faces_[f].w[2]}
+               : out_w[f - n_faces];
   };
   // Without followers the leaders' grouping is the output's.
   convert_detail::HugeVector<std::uint32_t> out_start, out_order;
@@ -127,7 +131,8 @@ RefineResult Refiner::output() {
   {
     std::vector<std::size_t> per_patch(patches_.size(), 0);
     for (std::size_t k = 0; k < new_wedges_.size(); ++k) {
-      wedge_patch[k] = patch_of_new(new_wedges_[k], wedge_patch);
+      wedge_patch[k] =
+          patch_of_new(new_wedges_[k], std::span<const std::uint32_t>(wedge_patch.data(), k));
       if (new_wedges_[k].vertex != kRemovedVertex) ++per_patch[wedge_patch[k]];
     }
     for (std::size_t p = 0; p < patches_.size(); ++p) {

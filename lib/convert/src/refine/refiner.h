@@ -65,9 +65,9 @@ namespace curvify::refine_detail {
 using convert_detail::DeviationContext;
 using convert_detail::edge_key;
 
-constexpr std::uint32_t kBoundary = UINT32_MAX;      // no face across the edge
-constexpr std::uint32_t kShared = UINT32_MAX - 1;    // see Refiner::shared_
-constexpr std::uint32_t kZero = UINT32_MAX - 2;      // a zero-length edge (repeated vertex)
+constexpr std::uint32_t kBoundary = UINT32_MAX;    // no face across the edge
+constexpr std::uint32_t kShared = UINT32_MAX - 1;  // see Refiner::shared_
+constexpr std::uint32_t kZero = UINT32_MAX - 2;    // a zero-length edge (repeated vertex)
 
 // split_across_first: "longer" means longer by this factor, squared (1: strictly longer; 4, i.e.
 // twice as long, still let the duplicated-triangle test mesh run away).
@@ -114,26 +114,29 @@ struct Face {
   std::uint32_t v[3];   // welded vertices
   std::uint32_t nb[3];  // across edge i = (v[i], v[i+1]): a face, kBoundary, kShared or kZero
   std::uint32_t origin;
-  float edge_s2[3];     // cached edge deviations (s2), valid when edge_state[i] != kUnknown
-  float dev_s2;         // the face's deviation when last measured
+  float edge_s2[3];  // cached edge deviations (s2), valid when edge_state[i] != kUnknown
+  float dev_s2;      // the face's deviation when last measured
   std::uint8_t edge_state[3];
   std::uint8_t queued, touched, dead;  // dead: removed by remove_vertex, its slot unused
-  std::uint8_t depth;  // splits since the input triangle, up to 255 (see process)
+  std::uint8_t depth;                  // splits since the input triangle, up to 255 (see process)
 };
 static_assert(sizeof(Face) == 64, "a face is one cache line");
 
 // A face with a welded vertex repeated (zero area by position; its edges are all shared).
-inline bool is_degenerate(const Face& f) { return f.v[0] == f.v[1] || f.v[1] == f.v[2] || f.v[0] == f.v[2]; }
+inline bool is_degenerate(const Face& f) {
+  return f.v[0] == f.v[1] || f.v[1] == f.v[2] || f.v[0] == f.v[2];
+}
 
 // The depth of the two halves of a split face (it stops at 255).
-inline std::uint8_t deeper(std::uint8_t depth) { return std::uint8_t(std::min(255, depth + 1)); }
+inline std::uint8_t deeper(std::uint8_t depth) {
+  return std::uint8_t(std::min(255, depth + 1));
+}
 
 class Refiner {
  public:
   // compact: remove_vertices after the refinement (Refine::compact).
   Refiner(std::span<const Patch> patches, const RefineParams& params, bool compact);
   RefineResult run();  // adaptive.cpp
-
 
  private:
   RefineResult output();  // output.cpp: the refined faces as patches of new vertices and indices
@@ -142,7 +145,7 @@ class Refiner {
     std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint, or
                                        // (origin, kInsideTriangle)
     std::uint32_t vertex;              // or kRemovedVertex
-    float t;  // the new vertex is parent_u + t (parent_v - parent_u)
+    float t;                           // the new vertex is parent_u + t (parent_v - parent_u)
   };
   struct WedgePair {
     std::uint32_t w_u, w_v, id;
@@ -162,8 +165,11 @@ class Refiner {
   // wedge's parents may be new wedges themselves, always earlier ones).
   std::uint32_t patch_of_new(const NewWedge& nw, std::span<const std::uint32_t> earlier) const {
     if (nw.parent_v == kInsideTriangle) return patch_of_origin(nw.parent_u);
-    return nw.parent_u < original_wedges_ ? patch_of(nw.parent_u)
-                                          : earlier[nw.parent_u - original_wedges_];
+    if (nw.parent_u < original_wedges_) return patch_of(nw.parent_u);
+    // The invariant whose breach once attributed wedges to the wrong patch (reads of freed
+    // accessors, nondeterministic output): a new parent is always an earlier new wedge.
+    CURVIFY_CHECK(nw.parent_u - original_wedges_ < earlier.size());
+    return earlier[nw.parent_u - original_wedges_];
   }
   // The corner wedges (global) of input triangle `origin`.
   std::array<std::uint32_t, 3> corners_of_origin(std::uint32_t origin) const {
@@ -230,7 +236,9 @@ class Refiner {
   // neighbours and vertices: the loops fetch a face kPrefetchFace visits ahead (prefetch_face)
   // and its neighbours and vertices kPrefetchAround ahead (prefetch_around). Forced inline: as
   // calls, the refinement loop ran about 20% slower (best of three, 533 ms against 435 ms).
-  [[gnu::always_inline]] void prefetch_face(std::uint32_t f) const { __builtin_prefetch(&faces_[f]); }
+  [[gnu::always_inline]] void prefetch_face(std::uint32_t f) const {
+    __builtin_prefetch(&faces_[f]);
+  }
   [[gnu::always_inline]] void prefetch_around(std::uint32_t f) const {
     const Face& x = faces_[f];
     for (int k = 0; k < 3; ++k) {
@@ -308,8 +316,8 @@ class Refiner {
   convert_detail::ChunkedArray<NewWedge> new_wedges_;
   convert_detail::ChunkedArray<Face> faces_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> shared_;  // edge -> faces
-  std::vector<WedgePair> wedges_seen_;  // scratch of one split
-  float split_t_ = 0.5f;                // the fraction of the current split, from its lower end
+  std::vector<WedgePair> wedges_seen_;                                    // scratch of one split
+  float split_t_ = 0.5f;  // the fraction of the current split, from its lower end
   // A triangle whose three welded vertices another face already has (a duplicate, or the
   // reversed copy of double-sided geometry) follows that face: it is not refined itself but
   // receives the same sub-triangles, with its own corner attributes and orientation.

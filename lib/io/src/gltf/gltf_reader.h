@@ -56,7 +56,11 @@ class GltfReader {
 
  private:
   [[noreturn]] void fail(const std::string& where, const std::string& why) const {
-    throw Error(what_ + ": " + where + (where.empty() ? "" : ": ") + why);
+    throw Error(ErrorKind::input, {what_, where}, why);
+  }
+  // A limit of ReadOptions::max_bytes reached: a budget error, for the tool to advise on.
+  [[noreturn]] void fail_over_budget(const std::string& where, const std::string& why) const {
+    throw Error(ErrorKind::budget, {what_, where}, why, Limit::bytes);
   }
   void warn(const std::string& message) const {
     if (options_.warn) options_.warn(what_ + ": " + message);
@@ -67,15 +71,15 @@ class GltfReader {
   }
   void charge_external(std::uint64_t bytes, const std::string& where) {
     if (bytes > options_.max_bytes || external_bytes_ > options_.max_bytes - bytes)
-      fail(where,
-           "external data exceeds the limit of " + std::to_string(options_.max_bytes) + " bytes");
+      fail_over_budget(where, "external data exceeds the limit of " +
+                                  std::to_string(options_.max_bytes) + " bytes");
     external_bytes_ += bytes;
   }
   void charge_decoded(std::uint64_t count, std::uint64_t element, const std::string& where) {
     std::uint64_t total = 0;
     if (!mul_add(count, element, decoded_bytes_, total) || total > options_.max_bytes)
-      fail(where, "decoded data would exceed the limit of " + std::to_string(options_.max_bytes) +
-                      " bytes");
+      fail_over_budget(where, "decoded data would exceed the limit of " +
+                                  std::to_string(options_.max_bytes) + " bytes");
     decoded_bytes_ = total;
   }
 

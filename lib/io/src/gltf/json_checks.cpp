@@ -228,8 +228,8 @@ void GltfReader::prepare_buffers(json& root) {
     const std::uint64_t length = b["byteLength"].get<std::uint64_t>();
     if (length == 0) fail(where, "byteLength is 0 (a buffer holds at least one byte)");
     if (length > options_.max_bytes)
-      fail(where, "byteLength " + std::to_string(length) + " exceeds the limit of " +
-                      std::to_string(options_.max_bytes));
+      fail_over_budget(where, "byteLength " + std::to_string(length) + " exceeds the limit of " +
+                                  std::to_string(options_.max_bytes));
     lengths.push_back(length);
     std::span<const std::uint8_t> bytes;
     if (!b.contains("uri")) {

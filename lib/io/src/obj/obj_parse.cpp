@@ -348,7 +348,8 @@ void ObjReader::check_decoded_size() {
   // POSITION + NORMAL + COLOR_0 (12 bytes each) + TEXCOORD_0 (8) per vertex, 4 per index.
   const std::uint64_t bytes = decoded_vertices_ * 44 + decoded_indices_ * 4;
   if (bytes > options_.max_bytes || decoded_vertices_ >= no_index) {
-    fail("decoded geometry exceeds the limit of " + std::to_string(options_.max_bytes) + " bytes");
+    fail_over_budget("decoded geometry exceeds the limit of " + std::to_string(options_.max_bytes) +
+                     " bytes");
   }
 }
 
@@ -359,9 +360,9 @@ void ObjReader::add_face() {
     return;
   }
   if (n > max_polygon_corners_) {
-    fail("face with " + std::to_string(n) + " vertices exceeds the limit of " +
-         std::to_string(max_polygon_corners_) + " (from the " + std::to_string(options_.max_bytes) +
-         "-byte limit)");
+    fail_over_budget("face with " + std::to_string(n) + " vertices exceeds the limit of " +
+                     std::to_string(max_polygon_corners_) + " (from the " +
+                     std::to_string(options_.max_bytes) + "-byte limit)");
   }
   const std::size_t p = primitive(TINYGLTF_MODE_TRIANGLES);
   PrimitiveBuilder& builder = primitives_[p];

@@ -217,7 +217,11 @@ class ObjReader {
 
  private:
   [[noreturn]] void fail(const std::string& message) const {
-    throw Error(name_ + ": line " + std::to_string(line_) + ": " + message);
+    throw Error(ErrorKind::input, {name_, "line " + std::to_string(line_)}, message);
+  }
+  // A limit of ReadOptions::max_bytes reached: a budget error, for the tool to advise on.
+  [[noreturn]] void fail_over_budget(const std::string& message) const {
+    throw Error(ErrorKind::budget, {name_, "line " + std::to_string(line_)}, message, Limit::bytes);
   }
   void warn(const std::string& message) const {
     if (options_.warn) options_.warn(message);

@@ -17,12 +17,58 @@
 
 namespace curvify {
 
+// What went wrong, as data: the tools turn kinds into exit codes and limits into the advice
+// that names their own flags (the library never names a command-line option).
+enum class ErrorKind {
+  input,   // the input is malformed, unsupported or inconsistent (the default)
+  budget,  // a limit was reached: see Error::limit()
+  io,      // the file system: a file missing, unreadable or unwritable
+};
+// The limit a budget error met.
+enum class Limit {
+  none,
+  triangles,  // the triangle cap (ConvertOptions::max_triangles)
+  memory,     // the cap that the memory budget implies (ConvertOptions::max_memory)
+  bytes,      // the bytes a file may have or decode to (ReadOptions::max_bytes)
+};
+// Where in the input: the file, and inside it the object or line. Either may be empty.
+struct ErrorPlace {
+  std::string file;   // "duck.gltf"
+  std::string where;  // "accessors[7]", "meshes[0].primitives[1]", "line 12"
+};
+
 // Every library error: one line that names the file and the place, e.g.
 // "duck.gltf: accessors[7]: count 4096 x stride 12 reads past bufferViews[2] (40960 bytes)".
+// what() is place.file, place.where and detail joined by ": ".
 class Error : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // A message that already carries its place as text.
+  explicit Error(const std::string& message, ErrorKind kind = ErrorKind::input)
+      : Error(kind, {}, message) {}
+  Error(ErrorKind kind, ErrorPlace place, std::string detail, Limit limit = Limit::none);
+
+  ErrorKind kind() const noexcept { return kind_; }
+  Limit limit() const noexcept { return limit_; }
+  const ErrorPlace& place() const noexcept { return place_; }
+  // The message without the place.
+  const std::string& detail() const noexcept { return detail_; }
+
+ private:
+  ErrorKind kind_;
+  Limit limit_;
+  ErrorPlace place_;
+  std::string detail_;
 };
+
+// Caller bugs (a broken precondition of the library, not bad input): aborts with the
+// condition and its place. Bad input throws Error instead.
+#define CURVIFY_CHECK(condition)                                                       \
+  do {                                                                                 \
+    if (!(condition)) ::curvify::detail::check_failed(#condition, __FILE__, __LINE__); \
+  } while (0)
+namespace detail {
+[[noreturn]] void check_failed(const char* condition, const char* file, int line);
+}
 
 // Receives one-line warnings ("duck.obj: line 12: material 'red' not found"); the library
 // never prints, the tools decide.
