@@ -13,9 +13,10 @@ packages=(
   libopenimageio-dev libopencv-core-dev openimageio-tools
   # headless and windowed OpenGL
   libegl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev xvfb xauth
-  # command line, formatting, threads; man pages from --help
-  libcli11-dev libfmt-dev libtbb-dev help2man
-  # tests and benchmarks (jq reads the reports in shell tests, as docs/pipelines.md shows);
+  # command line; man pages from --help
+  libcli11-dev help2man
+  # tests and benchmarks (jq reads the reports in shell tests, as docs/pipelines.md shows;
+  # libgmock-dev because GTest's CMake package in libgtest-dev names gmock's libraries);
   # chromium draws the web viewer (web/) headless in tests/web
   libgtest-dev libgmock-dev libbenchmark-dev jq chromium
 )

@@ -115,16 +115,6 @@ struct NodePose {
 
 bool is_curved(const Scene& scene) { return curved_space::is_curved(scene.document); }
 
-double animation_duration(const Scene& scene) {
-  double end = 0;
-  for (const tinygltf::Animation& a : scene.document.animations)
-    for (const tinygltf::AnimationSampler& s : a.samplers) {
-      const AccessorData& input = scene.accessor(s.input);
-      if (input.count > 0) end = std::max(end, input.get(input.count - 1, 0));
-    }
-  return end;
-}
-
 PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) {
   const tinygltf::Model& doc = scene.document;
   const std::string what = scene.source.empty() ? "scene" : scene.source.filename().string();

@@ -117,16 +117,6 @@ std::optional<Shading> parse_shading(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view shading_name(Shading s) {
-  switch (s) {
-    case Shading::lit: return "lit";
-    case Shading::unlit: return "unlit";
-    case Shading::normals: return "normals";
-    case Shading::depth: return "depth";
-  }
-  return "lit";
-}
-
 struct Renderer::Impl {
   const Scene& scene;
   CurvedShader opaque, masked;  // without and with `discard` (alphaMode MASK)

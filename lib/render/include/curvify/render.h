@@ -87,9 +87,6 @@ struct PosedScene {
 // _POSITION4D are skipped with a warning.
 PosedScene pose_scene(const Scene& scene, double time = 0, const WarningSink& warn = {});
 
-// The smallest time after which no animation changes (0 without animations).
-double animation_duration(const Scene& scene);
-
 // ---------------------------------------------------------------------------------------------
 // Cameras
 
@@ -169,9 +166,8 @@ class HeadlessContext {
 // What a fragment shows: lit (Blinn-Phong with curved attenuation), unlit (base colour),
 // normals (camera-space normal as colour) or depth (grey from 1 at the eye to 0 at the far plane).
 enum class Shading { lit, unlit, normals, depth };
-// "lit", "unlit", "normals", "depth" <-> Shading; nullopt for any other name.
+// "lit", "unlit", "normals", "depth" -> Shading; nullopt for any other name.
 std::optional<Shading> parse_shading(std::string_view name);
-std::string_view shading_name(Shading s);
 
 // How lit colour becomes the frame's colour (docs/viewer.md, "Exposure and tone mapping").
 // linear: radiance times the exposure (measurements, EXR); aces_filmic: the exposed radiance
