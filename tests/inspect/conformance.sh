@@ -2,7 +2,8 @@
 # The conformance sweep (issue 15): every model of the test data, every variant (tests/data:
 # every .gltf/.glb under glTF-Sample-Assets/, every .obj under obj/), and the feature scenes
 # of curvify-samples --features (.glb and .gltf), each converted with default options into
-# hyperbolic, elliptic and spherical space. For every conversion:
+# hyperbolic, elliptic and spherical space, and once more into hyperbolic space with Draco
+# compression (--draco, its default quantization). For every conversion:
 #   - it succeeds (the batch report says "ok");
 #   - a second run writes byte-identical files;
 #   - curvify-inspect passes on the output;
@@ -66,15 +67,18 @@ for root in "${roots[@]}"; do
   [ "$n" -gt 0 ] || fail "no models under $root"
   count=$((count + n))
 done
-echo "conformance: $count inputs x 3 geometries, each converted twice"
+echo "conformance: $count inputs x 3 geometries (and hyperbolic with Draco), each converted twice"
 
 # Converts each root in GEOMETRY into OUT/<label>/..., one batch a root; records per input
 # whether it converted (report status) in $work/status-GEOMETRY.
+# GEOMETRY+draco: the same with --draco.
 convert_all() {
   local geometry=$1 out=$2
+  local flags=(--geometry "${geometry%+draco}")
+  [[ $geometry == *+draco ]] && flags+=(--draco)
   for i in "${!roots[@]}"; do
     local report="$out/${labels[$i]}.report.json"
-    "$curvify" "${roots[$i]}" -o "$out/${labels[$i]}" --geometry "$geometry" --quiet \
+    "$curvify" "${roots[$i]}" -o "$out/${labels[$i]}" "${flags[@]}" --quiet \
       --report "$report" >"$out/${labels[$i]}.log" 2>&1
     if [ ! -s "$report" ]; then
       fail "$geometry: curvify ${roots[$i]} wrote no report: $(head -c 300 "$out/${labels[$i]}.log")"
@@ -82,7 +86,7 @@ convert_all() {
   done
 }
 
-for geometry in hyperbolic elliptic spherical; do
+for geometry in hyperbolic elliptic spherical hyperbolic+draco; do
   for run in 1 2; do
     mkdir -p "$work/run$run/$geometry"
     convert_all "$geometry" "$work/run$run/$geometry"
