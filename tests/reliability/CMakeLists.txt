@@ -28,7 +28,7 @@ curvify_test_paths(curvify_cli_checks)
 
 # The converter's command line under faults, one CTest test a case (cli_faults_test.sh): kill -9
 # mid-write, a read-only output folder, a full disk (1 MiB tmpfs), missing inputs, batch
-# reports, SIGINT and SIGTERM during a batch (and a second one). Exit code 77 = skipped, with
+# reports, SIGINT, SIGTERM and SIGHUP during a batch (and a second one). Exit code 77 = skipped, with
 # the reason.
 if(TARGET curvify)
   foreach(case kill9 unwritable full_disk missing_input batch_report sigint sigterm sighup

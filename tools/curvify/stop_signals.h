@@ -7,7 +7,7 @@
 
 namespace curvify::tool {
 
-// Blocks SIGINT and SIGTERM in the calling thread and in the threads it creates afterwards.
+// Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and in the threads it creates afterwards.
 // Call it first in main, before any thread exists; until a StopWatcher runs, the signals wait.
 void block_stop_signals();
 
@@ -23,7 +23,7 @@ class StopWatcher {
   StopWatcher& operator=(const StopWatcher&) = delete;
 };
 
-// "SIGINT", "SIGTERM".
+// "SIGINT", "SIGTERM", "SIGHUP".
 const char* stop_signal_name(int signo);
 
 }  // namespace curvify::tool
