@@ -289,16 +289,15 @@ std::string memory_limit_text(std::uint64_t max_memory) {
          " bytes allows at " + std::to_string(kBytesPerOutputTriangle) + " bytes a triangle";
 }
 
-// A refinement that met the triangle cap (Limit::triangles), when the cap came from the memory
-// budget: the same error, as the memory budget's.
-[[noreturn]] void rethrow_for_memory(const Error& e, std::uint64_t max_memory) {
+// A refinement that met the triangle cap (Limit::triangles): the error names where the cap came
+// from, the triangle limit itself or the memory budget it was derived from.
+[[noreturn]] void rethrow_naming_the_cap(const Error& e, bool memory_bound,
+                                         std::uint64_t max_memory) {
   if (e.kind() != ErrorKind::budget || e.limit() != Limit::triangles) throw e;
-  std::string detail = e.detail();
-  const std::string cap = ", the triangle limit";
-  if (detail.size() >= cap.size() &&
-      detail.compare(detail.size() - cap.size(), cap.size(), cap) == 0)
-    detail.resize(detail.size() - cap.size());
-  throw Error(ErrorKind::budget, e.place(), detail + " (" + memory_limit_text(max_memory) + ")",
+  if (!memory_bound)
+    throw Error(ErrorKind::budget, e.place(), e.detail() + ", the triangle limit",
+                Limit::triangles);
+  throw Error(ErrorKind::budget, e.place(), e.detail() + " (" + memory_limit_text(max_memory) + ")",
               Limit::memory);
 }
 
@@ -339,8 +338,7 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
   try {
     convert_meshes(c);
   } catch (const Error& e) {
-    if (!memory_bound) throw;
-    rethrow_for_memory(e, requested.max_memory);
+    rethrow_naming_the_cap(e, memory_bound, requested.max_memory);
   }
   convert_skins(c);
   convert_animations(c);

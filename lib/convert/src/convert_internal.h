@@ -227,7 +227,7 @@ inline DeviationMeasure deviation_measure(const RefineParams& p) {
 }
 
 // The error of a refinement that would pass RefineParams::max_triangles: "<what> needs more than
-// <limit> <unit>, the triangle limit", a budget error of Limit::triangles.
+// <limit> <unit>", a budget error of Limit::triangles (convert_scene names the cap's origin).
 [[noreturn]] void throw_over_triangle_budget(const std::string& what, std::size_t limit,
                                              const char* unit);
 

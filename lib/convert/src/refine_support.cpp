@@ -7,10 +7,8 @@ namespace curvify {
 namespace convert_detail {
 
 void throw_over_triangle_budget(const std::string& what, std::size_t limit, const char* unit) {
-  throw Error(
-      ErrorKind::budget, {},
-      what + " needs more than " + std::to_string(limit) + " " + unit + ", the triangle limit",
-      Limit::triangles);
+  throw Error(ErrorKind::budget, {},
+              what + " needs more than " + std::to_string(limit) + " " + unit, Limit::triangles);
 }
 
 }  // namespace convert_detail
