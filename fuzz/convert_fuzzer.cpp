@@ -13,11 +13,12 @@ namespace curvify::fuzz {
 
 int convert_one(const std::uint8_t* data, std::size_t size) {
   std::size_t first = 0;
-  while (first < size && (data[first] == ' ' || data[first] == '\n' || data[first] == '\r' ||
-                          data[first] == '\t'))
+  while (first < size &&
+         (data[first] == ' ' || data[first] == '\n' || data[first] == '\r' || data[first] == '\t'))
     ++first;
-  const bool gltf = (first < size && data[first] == '{') ||
-                    (size >= 4 && data[0] == 'g' && data[1] == 'l' && data[2] == 'T' && data[3] == 'F');
+  const bool gltf =
+      (first < size && data[first] == '{') ||
+      (size >= 4 && data[0] == 'g' && data[1] == 'l' && data[2] == 'T' && data[3] == 'F');
   auto& ws = fuzz::Workspace::get();
   const auto file = ws.put(gltf ? "in.gltf" : "in.obj", {data, size});
   Scene scene;

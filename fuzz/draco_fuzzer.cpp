@@ -25,11 +25,18 @@ struct Attribute {
 const std::vector<std::vector<Attribute>> kLayouts = {
     {{"NORMAL", 5126, "VEC3"}, {"POSITION", 5126, "VEC3"}},
     {{"NORMAL", 5126, "VEC3"}, {"POSITION", 5126, "VEC3"}, {"TEXCOORD_0", 5126, "VEC2"}},
-    {{"JOINTS_0", 5123, "VEC4"}, {"NORMAL", 5126, "VEC3"}, {"POSITION", 5126, "VEC3"},
+    {{"JOINTS_0", 5123, "VEC4"},
+     {"NORMAL", 5126, "VEC3"},
+     {"POSITION", 5126, "VEC3"},
      {"WEIGHTS_0", 5126, "VEC4"}},
-    {{"JOINTS_0", 5123, "VEC4"}, {"NORMAL", 5126, "VEC3"}, {"POSITION", 5126, "VEC3"},
-     {"TEXCOORD_0", 5126, "VEC2"}, {"WEIGHTS_0", 5126, "VEC4"}},
-    {{"TEXCOORD_0", 5126, "VEC2"}, {"NORMAL", 5126, "VEC3"}, {"TANGENT", 5126, "VEC4"},
+    {{"JOINTS_0", 5123, "VEC4"},
+     {"NORMAL", 5126, "VEC3"},
+     {"POSITION", 5126, "VEC3"},
+     {"TEXCOORD_0", 5126, "VEC2"},
+     {"WEIGHTS_0", 5126, "VEC4"}},
+    {{"TEXCOORD_0", 5126, "VEC2"},
+     {"NORMAL", 5126, "VEC3"},
+     {"TANGENT", 5126, "VEC4"},
      {"POSITION", 5126, "VEC3"}},
 };
 const int kIndexTypes[] = {5121, 5123, 5125};
@@ -47,7 +54,8 @@ std::vector<std::uint8_t> draco_glb(const std::uint8_t* data, std::size_t size) 
   const unsigned selector = data[0];
   const auto& layout = kLayouts[selector % kLayouts.size()];
   const int index_type = kIndexTypes[(selector / kLayouts.size()) % 3];
-  std::vector<std::uint8_t> payload(std::max<std::size_t>(size - 1, 1), 0);  // a buffer holds >= 1 byte
+  std::vector<std::uint8_t> payload(std::max<std::size_t>(size - 1, 1),
+                                    0);  // a buffer holds >= 1 byte
   if (size > 1) std::memcpy(payload.data(), data + 1, size - 1);
 
   json attributes = json::object(), draco_attributes = json::object();
@@ -55,7 +63,8 @@ std::vector<std::uint8_t> draco_glb(const std::uint8_t* data, std::size_t size) 
   for (std::size_t i = 0; i < layout.size(); ++i) {
     attributes[layout[i].name] = i;
     draco_attributes[layout[i].name] = i;
-    accessors.push_back({{"componentType", layout[i].component_type}, {"count", 1}, {"type", layout[i].type}});
+    accessors.push_back(
+        {{"componentType", layout[i].component_type}, {"count", 1}, {"type", layout[i].type}});
   }
   accessors.push_back({{"componentType", index_type}, {"count", 3}, {"type", "SCALAR"}});
   json doc = {
@@ -70,7 +79,8 @@ std::vector<std::uint8_t> draco_glb(const std::uint8_t* data, std::size_t size) 
           {{{"attributes", attributes},
             {"indices", layout.size()},
             {"extensions",
-             {{"KHR_draco_mesh_compression", {{"bufferView", 0}, {"attributes", draco_attributes}}}}}}}}}}},
+             {{"KHR_draco_mesh_compression",
+               {{"bufferView", 0}, {"attributes", draco_attributes}}}}}}}}}}},
       {"accessors", accessors},
       {"bufferViews", {{{"buffer", 0}, {"byteLength", payload.size()}}}},
       {"buffers", {{{"byteLength", payload.size()}}}},

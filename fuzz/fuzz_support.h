@@ -116,7 +116,7 @@ struct Finding : std::logic_error {
 #ifdef CURVIFY_FUZZ_IN_TESTS
 #define CURVIFY_FUZZ_ENTRY(function)
 #else
-#define CURVIFY_FUZZ_ENTRY(function)                                                    \
+#define CURVIFY_FUZZ_ENTRY(function)                                                  \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
     return curvify::fuzz::function(data, size);                                       \
   }
@@ -136,7 +136,8 @@ bool run_checked(F&& f) {
       finding("an Error message that is not one line: '" + std::string(message) + "'");
     const std::string folder = Workspace::get().in().string() + "/in.";
     if (message.rfind(folder, 0) != 0 && message.rfind("in.", 0) != 0)
-      finding("an Error message that does not start with the file's name: '" + std::string(message) + "'");
+      finding("an Error message that does not start with the file's name: '" +
+              std::string(message) + "'");
     return false;
   } catch (const std::exception& e) {
     finding(std::string("an exception that is not curvify::Error escaped: ") + e.what());

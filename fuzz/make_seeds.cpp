@@ -45,14 +45,16 @@ std::string base64(const std::string& bytes) {
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
     const std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16 |
-                            std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 | std::uint8_t(bytes[i + 2]);
+                            std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 |
+                            std::uint8_t(bytes[i + 2]);
     for (int k = 3; k >= 0; --k) out.push_back(t[(v >> (6 * k)) & 63]);
   }
   if (i + 1 == bytes.size()) {
     const std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16;
     out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
   } else if (i + 2 == bytes.size()) {
-    const std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16 | std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
+    const std::uint32_t v = std::uint32_t(std::uint8_t(bytes[i])) << 16 |
+                            std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
     out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
   }
   return out;
@@ -66,7 +68,9 @@ std::string seed_name(const fs::path& relative) {
   return s;
 }
 
-bool is_data_uri(const std::string& uri) { return uri.rfind("data:", 0) == 0; }
+bool is_data_uri(const std::string& uri) {
+  return uri.rfind("data:", 0) == 0;
+}
 
 // Must match kLayouts in draco_fuzzer.cpp (attribute names in Draco id order).
 const std::vector<std::vector<std::string>> kLayouts = {
@@ -78,10 +82,12 @@ const std::vector<std::vector<std::string>> kLayouts = {
 };
 
 // Every regular file under root, sorted, with the seed name it gets (prefix + its path).
-std::vector<std::pair<fs::path, std::string>> files_under(const fs::path& root, const std::string& prefix) {
+std::vector<std::pair<fs::path, std::string>> files_under(const fs::path& root,
+                                                          const std::string& prefix) {
   std::vector<std::pair<fs::path, std::string>> files;
   for (const auto& e : fs::recursive_directory_iterator(root))
-    if (e.is_regular_file()) files.push_back({e.path(), prefix + seed_name(e.path().lexically_relative(root))});
+    if (e.is_regular_file())
+      files.push_back({e.path(), prefix + seed_name(e.path().lexically_relative(root))});
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -113,7 +119,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "curvify_fuzz_seeds: %s is not a folder\n", assets.c_str());
     return 1;
   }
-  for (const char* t : {"gltf", "glb", "obj", "mtl", "draco", "convert"}) fs::create_directories(out / t);
+  for (const char* t : {"gltf", "glb", "obj", "mtl", "draco", "convert"})
+    fs::create_directories(out / t);
   const fs::path scenes = out / "feature-scenes";
   try {
     write_feature_scenes(scenes);
@@ -168,10 +175,13 @@ int main(int argc, char** argv) {
     // Draco payloads.
     for (const auto& mesh : j.value("meshes", json::array()))
       for (const auto& prim : mesh.value("primitives", json::array())) {
-        if (!prim.contains("extensions") || !prim["extensions"].contains("KHR_draco_mesh_compression")) continue;
+        if (!prim.contains("extensions") ||
+            !prim["extensions"].contains("KHR_draco_mesh_compression"))
+          continue;
         const json& d = prim["extensions"]["KHR_draco_mesh_compression"];
         std::vector<std::pair<int, std::string>> by_id;
-        for (auto it = d["attributes"].begin(); it != d["attributes"].end(); ++it) by_id.push_back({it.value().get<int>(), it.key()});
+        for (auto it = d["attributes"].begin(); it != d["attributes"].end(); ++it)
+          by_id.push_back({it.value().get<int>(), it.key()});
         std::sort(by_id.begin(), by_id.end());
         std::vector<std::string> names;
         for (const auto& [id, n] : by_id) names.push_back(n);
@@ -179,19 +189,23 @@ int main(int argc, char** argv) {
         if (layout == kLayouts.end()) continue;
         int index_kind = 1;  // UNSIGNED_SHORT
         if (prim.contains("indices")) {
-          const int ct = j["accessors"][prim["indices"].get<std::size_t>()].value("componentType", 5123);
+          const int ct =
+              j["accessors"][prim["indices"].get<std::size_t>()].value("componentType", 5123);
           index_kind = ct == 5121 ? 0 : ct == 5125 ? 2 : 1;
         }
         const json& view = j["bufferViews"][d["bufferView"].get<std::size_t>()];
         const std::string& buffer = buffers.at(view["buffer"].get<std::size_t>());
-        const std::size_t offset = view.value("byteOffset", std::size_t(0)), length = view["byteLength"];
+        const std::size_t offset = view.value("byteOffset", std::size_t(0)),
+                          length = view["byteLength"];
         if (offset + length > buffer.size()) continue;
-        const char selector = char(std::size_t(layout - kLayouts.begin()) + kLayouts.size() * std::size_t(index_kind));
+        const char selector = char(std::size_t(layout - kLayouts.begin()) +
+                                   kLayouts.size() * std::size_t(index_kind));
         keep(4, "draco", name + ".draco", selector + buffer.substr(offset, length));
       }
     // The .gltf with everything inlined.
     for (std::size_t i = 0; i < buffers.size(); ++i)
-      if (!buffers[i].empty()) j["buffers"][i]["uri"] = "data:application/octet-stream;base64," + base64(buffers[i]);
+      if (!buffers[i].empty())
+        j["buffers"][i]["uri"] = "data:application/octet-stream;base64," + base64(buffers[i]);
     if (j.contains("images"))
       for (auto& image : j["images"])
         if (image.contains("uri") && !is_data_uri(image["uri"].get<std::string>()))
@@ -199,7 +213,8 @@ int main(int argc, char** argv) {
     keep(0, "gltf", name, j.dump(1));
   }
   fs::remove_all(scenes, ec);
-  std::printf("curvify_fuzz_seeds: %d gltf, %d glb, %d obj, %d mtl, %d draco, %d convert seeds in %s\n",
-              counts[0], counts[1], counts[2], counts[3], counts[4], counts[5], out.c_str());
+  std::printf(
+      "curvify_fuzz_seeds: %d gltf, %d glb, %d obj, %d mtl, %d draco, %d convert seeds in %s\n",
+      counts[0], counts[1], counts[2], counts[3], counts[4], counts[5], out.c_str());
   return 0;
 }

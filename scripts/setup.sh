@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev
+  build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev clang-format
   # geometry and glTF
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libtinygltf-dev libdraco-dev
   nlohmann-json3-dev libstb-dev

@@ -10,7 +10,8 @@ Grid grid(Vec3 c, double size, int n) {
   Grid g;
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j <= n; ++j)
-      g.positions.push_back(c + Vec3{(i / double(n) - 0.5) * size, 0, (j / double(n) - 0.5) * size});
+      g.positions.push_back(c +
+                            Vec3{(i / double(n) - 0.5) * size, 0, (j / double(n) - 0.5) * size});
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const std::uint32_t a = std::uint32_t(i * (n + 1) + j), b = a + std::uint32_t(n + 1);
@@ -58,7 +59,8 @@ void add_box(Scene& s, Vec3 at, Vec3 h) {
   const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int a = 0; a < 3; ++a)
     for (int sign = -1; sign <= 1; sign += 2) {
-      const Vec3 nn = axes[a] * double(sign), u = axes[(a + 1) % 3], v = axes[(a + 2) % 3] * double(sign);
+      const Vec3 nn = axes[a] * double(sign), u = axes[(a + 1) % 3],
+                 v = axes[(a + 2) % 3] * double(sign);
       const double hn = a == 0 ? h.x : a == 1 ? h.y : h.z;
       const double hu = (a + 1) % 3 == 0 ? h.x : (a + 1) % 3 == 1 ? h.y : h.z;
       const double hv = (a + 2) % 3 == 0 ? h.x : (a + 2) % 3 == 1 ? h.y : h.z;

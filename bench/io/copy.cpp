@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
-    std::printf("read %.1f ms, write %.1f ms, total %.1f ms, peak RSS %.1f MiB\n", ms(t1 - t0), ms(t2 - t1),
-                ms(t2 - t0), double(usage.ru_maxrss) / 1024.0);
+    std::printf("read %.1f ms, write %.1f ms, total %.1f ms, peak RSS %.1f MiB\n", ms(t1 - t0),
+                ms(t2 - t1), ms(t2 - t0), double(usage.ru_maxrss) / 1024.0);
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       // A gently rolling surface, so that normals are not all equal.
       const float u = float(x) / (n - 1), v = float(y) / (n - 1);
       const float h = 0.05f * std::sin(12 * u) * std::cos(9 * v);
-      const float dx = 0.05f * 12 * std::cos(12 * u) * std::cos(9 * v), dy = -0.05f * 9 * std::sin(12 * u) * std::sin(9 * v);
+      const float dx = 0.05f * 12 * std::cos(12 * u) * std::cos(9 * v),
+                  dy = -0.05f * 9 * std::sin(12 * u) * std::sin(9 * v);
       const float len = std::sqrt(dx * dx + dy * dy + 1);
       positions.insert(positions.end(), {u, v, h});
       normals.insert(normals.end(), {-dx / len, -dy / len, 1 / len});
@@ -36,9 +37,12 @@ int main(int argc, char** argv) {
   curvify::Scene scene;
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
-  p.attributes["POSITION"] = scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
-  p.attributes["NORMAL"] = scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC3, normals));
-  p.attributes["TEXCOORD_0"] = scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uvs));
+  p.attributes["POSITION"] =
+      scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
+  p.attributes["NORMAL"] =
+      scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC3, normals));
+  p.attributes["TEXCOORD_0"] =
+      scene.add_accessor(curvify::AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uvs));
   p.indices = scene.add_accessor(curvify::AccessorData::from_indices(indices));
   tinygltf::Mesh mesh;
   mesh.name = "grid";

@@ -117,7 +117,8 @@ Scene euclidean_scene(std::size_t triangles) {
     s.document.scenes[0].nodes.push_back(int(s.document.nodes.size() - 1));
   }
   // Two point lights.
-  for (const auto& [x, y, z] : {std::array<double, 3>{-2, 3, 2}, std::array<double, 3>{3, 2.5, -2}}) {
+  for (const auto& [x, y, z] :
+       {std::array<double, 3>{-2, 3, 2}, std::array<double, 3>{3, 2.5, -2}}) {
     tinygltf::Light light;
     light.type = "point";
     light.color = {1, 1, 1};
@@ -147,16 +148,24 @@ int main(int argc, char** argv) {
   int width = 1920, height = 1080, frames = 6, warmup = 2, samples = 1;
   std::size_t triangles = 1'000'000;
   bool meter = true;
-  std::string save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
+  std::string
+      save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
   std::string write;  // --write PREFIX: writes the converted scenes as PREFIX<geometry>.glb
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--size")) std::sscanf(argv[i + 1], "%dx%d", &width, &height);
-    else if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--warmup")) warmup = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--samples")) samples = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--triangles")) triangles = std::size_t(std::atof(argv[i + 1]));
-    else if (!std::strcmp(argv[i], "--save")) save = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--write")) write = argv[i + 1];
+    if (!std::strcmp(argv[i], "--size"))
+      std::sscanf(argv[i + 1], "%dx%d", &width, &height);
+    else if (!std::strcmp(argv[i], "--frames"))
+      frames = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--warmup"))
+      warmup = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--samples"))
+      samples = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--triangles"))
+      triangles = std::size_t(std::atof(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--save"))
+      save = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--write"))
+      write = argv[i + 1];
     else if (!std::strcmp(argv[i], "--meter"))
       meter = std::atoi(argv[i + 1]) != 0;
   }
@@ -215,7 +224,8 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = cpu_seconds();
         const Image image = renderers[i]->render(posed[i], view, rs);
-        const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double dt =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double dc = cpu_seconds() - c0;
         checksum += image.rgba[image.rgba.size() / 2];
         if (k >= warmup) rows[i].seconds += dt / frames, rows[i].cpu += dc / frames;

@@ -78,7 +78,8 @@ const AssetList& assets() {
 
 fs::path output_dir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("curvify-convert-assets-" + std::to_string(::getpid()));
+    const fs::path d =
+        fs::temp_directory_path() / ("curvify-convert-assets-" + std::to_string(::getpid()));
     fs::create_directories(d);
     return d;
   }();
@@ -152,8 +153,9 @@ INSTANTIATE_TEST_SUITE_P(
                       Config{Geometry::hyperbolic, Placement::object, Refine::compact},
                       Config{Geometry::elliptic, Placement::world, Refine::compact}),
     [](const auto& info) {
-      const std::string mode =
-          info.param.refine == Refine::adaptive ? "" : "_" + std::string(refine_name(info.param.refine));
+      const std::string mode = info.param.refine == Refine::adaptive
+                                   ? ""
+                                   : "_" + std::string(refine_name(info.param.refine));
       return std::string(geometry_name(info.param.geometry)) + "_" +
              std::string(placement_name(info.param.placement)) + mode;
     });
@@ -204,8 +206,8 @@ TEST(ConvertAssetsDeterminism, SecondRunIsByteIdentical) {
 std::pair<int, std::string> validate_folder(const fs::path& dir, const std::string& name) {
   const fs::path script = fs::path(CURVIFY_SOURCE_DIR) / "scripts" / "validate.sh";
   const fs::path log = output_dir() / (name + ".log");
-  const std::string command = "bash '" + script.string() + "' '" + dir.string() + "' > '" +
-                              log.string() + "' 2>&1";
+  const std::string command =
+      "bash '" + script.string() + "' '" + dir.string() + "' > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream in(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1,
@@ -226,9 +228,9 @@ TEST(ConvertStructuresValidator, WrittenFilesReadBackAndValidate) {
         o.geometry = g;
         o.placement = placement;
         const ConvertReport report = convert_scene(scene, o);
-        const fs::path file = dir / (std::string(which ? "morph_" : "vehicle_") +
-                                     std::string(geometry_name(g)) + "_" +
-                                     std::string(placement_name(placement)) + ".glb");
+        const fs::path file =
+            dir / (std::string(which ? "morph_" : "vehicle_") + std::string(geometry_name(g)) +
+                   "_" + std::string(placement_name(placement)) + ".glb");
         write_scene(scene, file);
         const Scene back = read_scene(file);
         const CheckResult c = check_converted(back, report.tolerance);
@@ -268,8 +270,8 @@ TEST(ConvertAssetsValidator, ZeroValidatorErrors) {
     }
   }
   const fs::path log = output_dir() / "validator.log";
-  const std::string command = "bash '" + script.string() + "' '" + dir.string() + "' > '" +
-                              log.string() + "' 2>&1";
+  const std::string command =
+      "bash '" + script.string() + "' '" + dir.string() + "' > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(log);

@@ -24,18 +24,22 @@ namespace {
 tinygltf::Primitive make_primitive(Scene& s, const MeshSpec& m) {
   tinygltf::Primitive p;
   p.mode = m.mode;
-  p.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.positions));
+  p.attributes["POSITION"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.positions));
   if (!m.normals.empty())
-    p.attributes["NORMAL"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.normals));
+    p.attributes["NORMAL"] =
+        s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.normals));
   if (!m.texcoords.empty())
     p.attributes["TEXCOORD_0"] =
         s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, m.texcoords));
   if (!m.indices.empty()) p.indices = s.add_accessor(AccessorData::from_indices(m.indices));
   for (std::size_t t = 0; t < m.target_positions.size(); ++t) {
     auto& target = p.targets.emplace_back();
-    target["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_positions[t]));
+    target["POSITION"] =
+        s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_positions[t]));
     if (t < m.target_normals.size() && !m.target_normals[t].empty())
-      target["NORMAL"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_normals[t]));
+      target["NORMAL"] =
+          s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_normals[t]));
   }
   return p;
 }
@@ -112,7 +116,8 @@ MeshSpec subdivided_box(Vec3 c, Vec3 size, int n) {
         }
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
-          const std::uint32_t q = base + std::uint32_t(i * (n + 1) + j), r = q + std::uint32_t(n + 1);
+          const std::uint32_t q = base + std::uint32_t(i * (n + 1) + j),
+                              r = q + std::uint32_t(n + 1);
           m.indices.insert(m.indices.end(), {q, r, r + 1, q, r + 1, q + 1});
         }
     }
@@ -241,9 +246,12 @@ Scene morphing_scene() {
     for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
       const std::uint32_t v = box.indices[i];
       m.indices.push_back(std::uint32_t(m.positions.size() / 3));
-      m.positions.insert(m.positions.end(), box.positions.begin() + v * 3, box.positions.begin() + v * 3 + 3);
-      m.normals.insert(m.normals.end(), box.normals.begin() + v * 3, box.normals.begin() + v * 3 + 3);
-      m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2, box.texcoords.begin() + v * 2 + 2);
+      m.positions.insert(m.positions.end(), box.positions.begin() + v * 3,
+                         box.positions.begin() + v * 3 + 3);
+      m.normals.insert(m.normals.end(), box.normals.begin() + v * 3,
+                       box.normals.begin() + v * 3 + 3);
+      m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2,
+                         box.texcoords.begin() + v * 2 + 2);
     }
   }
   for (MeshSpec& m : parts) {
@@ -253,8 +261,10 @@ Scene morphing_scene() {
       for (std::size_t v = 0; v < m.positions.size(); v += 3) {
         const Vec3 p{m.positions[v], m.positions[v + 1], m.positions[v + 2]};
         const Vec3 dp = position_delta(k).apply(p), dn = normal_delta(k).apply(p);
-        m.target_positions[k].insert(m.target_positions[k].end(), {float(dp.x), float(dp.y), float(dp.z)});
-        m.target_normals[k].insert(m.target_normals[k].end(), {float(dn.x), float(dn.y), float(dn.z)});
+        m.target_positions[k].insert(m.target_positions[k].end(),
+                                     {float(dp.x), float(dp.y), float(dp.z)});
+        m.target_normals[k].insert(m.target_normals[k].end(),
+                                   {float(dn.x), float(dn.y), float(dn.z)});
       }
   }
   const int mesh = add_mesh(s, parts[0]);
@@ -263,7 +273,8 @@ Scene morphing_scene() {
   add_node(s, mesh, {1, 0.5, 0}, axis_angle({0, 1, 1}, 0.7));
   tinygltf::Animation anim;
   tinygltf::AnimationSampler sampler;
-  sampler.input = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
+  sampler.input =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
   std::vector<float> weights(2 * kMorphTargets, 0.f);
   for (int k = 0; k < kMorphTargets; ++k) weights[kMorphTargets + k] = 1.f / (k + 1);
   sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, weights));
@@ -293,7 +304,9 @@ std::optional<Mat4> matrix_of(const tinygltf::Value& v) {
 Vec4 read4(const AccessorData& d, std::size_t i) {
   return {d.get(i, 0), d.get(i, 1), d.get(i, 2), d.get(i, 3)};
 }
-Vec3 read3(const AccessorData& d, std::size_t i) { return {d.get(i, 0), d.get(i, 1), d.get(i, 2)}; }
+Vec3 read3(const AccessorData& d, std::size_t i) {
+  return {d.get(i, 0), d.get(i, 1), d.get(i, 2)};
+}
 
 double max_abs(const Vec4& v) {
   return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)});
@@ -424,19 +437,24 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         fail(r, counts, "node", "nodes[" + std::to_string(i) + "] matrix is not an isometry");
     }
     if (node.matrix.size() == 16 ||
-        (node.scale.size() == 3 && !(node.scale[0] == 1 && node.scale[1] == 1 && node.scale[2] == 1)))
+        (node.scale.size() == 3 &&
+         !(node.scale[0] == 1 && node.scale[1] == 1 && node.scale[2] == 1)))
       fail(r, counts, "node", "nodes[" + std::to_string(i) + "] still has scale or a matrix");
     if (!world) {
       Vec3 t;
       Quat q;
-      if (node.translation.size() == 3) t = {node.translation[0], node.translation[1], node.translation[2]};
-      if (node.rotation.size() == 4) q = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
+      if (node.translation.size() == 3)
+        t = {node.translation[0], node.translation[1], node.translation[2]};
+      if (node.rotation.size() == 4)
+        q = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
       const Mat4 expect = (translation(g, exp_map(g, t / R)) * rotation(q)).m;
       double err = 0, big = 1;
       for (int k = 0; k < 16; ++k)
-        err = std::max(err, std::abs(expect.m[k] - local_c.m[k])), big = std::max(big, std::abs(expect.m[k]));
+        err = std::max(err, std::abs(expect.m[k] - local_c.m[k])),
+        big = std::max(big, std::abs(expect.m[k]));
       if (err > 1e-12 * big)
-        fail(r, counts, "node", "nodes[" + std::to_string(i) + "] matrix is not T(exp(t/R)) Rot(r)");
+        fail(r, counts, "node",
+             "nodes[" + std::to_string(i) + "] matrix is not T(exp(t/R)) Rot(r)");
     }
     const Mat4 local_e = local_matrix(node);
     if (parent[i] >= 0) {
@@ -473,7 +491,8 @@ CheckResult check_converted(const Scene& s, double tolerance) {
     const auto& prims = doc.meshes[mi].primitives;
     for (std::size_t pi = 0; pi < prims.size(); ++pi) {
       const auto& p = prims[pi];
-      const std::string where = "meshes[" + std::to_string(mi) + "].primitives[" + std::to_string(pi) + "]";
+      const std::string where =
+          "meshes[" + std::to_string(mi) + "].primitives[" + std::to_string(pi) + "]";
       if (!p.attributes.count("POSITION")) continue;
       if (!p.attributes.count("_POSITION4D")) {
         fail(r, counts, "attribute", where + " has no _POSITION4D");
@@ -486,17 +505,24 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         fail(r, counts, "attribute", where + " _POSITION4D is not VEC4 float of POSITION's count");
         continue;
       }
-      const AccessorData* N = p.attributes.count("NORMAL") ? &s.accessor(p.attributes.at("NORMAL")) : nullptr;
-      const AccessorData* N4 = p.attributes.count("_NORMAL4D") ? &s.accessor(p.attributes.at("_NORMAL4D")) : nullptr;
-      const AccessorData* T = p.attributes.count("TANGENT") ? &s.accessor(p.attributes.at("TANGENT")) : nullptr;
-      const AccessorData* T4 = p.attributes.count("_TANGENT4D") ? &s.accessor(p.attributes.at("_TANGENT4D")) : nullptr;
+      const AccessorData* N =
+          p.attributes.count("NORMAL") ? &s.accessor(p.attributes.at("NORMAL")) : nullptr;
+      const AccessorData* N4 =
+          p.attributes.count("_NORMAL4D") ? &s.accessor(p.attributes.at("_NORMAL4D")) : nullptr;
+      const AccessorData* T =
+          p.attributes.count("TANGENT") ? &s.accessor(p.attributes.at("TANGENT")) : nullptr;
+      const AccessorData* T4 =
+          p.attributes.count("_TANGENT4D") ? &s.accessor(p.attributes.at("_TANGENT4D")) : nullptr;
       if (bool(N) != bool(N4)) fail(r, counts, "attribute", where + " NORMAL and _NORMAL4D differ");
-      if (bool(T) != bool(T4)) fail(r, counts, "attribute", where + " TANGENT and _TANGENT4D differ");
+      if (bool(T) != bool(T4))
+        fail(r, counts, "attribute", where + " TANGENT and _TANGENT4D differ");
       Mat4 F = Mat4::identity();
       if (auto e = p.extensions.find(kExt); e != p.extensions.end()) {
         const auto m = matrix_of(e->second.Get("frame"));
-        if (!m) fail(r, counts, "frame", where + " frame is not 16 numbers");
-        else F = *m;
+        if (!m)
+          fail(r, counts, "frame", where + " frame is not 16 numbers");
+        else
+          F = *m;
         double big = 1;
         for (double v : F.m) big = std::max(big, std::abs(v));
         if (check_isometry(g, Isometry{F}) > 1e-9 * big * big)
@@ -515,7 +541,8 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         if (g == Geometry::euclidean) inv = std::abs(p4.w - 1);
         if (g == Geometry::hyperbolic && !(p4.w > 0)) inv = 1;
         r.max_invariant_error = std::max(r.max_invariant_error, inv);
-        if (inv > 2e-6) fail(r, counts, "invariant", where + " vertex " + std::to_string(i) + " <p,p> != L");
+        if (inv > 2e-6)
+          fail(r, counts, "invariant", where + " vertex " + std::to_string(i) + " <p,p> != L");
         // The placement rule.
         const Vec3 x = (Mat4(W) * Vec4{P.get(i, 0), P.get(i, 1), P.get(i, 2), 1}).xyz();
         ideal_x[i] = x;
@@ -526,8 +553,9 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         const double err = distance(g, got, ideal) / (scale * scale);
         r.max_rule_error = std::max(r.max_rule_error, err);
         if (err > 2e-7)
-          fail(r, counts, "rule", where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
-                                      std::to_string(err));
+          fail(r, counts, "rule",
+               where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
+                   std::to_string(err));
         // Normals and tangents: unit, tangent at p, and the fallback's mapped by the
         // differential of the exponential map (kernel surface_normal / surface_tangent, which
         // the kernel tests check against finite differences).
@@ -551,14 +579,17 @@ CheckResult check_converted(const Scene& s, double tolerance) {
           const double ierr = std::max(std::abs(vv - 1), std::abs(pv)) / s2;
           r.max_invariant_error = std::max(r.max_invariant_error, ierr);
           if (ierr > 2e-5)
-            fail(r, counts, "invariant", where + (kind ? " tangent " : " normal ") + std::to_string(i) +
-                                             " not unit or not tangent");
-          const Vec4 expect = kind == 0 ? surface_normal(g, x / R, e).v : surface_tangent(g, x / R, e).v;
+            fail(r, counts, "invariant",
+                 where + (kind ? " tangent " : " normal ") + std::to_string(i) +
+                     " not unit or not tangent");
+          const Vec4 expect =
+              kind == 0 ? surface_normal(g, x / R, e).v : surface_tangent(g, x / R, e).v;
           const Vec4 have = CF * v;
           const double terr = max_abs(have - expect) / std::max(1.0, max_abs(expect));
           if (terr > 2e-5)
-            fail(r, counts, "normal rule", where + (kind ? " tangent " : " normal ") + std::to_string(i) +
-                                               " is not the mapped fallback by " + std::to_string(terr));
+            fail(r, counts, "normal rule",
+                 where + (kind ? " tangent " : " normal ") + std::to_string(i) +
+                     " is not the mapped fallback by " + std::to_string(terr));
         }
       }
       // Triangles and lines: the tolerance.
@@ -580,11 +611,13 @@ CheckResult check_converted(const Scene& s, double tolerance) {
       if (mode == 4) {
         for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
           const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
-          const double d = drawn_deviation(g, R, ideal_x[a], ideal_x[b], ideal_x[c], drawn[a], drawn[b], drawn[c]);
+          const double d = drawn_deviation(g, R, ideal_x[a], ideal_x[b], ideal_x[c], drawn[a],
+                                           drawn[b], drawn[c]);
           r.max_deviation = std::max(r.max_deviation, d);
           if (d > tolerance * (1 + 1e-6) + slack({a, b, c}))
-            fail(r, counts, "tolerance", where + " triangle " + std::to_string(t / 3) + " deviates " +
-                                             std::to_string(d) + " > " + std::to_string(tolerance));
+            fail(r, counts, "tolerance",
+                 where + " triangle " + std::to_string(t / 3) + " deviates " + std::to_string(d) +
+                     " > " + std::to_string(tolerance));
         }
       } else if (mode == 1 || mode == 2 || mode == 3) {
         std::vector<std::pair<std::uint32_t, std::uint32_t>> segs;

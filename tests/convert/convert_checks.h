@@ -15,9 +15,9 @@ namespace curvify::test {
 // --- building ---------------------------------------------------------------------------------
 
 struct MeshSpec {
-  std::vector<float> positions;  // xyz
-  std::vector<float> normals;    // empty or xyz
-  std::vector<float> texcoords;  // empty or uv
+  std::vector<float> positions;        // xyz
+  std::vector<float> normals;          // empty or xyz
+  std::vector<float> texcoords;        // empty or uv
   std::vector<std::uint32_t> indices;  // empty: non-indexed
   int mode = 4;
   // Morph targets: per target, POSITION deltas and (empty or) NORMAL deltas, xyz per vertex.
@@ -73,9 +73,9 @@ Scene morphing_scene();
 
 struct CheckResult {
   std::size_t vertices = 0, triangles = 0;
-  double max_rule_error = 0;    // curved units, the placement rule
+  double max_rule_error = 0;  // curved units, the placement rule
   double max_invariant_error = 0;
-  double max_deviation = 0;     // source units, recomputed
+  double max_deviation = 0;           // source units, recomputed
   std::vector<std::string> failures;  // human-readable, at most a few per kind
 };
 

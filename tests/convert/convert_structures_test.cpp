@@ -46,7 +46,9 @@ TEST(ConvertStructures, VehicleOfSeveralPrimitivesPerMeshMeetsTheFormat) {
   }
 }
 
-Vec3 element3(const AccessorData& d, std::size_t i) { return {d.get(i, 0), d.get(i, 1), d.get(i, 2)}; }
+Vec3 element3(const AccessorData& d, std::size_t i) {
+  return {d.get(i, 0), d.get(i, 1), d.get(i, 2)};
+}
 
 TEST(ConvertStructures, MorphTargetsFollowRefinement) {
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
@@ -74,8 +76,10 @@ TEST(ConvertStructures, MorphTargetsFollowRefinement) {
         ASSERT_EQ(dn.count, pos.count);
         for (std::size_t v = 0; v < pos.count; ++v, ++checked) {
           const Vec3 x = element3(pos, v);
-          EXPECT_LT(length(element3(dp, v) - position_delta(k).apply(x)), 2e-6) << "target " << k << " vertex " << v;
-          EXPECT_LT(length(element3(dn, v) - normal_delta(k).apply(x)), 2e-6) << "target " << k << " vertex " << v;
+          EXPECT_LT(length(element3(dp, v) - position_delta(k).apply(x)), 2e-6)
+              << "target " << k << " vertex " << v;
+          EXPECT_LT(length(element3(dn, v) - normal_delta(k).apply(x)), 2e-6)
+              << "target " << k << " vertex " << v;
         }
       }
     }
@@ -90,24 +94,27 @@ MeshSpec ball(Vec3 c, double r, int slices, int stacks) {
   for (int i = 0; i <= stacks; ++i)
     for (int j = 0; j <= slices; ++j) {
       const double theta = std::numbers::pi * i / stacks, phi = 2 * std::numbers::pi * j / slices;
-      const Vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      const Vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta),
+                   std::sin(theta) * std::sin(phi)};
       const Vec3 p = c + n * r;
       m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
       m.normals.insert(m.normals.end(), {float(n.x), float(n.y), float(n.z)});
     }
   for (int i = 0; i < stacks; ++i)
     for (int j = 0; j < slices; ++j) {
-      const std::uint32_t a = std::uint32_t(i * (slices + 1) + j), b = a + std::uint32_t(slices + 1);
+      const std::uint32_t a = std::uint32_t(i * (slices + 1) + j),
+                          b = a + std::uint32_t(slices + 1);
       if (i > 0) m.indices.insert(m.indices.end(), {a, a + 1, b});
       if (i < stacks - 1) m.indices.insert(m.indices.end(), {a + 1, b + 1, b});
     }
   return m;
 }
 
-// The worst angle (degrees) between a stored normal (F n4, in the node's frame) and the true normal of the ported surface, found by finite differences
-// of the exponential map alone: the metric-orthogonal complement, at exp(X), of the chords
-// exp(X + e u) - exp(X - e u) of two directions u in the flat surface. Also returns the worst
-// angle parallel transport (Eq. 30) of the same normal would have had.
+// The worst angle (degrees) between a stored normal (F n4, in the node's frame) and the true normal
+// of the ported surface, found by finite differences of the exponential map alone: the
+// metric-orthogonal complement, at exp(X), of the chords exp(X + e u) - exp(X - e u) of two
+// directions u in the flat surface. Also returns the worst angle parallel transport (Eq. 30) of the
+// same normal would have had.
 struct NormalAngles {
   double stored = 0, transported = 0;
   std::size_t vertices = 0;
@@ -128,7 +135,8 @@ NormalAngles normal_angles(const Scene& s) {
   for (const auto& mesh : s.document.meshes) {
     for (const auto& p : mesh.primitives) {
       Mat4 F = Mat4::identity();
-      if (auto e = p.extensions.find(std::string(curved_space::kExtension)); e != p.extensions.end())
+      if (auto e = p.extensions.find(std::string(curved_space::kExtension));
+          e != p.extensions.end())
         F = matrix(e->second.Get("frame"));
       const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
       const AccessorData& N = s.accessor(p.attributes.at("NORMAL"));
@@ -137,7 +145,8 @@ NormalAngles normal_angles(const Scene& s) {
         const Vec3 local{P.get(i, 0), P.get(i, 1), P.get(i, 2)};
         const Vec3 X = local / R;
         const Vec3 n = normalize(Vec3{N.get(i, 0), N.get(i, 1), N.get(i, 2)});
-        const Vec3 u = normalize(cross(n, std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})), v = cross(n, u);
+        const Vec3 u = normalize(cross(n, std::abs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0})),
+                   v = cross(n, u);
         const double e = 1e-6;
         const Vec4 du = exp_map(g, X + u * e).v - exp_map(g, X - u * e).v;
         Vec4 dv = exp_map(g, X + v * e).v - exp_map(g, X - v * e).v;
@@ -150,11 +159,13 @@ NormalAngles normal_angles(const Scene& s) {
           const double hu = metric_dot(g, have, du) / std::sqrt(metric_dot(g, du, du));
           const double hv = metric_dot(g, have, dv) / std::sqrt(metric_dot(g, dv, dv));
           const double hh = metric_dot(g, have, have);
-          return std::asin(std::min(1.0, std::sqrt(std::max(0.0, hu * hu + hv * hv) / hh))) * 180 / std::numbers::pi;
+          return std::asin(std::min(1.0, std::sqrt(std::max(0.0, hu * hu + hv * hv) / hh))) * 180 /
+                 std::numbers::pi;
         };
         const Vec4 stored = (F * Vec4{N4.get(i, 0), N4.get(i, 1), N4.get(i, 2), N4.get(i, 3)});
         out.stored = std::max(out.stored, angle_to_surface(stored));
-        out.transported = std::max(out.transported, angle_to_surface(transport_from_origin(g, x, n).v));
+        out.transported =
+            std::max(out.transported, angle_to_surface(transport_from_origin(g, x, n).v));
       }
     }
   }

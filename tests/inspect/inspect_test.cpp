@@ -8,8 +8,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "curvify/convert.h"
 #include "curvify/inspect.h"
@@ -48,7 +48,8 @@ TEST_P(InspectGeometry, ConvertedScenePasses) {
   const auto [g, placement] = GetParam();
   Scene scene = converted_lattice(g, placement);
   const InspectReport report = inspect_scene(scene);
-  for (const auto& c : report.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.worst << " " << c.max_error;
+  for (const auto& c : report.checks)
+    EXPECT_TRUE(c.passed) << c.name << ": " << c.worst << " " << c.max_error;
   EXPECT_EQ(report.geometry, g);
   EXPECT_DOUBLE_EQ(report.radius, 3.0);
   EXPECT_GT(check_named(report, "points_on_manifold").checked, 0u);
@@ -77,7 +78,8 @@ TEST_P(InspectGeometry, NodeMatrixThatIsNoIsometryFails) {
   const auto [g, placement] = GetParam();
   Scene scene = converted_lattice(g, placement);
   tinygltf::Node& node = scene.document.nodes.at(7);
-  tinygltf::Value::Object ext = node.extensions.at("CURVIFY_curved_space").Get<tinygltf::Value::Object>();
+  tinygltf::Value::Object ext =
+      node.extensions.at("CURVIFY_curved_space").Get<tinygltf::Value::Object>();
   tinygltf::Value::Array m = ext.at("matrix").Get<tinygltf::Value::Array>();
   m[0] = tinygltf::Value(m[0].GetNumberAsDouble() * 1.1);
   ext["matrix"] = tinygltf::Value(m);
@@ -133,7 +135,8 @@ TEST_P(InspectGeometry, FlippedNormalsFailTheDirectionCheck) {
 // (version 1's rule) fail it, and pass once the file says it is version 1. Object placement:
 // every primitive's normals are ported around its node's origin, so X = POSITION / R.
 TEST(Inspect, TransportedNormalsAreVersionOne) {
-  for (const Geometry g : {Geometry::euclidean, Geometry::elliptic, Geometry::spherical, Geometry::hyperbolic}) {
+  for (const Geometry g :
+       {Geometry::euclidean, Geometry::elliptic, Geometry::spherical, Geometry::hyperbolic}) {
     SCOPED_TRACE(geometry_name(g));
     Scene scene = converted_lattice(g, Placement::object);
     const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
@@ -142,20 +145,27 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     std::set<int> done;
     for (const auto& mesh : scene.document.meshes)
       for (const auto& prim : mesh.primitives) {
-        if (!prim.attributes.count("_NORMAL4D") || !done.insert(prim.attributes.at("_NORMAL4D")).second) continue;
+        if (!prim.attributes.count("_NORMAL4D") ||
+            !done.insert(prim.attributes.at("_NORMAL4D")).second)
+          continue;
         Isometry frame_inverse;
-        if (const auto e = prim.extensions.find("CURVIFY_curved_space"); e != prim.extensions.end()) {
+        if (const auto e = prim.extensions.find("CURVIFY_curved_space");
+            e != prim.extensions.end()) {
           Isometry f;
-          for (int i = 0; i < 16; ++i) f.m.m[std::size_t(i)] = e->second.Get("frame").Get(i).GetNumberAsDouble();
+          for (int i = 0; i < 16; ++i)
+            f.m.m[std::size_t(i)] = e->second.Get("frame").Get(i).GetNumberAsDouble();
           frame_inverse = inverse(g, f);
         }
         const AccessorData& P = scene.accessor(prim.attributes.at("POSITION"));
         const AccessorData& N = scene.accessor(prim.attributes.at("NORMAL"));
         AccessorData& n4 = scene.accessor(prim.attributes.at("_NORMAL4D"));
         for (std::size_t i = 0; i < n4.count; ++i) {
-          const Vec3 x{P.get(i, 0), P.get(i, 1), P.get(i, 2)}, n{N.get(i, 0), N.get(i, 1), N.get(i, 2)};
-          const Vec4 t = frame_inverse.m * transport_from_origin(g, exp_map(g, x / R), normalize(n)).v;
-          for (int c = 0; c < 4; ++c) n4.set(i, c, c == 0 ? t.x : c == 1 ? t.y : c == 2 ? t.z : t.w);
+          const Vec3 x{P.get(i, 0), P.get(i, 1), P.get(i, 2)},
+              n{N.get(i, 0), N.get(i, 1), N.get(i, 2)};
+          const Vec4 t =
+              frame_inverse.m * transport_from_origin(g, exp_map(g, x / R), normalize(n)).v;
+          for (int c = 0; c < 4; ++c)
+            n4.set(i, c, c == 0 ? t.x : c == 1 ? t.y : c == 2 ? t.z : t.w);
         }
       }
     EXPECT_EQ(check_named(inspect_scene(scene), "normal_rule").passed, g == Geometry::euclidean);
@@ -188,10 +198,11 @@ TEST_P(InspectGeometry, ClosedInputMeshesStayClosed) {
   EXPECT_GE(opened.max_error, 3.0) << "three edges lost their second triangle";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllGeometries, InspectGeometry,
-                         ::testing::Combine(::testing::Values(Geometry::euclidean, Geometry::elliptic,
-                                                              Geometry::spherical, Geometry::hyperbolic),
-                                            ::testing::Values(Placement::object, Placement::world)));
+INSTANTIATE_TEST_SUITE_P(
+    AllGeometries, InspectGeometry,
+    ::testing::Combine(::testing::Values(Geometry::euclidean, Geometry::elliptic,
+                                         Geometry::spherical, Geometry::hyperbolic),
+                       ::testing::Values(Placement::object, Placement::world)));
 
 TEST(Inspect, EuclideanFileIsNotCurved) {
   const Scene scene = samples::make_sample("lattice");
@@ -207,7 +218,8 @@ TEST(Inspect, DistortionOfATriangleAtTheOrigin) {
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     const float positions[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    prim.attributes["POSITION"] = scene.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
+    prim.attributes["POSITION"] =
+        scene.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
     tinygltf::Mesh mesh;
     mesh.primitives.push_back(prim);
     scene.document.meshes.push_back(mesh);
@@ -242,7 +254,8 @@ TEST(Inspect, DistortionOfATriangleAtTheOrigin) {
 }
 
 TEST(Inspect, JsonReport) {
-  const InspectReport report = inspect_scene(converted_lattice(Geometry::hyperbolic, Placement::object));
+  const InspectReport report =
+      inspect_scene(converted_lattice(Geometry::hyperbolic, Placement::object));
   const auto j = nlohmann::json::parse(report_to_json(report));
   EXPECT_EQ(j.at("geometry"), "hyperbolic");
   EXPECT_EQ(j.at("passed"), true);
@@ -261,7 +274,8 @@ class InspectTool : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
   int run(const std::string& args) {
-    const std::string command = std::string(CURVIFY_INSPECT_BIN) + " " + args + " > " + (dir_ / "out.txt").string() + " 2>&1";
+    const std::string command = std::string(CURVIFY_INSPECT_BIN) + " " + args + " > " +
+                                (dir_ / "out.txt").string() + " 2>&1";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }

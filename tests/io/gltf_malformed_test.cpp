@@ -35,7 +35,8 @@ json make_triangle() {
 class Malformed : public ::testing::Test {
  protected:
   // Writes `j` as NAME and returns the error reading it gives.
-  std::string error_for(const json& j, const std::string& name = "bad.gltf", const ReadOptions& options = {}) {
+  std::string error_for(const json& j, const std::string& name = "bad.gltf",
+                        const ReadOptions& options = {}) {
     const fs::path file = dir_ / name;
     write_text(file, j.dump());
     return checked_error(file, options);
@@ -76,7 +77,9 @@ TEST_F(Malformed, DirectoryNamedLikeAFile) {
   EXPECT_CONTAINS(checked_error(dir_ / "x.gltf"), "is a directory");
 }
 
-TEST_F(Malformed, MissingFile) { EXPECT_CONTAINS(checked_error(dir_ / "nothing.glb"), "file not found"); }
+TEST_F(Malformed, MissingFile) {
+  EXPECT_CONTAINS(checked_error(dir_ / "nothing.glb"), "file not found");
+}
 
 TEST_F(Malformed, BadJson) {
   write_text(dir_ / "bad.gltf", R"({"asset": {"version": "2.0"}, "nodes": [)");
@@ -103,7 +106,8 @@ TEST_F(Malformed, TruncatedGlb) {
   }
   std::vector<std::uint8_t> part(glb.begin(), glb.begin() + std::ptrdiff_t(glb.size() / 2));
   write_bytes(dir_ / "half.glb", part);
-  EXPECT_CONTAINS(checked_error(dir_ / "half.glb"), "header declares " + std::to_string(glb.size()) + " bytes");
+  EXPECT_CONTAINS(checked_error(dir_ / "half.glb"),
+                  "header declares " + std::to_string(glb.size()) + " bytes");
 }
 
 TEST_F(Malformed, GlbChunkLengthsPastTheFile) {
@@ -114,7 +118,8 @@ TEST_F(Malformed, GlbChunkLengthsPastTheFile) {
   auto json_chunk = glb;
   put(12, 0xFFFFFFF0u);
   write_bytes(dir_ / "json.glb", glb);
-  EXPECT_CONTAINS(checked_error(dir_ / "json.glb"), "JSON chunk of 4294967280 bytes runs past the end");
+  EXPECT_CONTAINS(checked_error(dir_ / "json.glb"),
+                  "JSON chunk of 4294967280 bytes runs past the end");
   glb = json_chunk;
   const std::uint32_t json_length = u32_at(glb, 12);
   put(20 + json_length, 0x7FFFFFFFu);  // the BIN chunk's length
@@ -131,24 +136,29 @@ TEST_F(Malformed, GlbChunkLengthsPastTheFile) {
 TEST_F(Malformed, AccessorPastItsBufferView) {
   json j = make_triangle();
   j["accessors"][0]["count"] = 4096;
-  EXPECT_EQ(error_for(j), (dir_ / "bad.gltf").string() +
-                              ": accessors[0]: count 4096 x stride 12 reads past bufferViews[0] (36 bytes)");
+  EXPECT_EQ(error_for(j),
+            (dir_ / "bad.gltf").string() +
+                ": accessors[0]: count 4096 x stride 12 reads past bufferViews[0] (36 bytes)");
   j = make_triangle();
   j["accessors"][0]["byteOffset"] = 4;
-  EXPECT_CONTAINS(error_for(j), "accessors[0]: byteOffset 4 + count 3 x stride 12 reads past bufferViews[0]");
+  EXPECT_CONTAINS(error_for(j),
+                  "accessors[0]: byteOffset 4 + count 3 x stride 12 reads past bufferViews[0]");
 }
 
 TEST_F(Malformed, OverflowingCountTimesStride) {
   json j = make_triangle();
   j["bufferViews"][0]["byteStride"] = 252;
   j["accessors"][0]["count"] = std::uint64_t(1) << 53;  // 2^53 x 252 overflows 64 bits
-  EXPECT_CONTAINS(error_for(j), "accessors[0]: count 9007199254740992 x stride 252 reads past bufferViews[0]");
+  EXPECT_CONTAINS(error_for(j),
+                  "accessors[0]: count 9007199254740992 x stride 252 reads past bufferViews[0]");
 }
 
 TEST_F(Malformed, BufferViewPastItsBuffer) {
   json j = make_triangle();
   j["bufferViews"][1]["byteLength"] = 100;
-  EXPECT_CONTAINS(error_for(j), "bufferViews[1]: byteOffset 36 + byteLength 100 reads past buffers[0] (44 bytes)");
+  EXPECT_CONTAINS(
+      error_for(j),
+      "bufferViews[1]: byteOffset 36 + byteLength 100 reads past buffers[0] (44 bytes)");
   j = make_triangle();
   j["bufferViews"][0]["byteStride"] = 6;
   EXPECT_CONTAINS(error_for(j), "bufferViews[0]: byteStride 6 is not a multiple of 4");
@@ -178,7 +188,9 @@ TEST_F(Malformed, IntegersThatAreNot) {
 TEST_F(Malformed, ReferencesOutOfRange) {
   json j = make_triangle();
   j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 7;
-  EXPECT_CONTAINS(error_for(j), "meshes[0].primitives[0]: attributes.NORMAL refers to accessors[7] but there are 2 accessors");
+  EXPECT_CONTAINS(error_for(j),
+                  "meshes[0].primitives[0]: attributes.NORMAL refers to accessors[7] but there are "
+                  "2 accessors");
   j = make_triangle();
   j["accessors"][1]["bufferView"] = 5;
   EXPECT_CONTAINS(error_for(j), "accessors[1]: bufferView refers to bufferViews[5]");
@@ -192,8 +204,9 @@ TEST_F(Malformed, IndexPastTheVertices) {
   buffer[36 + 4] = 9;  // third index 9 >= 3 vertices
   json j = make_triangle();
   j["buffers"][0]["uri"] = data_uri(buffer);
-  EXPECT_CONTAINS(error_for(j),
-                  "meshes[0].primitives[0]: index 9 (accessors[1], element 2) is not below the vertex count 3");
+  EXPECT_CONTAINS(
+      error_for(j),
+      "meshes[0].primitives[0]: index 9 (accessors[1], element 2) is not below the vertex count 3");
 }
 
 TEST_F(Malformed, NanPositions) {
@@ -202,12 +215,14 @@ TEST_F(Malformed, NanPositions) {
   std::memcpy(buffer.data() + 16, &nan, 4);  // element 1, y
   json j = make_triangle();
   j["buffers"][0]["uri"] = data_uri(buffer);
-  EXPECT_CONTAINS(error_for(j), "accessors[0]: POSITION of meshes[0].primitives[0]: element 1 is not finite");
+  EXPECT_CONTAINS(error_for(j),
+                  "accessors[0]: POSITION of meshes[0].primitives[0]: element 1 is not finite");
 }
 
 TEST_F(Malformed, CyclicNodes) {
   json j = make_triangle();
-  j["nodes"] = json::parse(R"([{"mesh": 0, "children": [1]}, {"children": [2]}, {"children": [1]}])");
+  j["nodes"] =
+      json::parse(R"([{"mesh": 0, "children": [1]}, {"children": [2]}, {"children": [1]}])");
   EXPECT_CONTAINS(error_for(j), "nodes[1]: node has two parents");
   j["nodes"] = json::parse(R"([{"mesh": 0}, {"children": [2]}, {"children": [1]}])");
   EXPECT_CONTAINS(error_for(j), "node hierarchy has a cycle");
@@ -217,7 +232,7 @@ TEST_F(Malformed, CyclicNodes) {
 
 TEST_F(Malformed, SparseIndexPastTheCount) {
   auto buffer = triangle_buffer();
-  append<std::uint8_t>(buffer, {5, 0, 0, 0});           // sparse index 5 of 3
+  append<std::uint8_t>(buffer, {5, 0, 0, 0});  // sparse index 5 of 3
   append<float>(buffer, {9, 9, 9});
   json j = make_triangle();
   j["buffers"][0] = {{"byteLength", buffer.size()}, {"uri", data_uri(buffer)}};
@@ -225,7 +240,8 @@ TEST_F(Malformed, SparseIndexPastTheCount) {
   j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 12}});
   j["accessors"][0]["sparse"] = json::parse(
       R"({"count": 1, "indices": {"bufferView": 2, "componentType": 5121}, "values": {"bufferView": 3}})");
-  EXPECT_CONTAINS(error_for(j), "accessors[0].sparse.indices: index 5 (entry 0) is not below count 3");
+  EXPECT_CONTAINS(error_for(j),
+                  "accessors[0].sparse.indices: index 5 (entry 0) is not below count 3");
 }
 
 TEST_F(Malformed, UrisOutsideTheAssetFolder) {
@@ -234,7 +250,8 @@ TEST_F(Malformed, UrisOutsideTheAssetFolder) {
   json j = make_triangle();
   j["buffers"][0]["uri"] = "../outside.bin";
   write_text(dir_ / "asset" / "up.gltf", j.dump());
-  EXPECT_CONTAINS(checked_error(dir_ / "asset" / "up.gltf"), "buffers[0]: uri '../outside.bin' leaves the asset's folder");
+  EXPECT_CONTAINS(checked_error(dir_ / "asset" / "up.gltf"),
+                  "buffers[0]: uri '../outside.bin' leaves the asset's folder");
   ReadOptions allow;
   allow.allow_external_uris = true;
   EXPECT_EQ(read_error(dir_ / "asset" / "up.gltf", allow), "");
@@ -260,7 +277,8 @@ TEST_F(Malformed, UrisOutsideTheAssetFolder) {
 
   j["buffers"][0]["uri"] = "sub/../missing.bin";  // stays inside, but is not there
   write_text(dir_ / "asset" / "missing.gltf", j.dump());
-  EXPECT_CONTAINS(checked_error(dir_ / "asset" / "missing.gltf"), "buffers[0]: uri 'sub/../missing.bin': file not found");
+  EXPECT_CONTAINS(checked_error(dir_ / "asset" / "missing.gltf"),
+                  "buffers[0]: uri 'sub/../missing.bin': file not found");
 
   j = make_triangle();
   j["images"] = json::parse(R"([{"uri": "../../secret.png"}])");
@@ -283,11 +301,12 @@ TEST_F(Malformed, GarbageDraco) {
   j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   j["accessors"][0].erase("bufferView");
   j["accessors"][1].erase("bufferView");
-  j["meshes"][0]["primitives"][0]["extensions"] =
-      json::parse(R"({"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}})");
+  j["meshes"][0]["primitives"][0]["extensions"] = json::parse(
+      R"({"KHR_draco_mesh_compression": {"bufferView": 0, "attributes": {"POSITION": 0}}})");
   EXPECT_CONTAINS(error_for(j), "meshes[0].primitives[0]: KHR_draco_mesh_compression");
   j["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"] = 9;
-  EXPECT_CONTAINS(error_for(j), "KHR_draco_mesh_compression: bufferView is missing or out of range");
+  EXPECT_CONTAINS(error_for(j),
+                  "KHR_draco_mesh_compression: bufferView is missing or out of range");
 }
 
 TEST_F(Malformed, UnsupportedRequiredExtension) {

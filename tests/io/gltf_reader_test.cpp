@@ -38,10 +38,11 @@ TEST(GltfReader, InterleavedAttributesArePacked) {
   append<float>(b, {0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 1});
   TempDir dir;
   const Scene s = read_json(
-      dir, document(b, json::parse(R"([{"buffer": 0, "byteLength": 72, "byteStride": 24}])"),
-                    json::parse(R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
+      dir,
+      document(b, json::parse(R"([{"buffer": 0, "byteLength": 72, "byteStride": 24}])"),
+               json::parse(R"([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"},
                                     {"bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 3, "type": "VEC3"}])"),
-                    json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}])")));
+               json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}}]}])")));
   EXPECT_EQ(floats_of(s.data[0]), (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0}));
   EXPECT_EQ(floats_of(s.data[1]), (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}));
   EXPECT_TRUE(s.document.buffers.empty());
@@ -52,9 +53,9 @@ TEST(GltfReader, InterleavedAttributesArePacked) {
 
 TEST(GltfReader, SparseValuesReplaceTheBase) {
   std::vector<std::uint8_t> b;
-  append<float>(b, {1, 2, 3, 4});           // base, 4 scalars
-  append<std::uint16_t>(b, {1, 3});         // sparse indices
-  append<float>(b, {20, 40});               // sparse values
+  append<float>(b, {1, 2, 3, 4});    // base, 4 scalars
+  append<std::uint16_t>(b, {1, 3});  // sparse indices
+  append<float>(b, {20, 40});        // sparse values
   TempDir dir;
   json accessors = json::parse(R"([
       {"bufferView": 0, "componentType": 5126, "count": 4, "type": "SCALAR",
@@ -62,9 +63,12 @@ TEST(GltfReader, SparseValuesReplaceTheBase) {
       {"componentType": 5126, "count": 4, "type": "SCALAR",
        "sparse": {"count": 1, "indices": {"bufferView": 1, "byteOffset": 2, "componentType": 5123},
                   "values": {"bufferView": 2, "byteOffset": 4}}}])");
-  json j = document(b, json::parse(R"([{"buffer": 0, "byteLength": 16}, {"buffer": 0, "byteOffset": 16, "byteLength": 4},
+  json j = document(
+      b,
+      json::parse(
+          R"([{"buffer": 0, "byteLength": 16}, {"buffer": 0, "byteOffset": 16, "byteLength": 4},
                                        {"buffer": 0, "byteOffset": 20, "byteLength": 8}])"),
-                    accessors, json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}])"));
+      accessors, json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 0}]}])"));
   j["meshes"][0]["primitives"][0]["attributes"] = {{"_A", 0}, {"_B", 1}};
   const Scene s = read_json(dir, j);
   EXPECT_EQ(floats_of(s.data[0]), (std::vector<float>{1, 20, 3, 40}));
@@ -76,35 +80,44 @@ TEST(GltfReader, StripsAndFansBecomeTriangleLists) {
   std::vector<std::uint8_t> b;
   append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 2, 0, 0});  // 5 vertices
   TempDir dir;
-  json j = document(b, json::parse(R"([{"buffer": 0, "byteLength": 60}])"),
-                    json::parse(R"([{"bufferView": 0, "componentType": 5126, "count": 5, "type": "VEC3"}])"),
-                    json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 5},
+  json j = document(
+      b, json::parse(R"([{"buffer": 0, "byteLength": 60}])"),
+      json::parse(R"([{"bufferView": 0, "componentType": 5126, "count": 5, "type": "VEC3"}])"),
+      json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0}, "mode": 5},
                                                     {"attributes": {"POSITION": 0}, "mode": 6},
                                                     {"attributes": {"POSITION": 0}, "mode": 1}]}])"));
   const Scene s = read_json(dir, j);
   const auto& p = s.document.meshes[0].primitives;
   ASSERT_EQ(p[0].mode, TINYGLTF_MODE_TRIANGLES);
   // Strip: (v_i, v_{i+1+i%2}, v_{i+2-i%2}).
-  EXPECT_EQ(s.data[std::size_t(p[0].indices)].to_indices(), (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
+  EXPECT_EQ(s.data[std::size_t(p[0].indices)].to_indices(),
+            (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
   // Fan: (v_{i+1}, v_{i+2}, v_0).
   ASSERT_EQ(p[1].mode, TINYGLTF_MODE_TRIANGLES);
-  EXPECT_EQ(s.data[std::size_t(p[1].indices)].to_indices(), (std::vector<std::uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+  EXPECT_EQ(s.data[std::size_t(p[1].indices)].to_indices(),
+            (std::vector<std::uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
   EXPECT_EQ(p[2].mode, TINYGLTF_MODE_LINE);  // lines stay
   EXPECT_EQ(p[2].indices, -1);
 }
 
 TEST(GltfReader, QuantizedAttributesBecomeFloat) {
   std::vector<std::uint8_t> b;
-  append<std::int16_t>(b, {0, 32767, -32767, 0, 100, 200, 300, 0});  // POSITION SHORT normalized, padded to 8
-  append<std::uint8_t>(b, {0, 255, 51, 0});                            // TEXCOORD_0 UNSIGNED_BYTE normalized (2 x VEC2)
-  append<std::uint8_t>(b, {255, 0, 0, 255, 0, 255, 0, 255});           // COLOR_0 normalized RGBA8: stays
+  append<std::int16_t>(
+      b, {0, 32767, -32767, 0, 100, 200, 300, 0});  // POSITION SHORT normalized, padded to 8
+  append<std::uint8_t>(b, {0, 255, 51, 0});  // TEXCOORD_0 UNSIGNED_BYTE normalized (2 x VEC2)
+  append<std::uint8_t>(b, {255, 0, 0, 255, 0, 255, 0, 255});  // COLOR_0 normalized RGBA8: stays
   TempDir dir;
-  json j = document(b, json::parse(R"([{"buffer": 0, "byteLength": 16, "byteStride": 8}, {"buffer": 0, "byteOffset": 16, "byteLength": 4},
+  json j = document(
+      b,
+      json::parse(
+          R"([{"buffer": 0, "byteLength": 16, "byteStride": 8}, {"buffer": 0, "byteOffset": 16, "byteLength": 4},
                                        {"buffer": 0, "byteOffset": 20, "byteLength": 8}])"),
-                    json::parse(R"([{"bufferView": 0, "componentType": 5122, "normalized": true, "count": 2, "type": "VEC3"},
+      json::parse(
+          R"([{"bufferView": 0, "componentType": 5122, "normalized": true, "count": 2, "type": "VEC3"},
                                     {"bufferView": 1, "componentType": 5121, "normalized": true, "count": 2, "type": "VEC2"},
                                     {"bufferView": 2, "componentType": 5121, "normalized": true, "count": 2, "type": "VEC4"}])"),
-                    json::parse(R"([{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "COLOR_0": 2}, "mode": 0}]}])"));
+      json::parse(
+          R"([{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "COLOR_0": 2}, "mode": 0}]}])"));
   j["extensionsUsed"] = {"KHR_mesh_quantization"};
   j["extensionsRequired"] = {"KHR_mesh_quantization"};
   const Scene s = read_json(dir, j);
@@ -126,9 +139,10 @@ TEST(GltfReader, ByteMatricesLoseTheirColumnPadding) {
   // MAT2 of UNSIGNED_BYTE: each column padded to 4 bytes (8 bytes per element).
   std::vector<std::uint8_t> b = {1, 2, 0, 0, 3, 4, 0, 0, 5, 6, 0, 0, 7, 8, 0, 0};
   TempDir dir;
-  json j = document(b, json::parse(R"([{"buffer": 0, "byteLength": 16}])"),
-                    json::parse(R"([{"bufferView": 0, "componentType": 5121, "count": 2, "type": "MAT2"}])"),
-                    json::parse(R"([])"));
+  json j = document(
+      b, json::parse(R"([{"buffer": 0, "byteLength": 16}])"),
+      json::parse(R"([{"bufferView": 0, "componentType": 5121, "count": 2, "type": "MAT2"}])"),
+      json::parse(R"([])"));
   j.erase("meshes");
   j["nodes"] = json::array({json::object()});
   const Scene s = read_json(dir, j);
@@ -159,7 +173,8 @@ TEST(GltfReader, ImagesKeepTheirBytesAndGetAMimeType) {
   EXPECT_EQ(s.document.images[1].uri, "");
   EXPECT_TRUE(s.document.images[2].image.empty());
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("images[2]: uri 'gone.png': file not found"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("images[2]: uri 'gone.png': file not found"), std::string::npos)
+      << warnings[0];
 
   // .glb: images go into buffer views with their mimeType; .gltf: next to the file, named
   // after it (<stem>_<index>.<ext>, docs/io.md).

@@ -189,8 +189,10 @@ TEST_P(SampleRoundTrip, ReadWriteReadIsLosslessAndDeterministic) {
     write_scene(reread, dir / "third" / ("out" + ext));
     for (const auto& e : fs::directory_iterator(dir / "first")) {
       const auto name = e.path().filename();
-      EXPECT_TRUE(read_bytes(e.path()) == read_bytes(dir / "second" / name)) << name << " differs between writes";
-      EXPECT_TRUE(read_bytes(e.path()) == read_bytes(dir / "third" / name)) << name << " differs after a re-read";
+      EXPECT_TRUE(read_bytes(e.path()) == read_bytes(dir / "second" / name))
+          << name << " differs between writes";
+      EXPECT_TRUE(read_bytes(e.path()) == read_bytes(dir / "third" / name))
+          << name << " differs after a re-read";
     }
 
     // Extras and extensions come out as they were written in the source.

@@ -27,8 +27,8 @@ class TempDir {
  public:
   TempDir() {
     static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("curvify-gltf-test-" + std::to_string(::getpid()) + "-" +
-                                         std::to_string(counter++));
+    path_ = fs::temp_directory_path() /
+            ("curvify-gltf-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -84,7 +84,9 @@ inline std::string read_error(const fs::path& file, const ReadOptions& options =
 }
 
 // The Khronos sample models: tests/data's curated set, or $CURVIFY_ASSETS (test_data.h).
-inline fs::path sample_assets() { return test_data::root() / "glTF-Sample-Assets"; }
+inline fs::path sample_assets() {
+  return test_data::root() / "glTF-Sample-Assets";
+}
 
 // Every .gltf and .glb under the sample assets, sorted (none when the folder is absent).
 inline std::vector<fs::path> sample_files() {
@@ -105,7 +107,8 @@ inline std::string data_uri(const std::vector<std::uint8_t>& bytes) {
   std::string out = "data:application/octet-stream;base64,";
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
-    const std::uint32_t v = std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8 | bytes[i + 2];
+    const std::uint32_t v =
+        std::uint32_t(bytes[i]) << 16 | std::uint32_t(bytes[i + 1]) << 8 | bytes[i + 2];
     for (int k = 3; k >= 0; --k) out.push_back(t[(v >> (6 * k)) & 63]);
   }
   if (i + 1 == bytes.size()) {

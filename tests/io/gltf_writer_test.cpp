@@ -31,7 +31,8 @@ Scene grid(int n, int index_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
   for (int y = 0; y + 1 < n; ++y)
     for (int x = 0; x + 1 < n; ++x) {
       const auto v = std::uint32_t(y * n + x);
-      idx.insert(idx.end(), {v, v + 1, v + std::uint32_t(n), v + 1, v + std::uint32_t(n) + 1, v + std::uint32_t(n)});
+      idx.insert(idx.end(), {v, v + 1, v + std::uint32_t(n), v + 1, v + std::uint32_t(n) + 1,
+                             v + std::uint32_t(n)});
     }
   tinygltf::Primitive p;
   p.mode = TINYGLTF_MODE_TRIANGLES;
@@ -93,18 +94,22 @@ TEST(GltfWriter, LayoutIsAlignedAndTargeted) {
 TEST(GltfWriter, IndicesUseTheSmallestFriendlyType) {
   TempDir dir;
   write_scene(grid(4), dir / "small.glb");  // uint32 in, max 15: written as uint16
-  EXPECT_EQ(json_of(dir / "small.glb")["accessors"][4]["componentType"], TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  EXPECT_EQ(json_of(dir / "small.glb")["accessors"][4]["componentType"],
+            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
   Scene bytes = grid(4);
   auto& d = bytes.data[4];
   const auto values = d.to_indices();
   d.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
   d.bytes.assign(values.begin(), values.end());
   bytes.document.accessors[4].componentType = d.component_type;
-  write_scene(bytes, dir / "bytes.glb");  // uint8 in: uint16 out (uint8 indices are poorly supported)
-  EXPECT_EQ(json_of(dir / "bytes.glb")["accessors"][4]["componentType"], TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
+  write_scene(bytes,
+              dir / "bytes.glb");  // uint8 in: uint16 out (uint8 indices are poorly supported)
+  EXPECT_EQ(json_of(dir / "bytes.glb")["accessors"][4]["componentType"],
+            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);
   EXPECT_EQ(read_scene(dir / "bytes.glb").data[4].to_indices(), values);
   write_scene(grid(260), dir / "big.glb");  // 67600 vertices: uint32
-  EXPECT_EQ(json_of(dir / "big.glb")["accessors"][4]["componentType"], TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+  EXPECT_EQ(json_of(dir / "big.glb")["accessors"][4]["componentType"],
+            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
   EXPECT_EQ(json_of(dir / "big.glb")["accessors"][4]["max"], json::array({67599}));
 }
 
@@ -125,7 +130,8 @@ TEST(GltfWriter, WritesAreAtomicAndLeaveNoTemporaryFiles) {
   fs::create_directories(dir / "t");
   write_scene(grid(3), dir / "t" / "g.gltf");
   std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir / "t")) names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir / "t"))
+    names.insert(e.path().filename().string());
   EXPECT_EQ(names, (std::set<std::string>{"g.bin", "g.gltf"}));
   EXPECT_THROW(write_scene(grid(3), dir / "missing-folder" / "g.glb"), Error);
   fs::create_directories(dir / "d.glb");
@@ -154,7 +160,8 @@ TEST(GltfWriter, InconsistentScenesAreRefused) {
 // Extras and unknown extensions the tinygltf::Value model cannot hold (null, empty
 // objects, 64-bit integers) come out exactly as written, on every kind of object.
 TEST(GltfWriter, UnknownExtensionsAndExtrasAreVerbatim) {
-  const std::string odd = R"({"big": 123456789012345, "nothing": null, "empty": {}, "list": [1, 2.5, [], "x"]})";
+  const std::string odd =
+      R"({"big": 123456789012345, "nothing": null, "empty": {}, "list": [1, 2.5, [], "x"]})";
   json j = json::parse(R"({
     "asset": {"version": "2.0", "extras": {"a": 1}, "minVersion": "2.0"},
     "extensionsUsed": ["VENDOR_thing"],
@@ -199,7 +206,8 @@ TEST(GltfWriter, DracoOutputDecodesWithinTheQuantizationError) {
   Scene s = grid(12);
   // A custom 4D attribute, as the converter writes.
   std::vector<float> p4;
-  for (std::size_t i = 0; i < s.data[0].count; ++i) p4.insert(p4.end(), {float(i) * 0.01f, 1.0f, -2.0f, 0.5f});
+  for (std::size_t i = 0; i < s.data[0].count; ++i)
+    p4.insert(p4.end(), {float(i) * 0.01f, 1.0f, -2.0f, 0.5f});
   s.document.meshes[0].primitives[0].attributes["_POSITION4D"] =
       s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, p4));
   TempDir dir;
@@ -238,10 +246,12 @@ TEST(GltfWriter, DracoOutputDecodesWithinTheQuantizationError) {
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
       std::array<std::array<long, 3>, 3> corner;
       for (int k = 0; k < 3; ++k)
-        for (int c = 0; c < 3; ++c) corner[std::size_t(k)][std::size_t(c)] = std::lround(p.get(idx[t + std::size_t(k)], c) * 100);
+        for (int c = 0; c < 3; ++c)
+          corner[std::size_t(k)][std::size_t(c)] =
+              std::lround(p.get(idx[t + std::size_t(k)], c) * 100);
       std::rotate(corner.begin(), std::min_element(corner.begin(), corner.end()), corner.end());
-      out.insert({corner[0][0], corner[0][1], corner[0][2], corner[1][0], corner[1][1], corner[1][2], corner[2][0],
-                  corner[2][1], corner[2][2]});
+      out.insert({corner[0][0], corner[0][1], corner[0][2], corner[1][0], corner[1][1],
+                  corner[1][2], corner[2][0], corner[2][1], corner[2][2]});
     }
     return out;
   };
@@ -258,7 +268,8 @@ TEST(GltfWriter, AutoDracoBitsKeepTheRequestedPrecision) {
   Scene s = grid(12);
   std::vector<float> p4;
   for (std::size_t i = 0; i < s.data[0].count; ++i)
-    p4.insert(p4.end(), {float(i) * 0.37f - 20.f, 1.0f + float(i % 7), -2.0f, 55.5f + float(i) * 0.01f});
+    p4.insert(p4.end(),
+              {float(i) * 0.37f - 20.f, 1.0f + float(i % 7), -2.0f, 55.5f + float(i) * 0.01f});
   s.document.meshes[0].primitives[0].attributes["_POSITION4D"] =
       s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, p4));
   TempDir dir;
@@ -305,7 +316,8 @@ TEST(GltfWriter, LosslessDracoKeepsFloatsExact) {
   const auto& bp = back.document.meshes[0].primitives[0];
   const AccessorData& pos = back.data[std::size_t(bp.attributes.at("POSITION"))];
   std::set<std::array<float, 3>> a, b;
-  for (std::size_t i = 0; i < pos.count; ++i) a.insert({float(pos.get(i, 0)), float(pos.get(i, 1)), float(pos.get(i, 2))});
+  for (std::size_t i = 0; i < pos.count; ++i)
+    a.insert({float(pos.get(i, 0)), float(pos.get(i, 1)), float(pos.get(i, 2))});
   for (std::size_t i = 0; i < s.data[0].count; ++i)
     b.insert({float(s.data[0].get(i, 0)), float(s.data[0].get(i, 1)), float(s.data[0].get(i, 2))});
   EXPECT_EQ(a, b);
@@ -320,9 +332,11 @@ TEST(UriHelpers, ResolveInsideTheFolderOnly) {
   EXPECT_THROW(io::resolve_uri("", dir.path(), false, "w"), Error);
   EXPECT_EQ(io::encode_uri_file_name("a b#c.png"), "a%20b%23c.png");
   std::string mime;
-  EXPECT_EQ(io::decode_data_uri("data:text/plain,hi%21", mime, "w"), (std::vector<std::uint8_t>{'h', 'i', '!'}));
+  EXPECT_EQ(io::decode_data_uri("data:text/plain,hi%21", mime, "w"),
+            (std::vector<std::uint8_t>{'h', 'i', '!'}));
   EXPECT_EQ(mime, "text/plain");
-  EXPECT_EQ(io::decode_data_uri("data:;base64,AAEC", mime, "w"), (std::vector<std::uint8_t>{0, 1, 2}));
+  EXPECT_EQ(io::decode_data_uri("data:;base64,AAEC", mime, "w"),
+            (std::vector<std::uint8_t>{0, 1, 2}));
 }
 
 }  // namespace
@@ -343,7 +357,8 @@ TEST(GltfWriter, InfiniteCameraKeepsNoZfar) {
   for (const char* name : {"out.gltf", "out.glb"}) {
     write_scene(s, dir / name);
     const json j = json_of(dir / name);
-    EXPECT_FALSE(j["cameras"][0]["perspective"].contains("zfar")) << name << ": " << j["cameras"][0];
+    EXPECT_FALSE(j["cameras"][0]["perspective"].contains("zfar"))
+        << name << ": " << j["cameras"][0];
     EXPECT_EQ(j["cameras"][1]["perspective"]["zfar"], 50) << name;
     const Scene back = read_gltf(dir / name);
     EXPECT_TRUE(back.document.cameras == s.document.cameras) << name;

@@ -1,6 +1,6 @@
-// Every OBJ model of the test data (tests/data/obj, or $CURVIFY_ASSETS/obj: test_data.h): it loads, its triangle count is the one its faces
-// imply (corners - 2 per face, counted here independently of the reader), and each face's
-// triangles have the face's area.
+// Every OBJ model of the test data (tests/data/obj, or $CURVIFY_ASSETS/obj: test_data.h): it loads,
+// its triangle count is the one its faces imply (corners - 2 per face, counted here independently
+// of the reader), and each face's triangles have the face's area.
 #include <gtest/gtest.h>
 
 #include <algorithm>

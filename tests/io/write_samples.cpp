@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   std::vector<fs::path> files;
   if (fs::is_directory(assets, ec))
     for (const auto& e : fs::recursive_directory_iterator(assets))
-      if (e.is_regular_file() && (e.path().extension() == ".gltf" || e.path().extension() == ".glb"))
+      if (e.is_regular_file() &&
+          (e.path().extension() == ".gltf" || e.path().extension() == ".glb"))
         files.push_back(e.path());
   if (files.empty()) {
     std::cerr << "curvify_write_samples: no .gltf or .glb under " << assets << "\n";
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
       ++failures;
     }
   }
-  std::cout << "wrote " << files.size() - std::size_t(failures) << " of " << files.size() << " samples to " << out << "\n";
+  std::cout << "wrote " << files.size() - std::size_t(failures) << " of " << files.size()
+            << " samples to " << out << "\n";
   return failures ? 1 : 0;
 }

@@ -49,10 +49,11 @@ double midpoint_and_centroid(Geometry g, const Triangle& t) {
   const Point4 p[3] = {pa, pb, pc};
   double worst = 0;
   for (int e = 0; e < 3; ++e)
-    worst = std::max(worst, point_segment_distance(g, exp_map(g, (x[e] + x[(e + 1) % 3]) * 0.5), p[e],
-                                                   p[(e + 1) % 3]));
+    worst = std::max(worst, point_segment_distance(g, exp_map(g, (x[e] + x[(e + 1) % 3]) * 0.5),
+                                                   p[e], p[(e + 1) % 3]));
   const Vec4 plane = plane_through(g, pa, pb, pc);
-  return std::max(worst, std::abs(point_plane_distance(g, exp_map(g, (t.a + t.b + t.c) / 3), plane)));
+  return std::max(worst,
+                  std::abs(point_plane_distance(g, exp_map(g, (t.a + t.b + t.c) / 3), plane)));
 }
 
 struct Region {
@@ -63,9 +64,12 @@ struct Region {
 
 TEST(DeviationMeasure, WithinTwoPercentOfADenseMeasurement) {
   const Region regions[] = {
-      {Geometry::hyperbolic, 0, 1, "hyperbolic near"},     {Geometry::hyperbolic, 1, 5, "hyperbolic far"},
-      {Geometry::elliptic, 0, 1.5, "elliptic inside"},     {Geometry::elliptic, 1.6, 2.8, "elliptic beyond pi/2"},
-      {Geometry::spherical, 0, 1.5, "spherical inside"},   {Geometry::spherical, 1.6, 2.8, "spherical beyond pi/2"},
+      {Geometry::hyperbolic, 0, 1, "hyperbolic near"},
+      {Geometry::hyperbolic, 1, 5, "hyperbolic far"},
+      {Geometry::elliptic, 0, 1.5, "elliptic inside"},
+      {Geometry::elliptic, 1.6, 2.8, "elliptic beyond pi/2"},
+      {Geometry::spherical, 0, 1.5, "spherical inside"},
+      {Geometry::spherical, 1.6, 2.8, "spherical beyond pi/2"},
   };
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> uniform(0, 1);
@@ -93,8 +97,10 @@ TEST(DeviationMeasure, WithinTwoPercentOfADenseMeasurement) {
       over = std::max(over, measured / reference);
       worst_before = std::min(worst_before, midpoint_and_centroid(r.g, t) / reference);
     }
-    std::printf("[ measure  ] %-22s worst measured/dense %.4f (largest %.4f); midpoints and centroid only %.4f\n",
-                r.name, worst, over, worst_before);
+    std::printf(
+        "[ measure  ] %-22s worst measured/dense %.4f (largest %.4f); midpoints and centroid only "
+        "%.4f\n",
+        r.name, worst, over, worst_before);
     EXPECT_GE(worst, 0.98) << r.name;
     EXPECT_LE(over, 1.05) << r.name << ": the measure should not overstate either";
   }

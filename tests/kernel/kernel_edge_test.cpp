@@ -38,8 +38,8 @@ TEST(SmallDistances, ExpLogAndDistanceKeepFullPrecision) {
       // a and b are rounded to ~1e-16, so their distance can be only that accurate.
       EXPECT_NEAR(distance(g, a, b), 2 * d, 1e-15);
       // Attenuation sin^2 d and the direction, without cancellation.
-      const double att = g == Geometry::hyperbolic ? std::sinh(d) * std::sinh(d)
-                                                   : std::sin(d) * std::sin(d);
+      const double att =
+          g == Geometry::hyperbolic ? std::sinh(d) * std::sinh(d) : std::sin(d) * std::sin(d);
       EXPECT_LT(relative_error(attenuation(g, origin(), p), att), 1e-15);
       // The direction is the xyz part; its w is zero to within the representation error of
       // the stored w (~d^2).
@@ -192,9 +192,9 @@ TEST(Antipode, EllipticDistanceFoldsNearPi) {
     EXPECT_LT(max_abs_diff(dir.v, Vec4{0, -std::sin(d), 0, 0}), 1e-15);
     EXPECT_NEAR(std::sqrt(attenuation(g, origin(), p)), std::sin(d), 1e-15);
     // Spherical direction at nearly antipodal points: accurate sin d, pointing +y.
-    EXPECT_LT(max_abs_diff(direction(Geometry::spherical, origin(), p).v,
-                           Vec4{0, std::sin(d), 0, 0}),
-              1e-15);
+    EXPECT_LT(
+        max_abs_diff(direction(Geometry::spherical, origin(), p).v, Vec4{0, std::sin(d), 0, 0}),
+        1e-15);
     // Midpoint in elliptic is the short-way midpoint.
     EXPECT_NEAR(distance(g, geodesic_midpoint(g, origin(), p), exp_map(g, {0, -0.5 * delta, 0})),
                 0.0, 1e-15);
@@ -314,7 +314,9 @@ TEST(Errata, E4_AttenuationSquaresTheDotProduct) {
       const double a = attenuation(g, p, q);
       ASSERT_NEAR(a, std::abs(1 - pq * pq), 1e-12 * (1 + pq * pq));
       // |1 - <p, q>|^2 as printed differs unless the points nearly coincide.
-      if (distance(g, p, q) > 0.2 && std::abs(pq) > 0.1) { ASSERT_GT(std::abs(a - std::pow(std::abs(1 - pq), 2)), 1e-3); }
+      if (distance(g, p, q) > 0.2 && std::abs(pq) > 0.1) {
+        ASSERT_GT(std::abs(a - std::pow(std::abs(1 - pq), 2)), 1e-3);
+      }
     }
   }
 }
@@ -343,11 +345,10 @@ TEST(Errata, E6_FieldsAttenuateWithDistance) {
     const Point4 near = exp_map(g, {0.5, 0, 0}), far = exp_map(g, {1.0, 0, 0});
     const double a = field_strength(g, origin(), near, 1.0);
     const double b = field_strength(g, origin(), far, 1.0);
-    const double expected_ratio = g == Geometry::hyperbolic
-                                      ? std::pow(std::sinh(1.0) / std::sinh(0.5), 2)
-                                  : g == Geometry::euclidean
-                                      ? 4.0
-                                      : std::pow(std::sin(1.0) / std::sin(0.5), 2);
+    const double expected_ratio =
+        g == Geometry::hyperbolic  ? std::pow(std::sinh(1.0) / std::sinh(0.5), 2)
+        : g == Geometry::euclidean ? 4.0
+                                   : std::pow(std::sin(1.0) / std::sin(0.5), 2);
     EXPECT_NEAR(a / b, expected_ratio, 1e-13);
   }
 }

@@ -142,9 +142,9 @@ TEST(Transport, KnownVectors) {
   EXPECT_LT(max_abs_diff(transport_from_origin(Geometry::spherical, kS, {1, 0, 0}).v,
                          Vec4{0.8, 0, 0, -0.6}),
             kTight);
-  EXPECT_LT(max_abs_diff(transport_from_origin(Geometry::spherical, kS, {0, 1, 0}).v,
-                         Vec4{0, 1, 0, 0}),
-            kTight);
+  EXPECT_LT(
+      max_abs_diff(transport_from_origin(Geometry::spherical, kS, {0, 1, 0}).v, Vec4{0, 1, 0, 0}),
+      kTight);
   EXPECT_LT(max_abs_diff(transport_from_origin(Geometry::hyperbolic, kH, {1, 0, 0}).v,
                          Vec4{1.25, 0, 0, 0.75}),
             kTight);
@@ -179,8 +179,7 @@ TEST(NodeIsometry, PlacesAndRotates) {
 TEST(Inverse, KnownMatrices) {
   const Isometry inv = inverse(Geometry::hyperbolic, translation(Geometry::hyperbolic, kH));
   EXPECT_LT(max_abs_diff((inv * kH).v, origin().v), kTight);
-  EXPECT_LT(max_abs_diff(inv.m,
-                         translation(Geometry::hyperbolic, Point4{{-0.75, 0, 0, 1.25}}).m),
+  EXPECT_LT(max_abs_diff(inv.m, translation(Geometry::hyperbolic, Point4{{-0.75, 0, 0, 1.25}}).m),
             kTight);
   const Isometry e = translation(Geometry::euclidean, Point4{{1, 2, 3, 1}}) *
                      rotation({0, 0, std::sqrt(0.5), std::sqrt(0.5)});
@@ -295,12 +294,10 @@ TEST(Plane, ThroughThreeKnownPoints) {
   // The coordinate plane z = 0 through g and two points on the x and y axes.
   const Vec4 ns = plane_through(Geometry::spherical, origin(), {{1, 0, 0, 0}}, {{0, 1, 0, 0}});
   EXPECT_LT(max_abs_diff(ns, Vec4{0, 0, 1, 0}), kTight);
-  const Vec4 nh =
-      plane_through(Geometry::hyperbolic, origin(), kH, {{0, 0.75, 0, 1.25}});
+  const Vec4 nh = plane_through(Geometry::hyperbolic, origin(), kH, {{0, 0.75, 0, 1.25}});
   EXPECT_LT(max_abs_diff(nh, Vec4{0, 0, 1, 0}), kTight);
   // Reversed order flips the side.
-  const Vec4 nr =
-      plane_through(Geometry::hyperbolic, origin(), {{0, 0.75, 0, 1.25}}, kH);
+  const Vec4 nr = plane_through(Geometry::hyperbolic, origin(), {{0, 0.75, 0, 1.25}}, kH);
   EXPECT_LT(max_abs_diff(nr, Vec4{0, 0, -1, 0}), kTight);
   // Euclidean z = 1: n = (0, 0, 1, -1), dot4(n, (x, y, 1, 1)) = 0.
   const Vec4 ne =
@@ -317,15 +314,20 @@ TEST(Plane, KnownPointDistances) {
   const Vec4 z{0, 0, 1, 0};
   // exp((0.2, 0, 0.3)) has z = sin(d) 0.3 / d, which is the sine of its distance from z = 0.
   const double d = std::hypot(0.2, 0.3);
-  EXPECT_NEAR(point_plane_distance(Geometry::spherical, exp_map(Geometry::spherical, {0.2, 0, 0.3}), z),
-              std::asin(std::sin(d) * 0.3 / d), kTight);
-  EXPECT_NEAR(point_plane_distance(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0, 0, 0.3}), z),
-              0.3, kTight);
-  EXPECT_NEAR(point_plane_distance(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0, 0, -0.3}), z),
-              -0.3, kTight);
-  EXPECT_NEAR(point_plane_distance(Geometry::spherical, exp_map(Geometry::spherical, {0, 0, 1.2}), 3.0 * z),
-              1.2, 1e-14);
-  EXPECT_NEAR(point_plane_distance(Geometry::euclidean, {{5, 6, 3, 1}}, {0, 0, 2, -2}), 2.0, kTight);
+  EXPECT_NEAR(
+      point_plane_distance(Geometry::spherical, exp_map(Geometry::spherical, {0.2, 0, 0.3}), z),
+      std::asin(std::sin(d) * 0.3 / d), kTight);
+  EXPECT_NEAR(
+      point_plane_distance(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0, 0, 0.3}), z),
+      0.3, kTight);
+  EXPECT_NEAR(
+      point_plane_distance(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0, 0, -0.3}), z),
+      -0.3, kTight);
+  EXPECT_NEAR(
+      point_plane_distance(Geometry::spherical, exp_map(Geometry::spherical, {0, 0, 1.2}), 3.0 * z),
+      1.2, 1e-14);
+  EXPECT_NEAR(point_plane_distance(Geometry::euclidean, {{5, 6, 3, 1}}, {0, 0, 2, -2}), 2.0,
+              kTight);
 }
 
 TEST(Segment, KnownDistances) {
@@ -340,9 +342,9 @@ TEST(Segment, KnownDistances) {
   // Off an endpoint to the side: the endpoint is the nearest point.
   const Point4 y = exp_map(h, {-0.3, 0.4, 0});
   EXPECT_NEAR(point_segment_distance(h, y, a, b), 0.5, 1e-15);
-  EXPECT_NEAR(point_segment_distance(Geometry::euclidean, {{0.5, 2, 0, 1}}, origin(),
-                                     {{1, 0, 0, 1}}),
-              2.0, kTight);
+  EXPECT_NEAR(
+      point_segment_distance(Geometry::euclidean, {{0.5, 2, 0, 1}}, origin(), {{1, 0, 0, 1}}), 2.0,
+      kTight);
   EXPECT_NEAR(point_segment_distance(Geometry::euclidean, {{4, 4, 0, 1}}, origin(), {{1, 0, 0, 1}}),
               5.0, kTight);
 }
@@ -354,8 +356,7 @@ TEST(Direction, KnownVectors) {
   EXPECT_LT(max_abs_diff(direction(Geometry::spherical, origin(), kS).v, Vec4{0.6, 0, 0, 0}),
             kTight);
   // At kS toward g: g - 0.8 kS = (-0.48, 0, 0, 0.36), tangent at kS with length 0.6.
-  EXPECT_LT(max_abs_diff(direction(Geometry::spherical, kS, origin()).v,
-                         Vec4{-0.48, 0, 0, 0.36}),
+  EXPECT_LT(max_abs_diff(direction(Geometry::spherical, kS, origin()).v, Vec4{-0.48, 0, 0, 0.36}),
             kTight);
   EXPECT_EQ(direction(Geometry::euclidean, {{1, 2, 3, 1}}, {{2, 2, 5, 1}}).v, (Vec4{1, 0, 2, 0}));
 }
@@ -374,7 +375,8 @@ TEST(Lerp, KnownPoints) {
   // A third of the way along a quarter circle: angle pi / 6.
   const Point4 m = geodesic_lerp(Geometry::spherical, origin(), {{1, 0, 0, 0}}, 1.0 / 3.0);
   EXPECT_LT(max_abs_diff(m.v, Vec4{0.5, 0, 0, std::sqrt(3.0) / 2}), kTight);
-  const Point4 mh = geodesic_midpoint(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {-kLn2, 0, 0}), kH);
+  const Point4 mh =
+      geodesic_midpoint(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {-kLn2, 0, 0}), kH);
   EXPECT_LT(max_abs_diff(mh.v, origin().v), kTight);
   EXPECT_EQ(geodesic_lerp(Geometry::euclidean, {{0, 0, 0, 1}}, {{4, 8, 0, 1}}, 0.25).v,
             (Vec4{1, 2, 0, 1}));

@@ -9,10 +9,10 @@
 namespace curvify {
 namespace {
 
+using test::curved;
 using test::kPi;
 using test::kSamples;
 using test::max_abs;
-using test::curved;
 using test::max_abs_diff;
 
 class KernelProperty : public testing::TestWithParam<Geometry> {
@@ -36,9 +36,12 @@ TEST_P(KernelProperty, ExpLandsOnTheGeometry) {
     } else {
       ASSERT_EQ(p.v.w, 1.0);
     }
-    if (g == Geometry::hyperbolic) { ASSERT_GT(p.v.w, 0); }
+    if (g == Geometry::hyperbolic) {
+      ASSERT_GT(p.v.w, 0);
+    }
     // exp at the origin of (X, 0) is exp_map.
-    ASSERT_LT(max_abs_diff(exp_at(g, origin(), {{X.x, X.y, X.z, 0}}).v, p.v), 1e-14 * (1 + max_abs(p.v)));
+    ASSERT_LT(max_abs_diff(exp_at(g, origin(), {{X.x, X.y, X.z, 0}}).v, p.v),
+              1e-14 * (1 + max_abs(p.v)));
   }
 }
 
@@ -57,7 +60,9 @@ TEST_P(KernelProperty, PortedNormalsAreUnitAndTangent) {
     ASSERT_EQ(p[i], exp_map(g, P[i]).v) << i;
     ASSERT_NEAR(test::tangent_residual(g, {p[i]}, n[i]), 0.0, 1e-14 * scale) << i;
     ASSERT_NEAR(metric_dot(g, n[i], n[i]), 1.0, 1e-14 * scale) << i;
-    if (!curved(g)) { ASSERT_EQ(n[i].w, 0.0); }
+    if (!curved(g)) {
+      ASSERT_EQ(n[i].w, 0.0);
+    }
     // The batched closed form is the translation matrix applied to the corrected direction.
     ASSERT_LT(max_abs_diff(n[i], surface_normal(g, P[i], N[i]).v), 1e-15 * scale) << i;
   }
@@ -86,9 +91,9 @@ TEST_P(KernelProperty, PortedNormalsAndTangentsMatchFiniteDifferences) {
     const double in_plane = std::hypot(metric_dot(g, n.v, cu), metric_dot(g, n.v, cv));
     worst_normal = std::max(worst_normal, std::asin(std::min(1.0, in_plane)));
     const Tangent4 transported = transport_from_origin(g, exp_map(g, X), N);
-    worst_transport = std::max(worst_transport,
-                               std::asin(std::min(1.0, std::hypot(metric_dot(g, transported.v, cu),
-                                                                  metric_dot(g, transported.v, cv)))));
+    worst_transport = std::max(
+        worst_transport, std::asin(std::min(1.0, std::hypot(metric_dot(g, transported.v, cu),
+                                                            metric_dot(g, transported.v, cv)))));
     const Tangent4 t = surface_tangent(g, X, u);
     const double along = metric_dot(g, t.v, cu);
     worst_tangent = std::max(worst_tangent, std::acos(std::min(1.0, along)));
@@ -236,7 +241,9 @@ TEST_P(KernelProperty, LerpEndpointsAndMidpoint) {
     ASSERT_NEAR(distance(g, m, q), 0.5 * d, tol) << i;
     const double t = test::uniform(rng, 0, 1);
     const Point4 r = geodesic_lerp(g, p, q, t);
-    if (curved(g)) { ASSERT_NEAR(metric_dot(g, r.v, r.v), L, tol * 4) << i; }
+    if (curved(g)) {
+      ASSERT_NEAR(metric_dot(g, r.v, r.v), L, tol * 4) << i;
+    }
     ASSERT_NEAR(distance(g, p, r), t * d, tol) << i;
     ASSERT_NEAR(distance(g, r, q), (1 - t) * d, tol) << i;
   }
@@ -344,7 +351,7 @@ TEST_P(KernelProperty, AttenuationIsSquaredSineOfDistance) {
 TEST_P(KernelProperty, CenterOfSymmetricPairIsOrigin) {
   // The short way between exp(X) and exp(-X) passes through g below pi / 2 on S^3, below
   // pi / 4 in elliptic space (beyond, the other way round is shorter).
-  const double range = g == Geometry::spherical ? kPi / 2 - 1e-3
+  const double range = g == Geometry::spherical  ? kPi / 2 - 1e-3
                        : g == Geometry::elliptic ? kPi / 4 - 1e-3
                                                  : 3.0;
   for (int i = 0; i < kSamples; ++i) {
@@ -386,7 +393,9 @@ TEST_P(KernelProperty, IntegrationStaysOnTheManifold) {
       } else {
         ASSERT_EQ(p.w, 1.0);
       }
-      if (g == Geometry::hyperbolic) { ASSERT_GT(p.w, 0); }
+      if (g == Geometry::hyperbolic) {
+        ASSERT_GT(p.w, 0);
+      }
       ASSERT_NEAR(test::tangent_residual(g, particle.position, particle.velocity.v), 0.0,
                   1e-14 * scale * (1 + max_abs(particle.velocity.v)))
           << i << " step " << k;
@@ -419,7 +428,9 @@ TEST_P(KernelProperty, ProjectionsFixTheirTargets) {
         << i;
     // A perturbed point lands on the geometry.
     const Point4 r = project_to_geometry(g, p.v + test::random_vec4(rng) * 1e-3);
-    if (curved(g)) { ASSERT_NEAR(metric_dot(g, r.v, r.v), L, 1e-13 * (1 + r.v.w * r.v.w)) << i; }
+    if (curved(g)) {
+      ASSERT_NEAR(metric_dot(g, r.v, r.v), L, 1e-13 * (1 + r.v.w * r.v.w)) << i;
+    }
     // Tangent projection: orthogonal to p, idempotent, normalized is unit.
     const Tangent4 t = project_to_tangent(g, p, test::random_vec4(rng));
     ASSERT_NEAR(test::tangent_residual(g, p, t.v), 0.0, 1e-13 * (1 + p.v.w * p.v.w)) << i;

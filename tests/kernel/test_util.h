@@ -22,10 +22,14 @@ inline std::string geometry_param_name(const testing::TestParamInfo<Geometry>& i
   return std::string(geometry_name(info.param));
 }
 
-inline bool curved(Geometry g) { return g != Geometry::euclidean; }
+inline bool curved(Geometry g) {
+  return g != Geometry::euclidean;
+}
 
 // A fixed-seed generator per test, so failures reproduce.
-inline std::mt19937_64 make_rng(uint64_t salt = 0) { return std::mt19937_64(0x5eed'c0de + salt); }
+inline std::mt19937_64 make_rng(uint64_t salt = 0) {
+  return std::mt19937_64(0x5eed'c0de + salt);
+}
 
 inline double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -61,10 +65,13 @@ inline Quat random_quat(std::mt19937_64& rng) {
 // within a few radii (matrix entries ~ e^d), Euclidean anywhere.
 inline double sample_radius(Geometry g) {
   switch (g) {
-    case Geometry::euclidean: return 5.0;
+    case Geometry::euclidean:
+      return 5.0;
     case Geometry::elliptic:
-    case Geometry::spherical: return 3.0;
-    case Geometry::hyperbolic: return 3.0;
+    case Geometry::spherical:
+      return 3.0;
+    case Geometry::hyperbolic:
+      return 3.0;
   }
   return 1.0;
 }
@@ -98,8 +105,8 @@ inline double tangent_residual(Geometry g, const Point4& p, const Vec4& v) {
 }
 
 inline double max_abs_diff(const Vec4& a, const Vec4& b) {
-  return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z),
-                   std::abs(a.w - b.w)});
+  return std::max(
+      {std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z), std::abs(a.w - b.w)});
 }
 inline double max_abs_diff(const Vec3& a, const Vec3& b) {
   return std::max({std::abs(a.x - b.x), std::abs(a.y - b.y), std::abs(a.z - b.z)});
@@ -109,7 +116,9 @@ inline double max_abs_diff(const Mat4& a, const Mat4& b) {
   for (int i = 0; i < 16; ++i) r = std::max(r, std::abs(a.m[i] - b.m[i]));
   return r;
 }
-inline double max_abs(const Vec4& a) { return max_abs_diff(a, Vec4{}); }
+inline double max_abs(const Vec4& a) {
+  return max_abs_diff(a, Vec4{});
+}
 inline double max_abs(const Mat4& a) {
   double r = 0;
   for (double x : a.m) r = std::max(r, std::abs(x));
@@ -154,5 +163,7 @@ inline void PrintTo(const Vec3& v, std::ostream* os) {
 inline void PrintTo(const Vec4& v, std::ostream* os) {
   *os << "(" << v.x << ", " << v.y << ", " << v.z << ", " << v.w << ")";
 }
-inline void PrintTo(Geometry g, std::ostream* os) { *os << geometry_name(g); }
+inline void PrintTo(Geometry g, std::ostream* os) {
+  *os << geometry_name(g);
+}
 }  // namespace curvify

@@ -38,7 +38,8 @@ class DracoHeader : public ::testing::Test {
 
 TEST_F(DracoHeader, SequentialMeshDeclaringFourBillionPoints) {
   // Version 2.2, triangular mesh, sequential; 0 faces, 2^32 - 1 points (varints).
-  const auto payload = bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0, 0xFF, 0xFF, 0xFF, 0xFF, 0x0F, 1, 0});
+  const auto payload =
+      bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0, 0xFF, 0xFF, 0xFF, 0xFF, 0x0F, 1, 0});
   const auto counts = io::read_draco_counts(payload);
   ASSERT_TRUE(counts);
   EXPECT_EQ(counts->points, 4294967295u);
@@ -50,7 +51,8 @@ TEST_F(DracoHeader, SequentialMeshDeclaringFourBillionPoints) {
 
 TEST_F(DracoHeader, EdgebreakerMeshDeclaringSevenHundredMillionFaces) {
   // Version 2.2, Edgebreaker, standard traversal; 3 vertices, 700,000,000 faces.
-  const auto payload = bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 1, 0, 0, 0, 3, 0x80, 0xCE, 0xE4, 0xCD, 0x02, 0});
+  const auto payload =
+      bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 1, 0, 0, 0, 3, 0x80, 0xCE, 0xE4, 0xCD, 0x02, 0});
   const auto counts = io::read_draco_counts(payload);
   ASSERT_TRUE(counts);
   EXPECT_EQ(counts->faces, 700000000u);
@@ -74,10 +76,11 @@ TEST_F(DracoHeader, KdTreePointCloudAndOldFixedWidthCounts) {
 TEST_F(DracoHeader, MetadataIsSkippedToReachTheCounts) {
   // Version 2.2 with the metadata flag: one attribute block (an entry "a" of one byte and a
   // nested block "b"), an empty geometry block, then 0 faces and 2^28 points.
-  const auto payload = bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0x00, 0x80,
-                              1, 0, 1, 1, 'a', 1, 42, 1, 1, 'b', 0, 0,  // attribute metadata
-                              0, 0,                                       // geometry metadata
-                              0, 0x80, 0x80, 0x80, 0x80, 0x01, 1});
+  const auto payload =
+      bytes({'D', 'R',  'A',  'C',  'O',  2,    2, 1, 0,   0x00, 0x80, 1,
+             0,   1,    1,    'a',  1,    42,   1, 1, 'b', 0,    0,  // attribute metadata
+             0,   0,                                                 // geometry metadata
+             0,   0x80, 0x80, 0x80, 0x80, 0x01, 1});
   const auto counts = io::read_draco_counts(payload);
   ASSERT_TRUE(counts);
   EXPECT_EQ(counts->faces, 0u);
@@ -87,10 +90,12 @@ TEST_F(DracoHeader, MetadataIsSkippedToReachTheCounts) {
 
 TEST_F(DracoHeader, UnreadableHeadersAreLeftToLibdraco) {
   EXPECT_FALSE(io::read_draco_counts(bytes({'D', 'R', 'A', 'C'})));
-  EXPECT_FALSE(io::read_draco_counts(bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0xFF, 0xFF})));
+  EXPECT_FALSE(
+      io::read_draco_counts(bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0xFF, 0xFF})));
   EXPECT_FALSE(io::read_draco_counts(bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 7, 0, 0, 0, 0, 0})));
   // libdraco refuses them with its own message.
-  EXPECT_CONTAINS(error_of(bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0xFF, 0xFF})), "Draco");
+  EXPECT_CONTAINS(error_of(bytes({'D', 'R', 'A', 'C', 'O', 2, 2, 1, 0, 0, 0, 0xFF, 0xFF})),
+                  "Draco");
 }
 
 // What libdraco's encoder writes, for a 4 x 4 grid (32 faces, 25 points), in every method.
@@ -98,7 +103,8 @@ TEST_F(DracoHeader, CountsAgreeWithLibdracosEncoder) {
   draco::TriangleSoupMeshBuilder builder;
   const int n = 4;
   builder.Start(2 * n * n);
-  const int position = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
+  const int position =
+      builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
   int face = 0;
   auto corner = [](int i, int j) { return draco::Vector3f(float(i), float(j), 0.f); };
   for (int i = 0; i < n; ++i)
@@ -117,7 +123,8 @@ TEST_F(DracoHeader, CountsAgreeWithLibdracosEncoder) {
       encoder.SetSpeedOptions(speed, speed);
       draco::EncoderBuffer out;
       ASSERT_TRUE(encoder.EncodeMeshToBuffer(*mesh, &out).ok());
-      const std::span<const std::uint8_t> data(reinterpret_cast<const std::uint8_t*>(out.data()), out.size());
+      const std::span<const std::uint8_t> data(reinterpret_cast<const std::uint8_t*>(out.data()),
+                                               out.size());
       const auto counts = io::read_draco_counts(data);
       ASSERT_TRUE(counts) << method << " " << speed;
       EXPECT_TRUE(counts->mesh);
@@ -132,8 +139,10 @@ TEST_F(DracoHeader, CountsAgreeWithLibdracosEncoder) {
   ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, 12, 0);
   const int id = cloud.AddAttribute(ga, true, 25);
   for (int p = 0; p < 25; ++p)
-    cloud.attribute(id)->SetAttributeValue(draco::AttributeValueIndex(p), corner(p / 5, p % 5).data());
-  for (const int method : {draco::POINT_CLOUD_SEQUENTIAL_ENCODING, draco::POINT_CLOUD_KD_TREE_ENCODING}) {
+    cloud.attribute(id)->SetAttributeValue(draco::AttributeValueIndex(p),
+                                           corner(p / 5, p % 5).data());
+  for (const int method :
+       {draco::POINT_CLOUD_SEQUENTIAL_ENCODING, draco::POINT_CLOUD_KD_TREE_ENCODING}) {
     draco::Encoder encoder;
     encoder.SetEncodingMethod(method);
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 11);

@@ -35,7 +35,7 @@ const Target kTargets[] = {
 std::vector<fs::path> inputs_of(const std::string& target) {
   std::vector<fs::path> files;
   for (const fs::path& dir : {fs::path(CURVIFY_SOURCE_DIR) / "tests/reliability/inputs" / target,
-                             fs::path(CURVIFY_SOURCE_DIR) / "fuzz/corpus" / target}) {
+                              fs::path(CURVIFY_SOURCE_DIR) / "fuzz/corpus" / target}) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
     for (const auto& e : fs::directory_iterator(dir))

@@ -22,7 +22,9 @@ std::string first_non_finite(const Scene& scene) {
     for (std::size_t k = 0; k < d.bytes.size() / 4; ++k) {
       float v;
       std::memcpy(&v, d.bytes.data() + 4 * k, 4);
-      if (!std::isfinite(v)) return "accessors[" + std::to_string(i) + "] value " + std::to_string(k) + " is " + std::to_string(v);
+      if (!std::isfinite(v))
+        return "accessors[" + std::to_string(i) + "] value " + std::to_string(k) + " is " +
+               std::to_string(v);
     }
   }
   return "";
@@ -116,13 +118,15 @@ TEST_F(HostileConvert, NodeScalesThatOverflowToInfinity) {
     Scene scene = read(chain(400, 10));
     ConvertOptions o;
     o.placement = placement;
-    EXPECT_CONTAINS(convert(scene, o), "world transform is not finite") << placement_name(placement);
+    EXPECT_CONTAINS(convert(scene, o), "world transform is not finite")
+        << placement_name(placement);
   }
 }
 
 TEST_F(HostileConvert, ZeroLengthNormals) {
   const float zero[3] = {0, 0, 0};
-  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean}) {
+  for (const Geometry g :
+       {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean}) {
     Scene scene = read(triangle_gltf(triangle_buffer(zero)));
     ConvertOptions o;
     o.geometry = g;
@@ -157,7 +161,8 @@ TEST_F(HostileConvert, HugeCoordinates) {
   // output, or an error that says why.
   json j = triangle_gltf(scaled_triangle(1e30f));
   j["accessors"][0]["max"] = {1e30, 1e30, 0};
-  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean}) {
+  for (const Geometry g :
+       {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean}) {
     Scene scene = read(j);
     ConvertOptions o;
     o.geometry = g;
@@ -199,10 +204,12 @@ TEST_F(HostileConvert, HugeMorphTargetsAndNodeScales) {
   j = triangle_gltf(buffer);
   j["nodes"][0]["scale"] = {1e10, 1e10, 1e10};
   j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 80}, {"byteLength", 36}});
-  j["accessors"].push_back({{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
+  j["accessors"].push_back(
+      {{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}});
   j["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", 3}}};
   Scene morphed = read(j);
-  EXPECT_CONTAINS(convert(morphed, ConvertOptions{}), "morph target 0 POSITION 1 exceeds float's range");
+  EXPECT_CONTAINS(convert(morphed, ConvertOptions{}),
+                  "morph target 0 POSITION 1 exceeds float's range");
 }
 
 TEST_F(HostileConvert, RefinementStopsAtTheTriangleLimit) {
@@ -255,18 +262,22 @@ TEST_F(HostileConvert, InstancingAttributesOfTheWrongType) {
   // Accessor 3 is a VEC2 of 4 elements; accessor 1 (the normals) a VEC3.
   json j = triangle_gltf();
   j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
-  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}});
+  j["accessors"].push_back(
+      {{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}});
   for (const auto& [name, accessor, what] :
        {std::tuple{"SCALE", 3, "attribute SCALE (accessors[3]) has 2 components, not 3"},
         std::tuple{"ROTATION", 1, "attribute ROTATION (accessors[1]) has 3 components, not 4"},
-        std::tuple{"TRANSLATION", 3, "attribute TRANSLATION (accessors[3]) has 2 components, not 3"}}) {
-    j["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", {{name, accessor}}}}}};
+        std::tuple{"TRANSLATION", 3,
+                   "attribute TRANSLATION (accessors[3]) has 2 components, not 3"}}) {
+    j["nodes"][0]["extensions"] = {
+        {"EXT_mesh_gpu_instancing", {{"attributes", {{name, accessor}}}}}};
     Scene scene = read(j);
     const std::string e = convert(scene, ConvertOptions{});
     EXPECT_CONTAINS(e, "EXT_mesh_gpu_instancing: " + std::string(what));
   }
   // The right types convert: three instances.
-  j["nodes"][0]["extensions"] = {{"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", 0}, {"SCALE", 1}}}}}};
+  j["nodes"][0]["extensions"] = {
+      {"EXT_mesh_gpu_instancing", {{"attributes", {{"TRANSLATION", 0}, {"SCALE", 1}}}}}};
   Scene scene = read(j);
   EXPECT_EQ(convert(scene, ConvertOptions{}), "");
   EXPECT_TRUE(output_ok_);

@@ -21,8 +21,12 @@ struct GlbParts {
   bool with_bin = true;
 };
 
-void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) { append<std::uint32_t>(out, {v}); }
-void set_u32(std::vector<std::uint8_t>& out, std::size_t at, std::uint32_t v) { std::memcpy(out.data() + at, &v, 4); }
+void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
+  append<std::uint32_t>(out, {v});
+}
+void set_u32(std::vector<std::uint8_t>& out, std::size_t at, std::uint32_t v) {
+  std::memcpy(out.data() + at, &v, 4);
+}
 
 std::vector<std::uint8_t> make_glb(GlbParts p) {
   while (p.json.size() % 4) p.json.push_back(' ');
@@ -53,7 +57,8 @@ GlbParts triangle_glb() {
 
 class HostileGltf : public ::testing::Test {
  protected:
-  std::string error_of(const json& j, const std::string& name = "bad.gltf", const ReadOptions& o = {}) {
+  std::string error_of(const json& j, const std::string& name = "bad.gltf",
+                       const ReadOptions& o = {}) {
     write_text(dir_ / name, j.dump());
     return error_of_file(dir_ / name, o);
   }
@@ -89,7 +94,8 @@ TEST_F(HostileGltf, GlbHeaderLengthFarBeyondTheFile) {
 TEST_F(HostileGltf, GlbJsonChunkLengthNearFourGiB) {
   auto glb = make_glb(triangle_glb());
   set_u32(glb, 12, 0xFFFFFFF0);  // 20 + length overflows 32 bits
-  EXPECT_CONTAINS(error_of_glb(glb), "GLB: JSON chunk of 4294967280 bytes runs past the end of the file");
+  EXPECT_CONTAINS(error_of_glb(glb),
+                  "GLB: JSON chunk of 4294967280 bytes runs past the end of the file");
 }
 
 TEST_F(HostileGltf, GlbBinChunkLengthOverflowing32Bits) {
@@ -105,7 +111,8 @@ TEST_F(HostileGltf, GlbChunkHeaderCutShort) {
   glb.resize(20 + json_length + 4);  // half a chunk header after the JSON
   set_u32(glb, 8, std::uint32_t(glb.size()));
   // The half header is ignored (no whole chunk), so the buffer has no BIN chunk.
-  EXPECT_CONTAINS(error_of_glb(glb), "buffers[0]: refers to the GLB's BIN chunk, but the file has none");
+  EXPECT_CONTAINS(error_of_glb(glb),
+                  "buffers[0]: refers to the GLB's BIN chunk, but the file has none");
 }
 
 TEST_F(HostileGltf, GlbBufferLongerThanItsBinChunk) {
@@ -113,7 +120,9 @@ TEST_F(HostileGltf, GlbBufferLongerThanItsBinChunk) {
   json j = json::parse(parts.json);
   j["buffers"][0]["byteLength"] = 1u << 30;
   parts.json = j.dump();
-  EXPECT_CONTAINS(error_of_glb(make_glb(parts)), "buffers[0]: byteLength 1073741824 is larger than the GLB's BIN chunk (80 bytes)");
+  EXPECT_CONTAINS(
+      error_of_glb(make_glb(parts)),
+      "buffers[0]: byteLength 1073741824 is larger than the GLB's BIN chunk (80 bytes)");
 }
 
 TEST_F(HostileGltf, GlbBinChunkMuchLongerThanItsBufferReadsWithAWarning) {
@@ -159,10 +168,12 @@ TEST_F(HostileGltf, GlbTooShortForItsHeader) {
 TEST_F(HostileGltf, BufferLengthFarBeyondItsData) {
   json j = triangle_gltf();
   j["buffers"][0]["byteLength"] = std::uint64_t(1) << 52;
-  EXPECT_CONTAINS(error_of(j), "buffers[0]: byteLength 4503599627370496 exceeds the limit of 4294967296");
+  EXPECT_CONTAINS(error_of(j),
+                  "buffers[0]: byteLength 4503599627370496 exceeds the limit of 4294967296");
   ReadOptions unlimited;
   unlimited.max_bytes = std::numeric_limits<std::uint64_t>::max();
-  EXPECT_CONTAINS(error_of(j, "bad.gltf", unlimited), "buffers[0]: uri holds 80 bytes but byteLength is 4503599627370496");
+  EXPECT_CONTAINS(error_of(j, "bad.gltf", unlimited),
+                  "buffers[0]: uri holds 80 bytes but byteLength is 4503599627370496");
   j["buffers"][0]["byteLength"] = 1e300;  // not an integer a size can hold
   EXPECT_CONTAINS(error_of(j), "buffers[0].byteLength: 1e+300 is not a non-negative integer");
 }
@@ -177,26 +188,34 @@ TEST_F(HostileGltf, ExternalBinShorterThanDeclared) {
 TEST_F(HostileGltf, BufferViewOffsetAndLengthNear2To53) {
   json j = triangle_gltf();
   j["bufferViews"][0]["byteOffset"] = 9007199254740991ull;
-  j["bufferViews"][0]["byteLength"] = 9007199254740991ull;  // offset + length overflows nothing, but is far out
-  EXPECT_CONTAINS(error_of(j), "bufferViews[0]: byteOffset 9007199254740991 + byteLength 9007199254740991 reads past buffers[0] (80 bytes)");
+  j["bufferViews"][0]["byteLength"] =
+      9007199254740991ull;  // offset + length overflows nothing, but is far out
+  EXPECT_CONTAINS(error_of(j),
+                  "bufferViews[0]: byteOffset 9007199254740991 + byteLength 9007199254740991 reads "
+                  "past buffers[0] (80 bytes)");
 }
 
 TEST_F(HostileGltf, AccessorOffsetNear2To53) {
   json j = triangle_gltf();
   j["accessors"][0]["byteOffset"] = 9007199254740991ull;
-  EXPECT_CONTAINS(error_of(j), "accessors[0]: byteOffset 9007199254740991 + count 3 x stride 12 reads past bufferViews[0] (36 bytes)");
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[0]: byteOffset 9007199254740991 + count 3 x stride 12 reads past "
+                  "bufferViews[0] (36 bytes)");
 }
 
 TEST_F(HostileGltf, CountTimesStrideOverflowing32Bits) {
   // 357913942 x 12 = 4294967304, which is 8 in 32 bits: a 32-bit size check would pass it.
   json j = triangle_gltf();
   j["accessors"][0]["count"] = 357913942;
-  EXPECT_CONTAINS(error_of(j), "accessors[0]: count 357913942 x stride 12 reads past bufferViews[0] (36 bytes)");
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[0]: count 357913942 x stride 12 reads past bufferViews[0] (36 bytes)");
   // With an explicit stride: 1073741825 x 4 = 2^32 + 4.
   j = triangle_gltf();
   j["bufferViews"][2]["byteStride"] = 4;
-  j["accessors"][2] = {{"bufferView", 2}, {"componentType", 5125}, {"count", 1073741825}, {"type", "SCALAR"}};
-  EXPECT_CONTAINS(error_of(j), "accessors[2]: count 1073741825 x stride 4 reads past bufferViews[2] (6 bytes)");
+  j["accessors"][2] = {
+      {"bufferView", 2}, {"componentType", 5125}, {"count", 1073741825}, {"type", "SCALAR"}};
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[2]: count 1073741825 x stride 4 reads past bufferViews[2] (6 bytes)");
 }
 
 TEST_F(HostileGltf, CountTimesStrideOverflowing64Bits) {
@@ -205,23 +224,31 @@ TEST_F(HostileGltf, CountTimesStrideOverflowing64Bits) {
   json j = triangle_gltf();
   j["accessors"][0]["type"] = "MAT4";
   j["accessors"][0]["count"] = std::uint64_t(1) << 53;
-  EXPECT_CONTAINS(error_of(j), "accessors[0]: count 9007199254740992 x stride 64 reads past bufferViews[0]");
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[0]: count 9007199254740992 x stride 64 reads past bufferViews[0]");
   j = triangle_gltf();
   j["bufferViews"][0]["byteStride"] = 252;
   j["accessors"][0]["count"] = 73201365182551213ull;  // x 252 = 2^64 + 52: wraps to 52
-  EXPECT_CONTAINS(error_of(j), "accessors[0]: count 73201365182551213 x stride 252 reads past bufferViews[0] (36 bytes)");
+  EXPECT_CONTAINS(
+      error_of(j),
+      "accessors[0]: count 73201365182551213 x stride 252 reads past bufferViews[0] (36 bytes)");
 }
 
 TEST_F(HostileGltf, SparseCountBeyondItsViews) {
   // An accessor of 2^31 - 1 elements without a buffer view (zeros) and a sparse part as long:
   // refused by the range check, before anything is allocated.
   json j = triangle_gltf();
-  j["accessors"].push_back({{"componentType", 5126}, {"count", 2147483647}, {"type", "VEC3"},
-                            {"sparse", {{"count", 2147483647},
-                                        {"indices", {{"bufferView", 2}, {"componentType", 5125}}},
-                                        {"values", {{"bufferView", 0}}}}}});
+  j["accessors"].push_back({{"componentType", 5126},
+                            {"count", 2147483647},
+                            {"type", "VEC3"},
+                            {"sparse",
+                             {{"count", 2147483647},
+                              {"indices", {{"bufferView", 2}, {"componentType", 5125}}},
+                              {"values", {{"bufferView", 0}}}}}});
   Stopwatch time;
-  EXPECT_CONTAINS(error_of(j), "accessors[3].sparse.indices: byteOffset 0 + count 2147483647 x 4 reads past bufferViews[2] (6 bytes)");
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[3].sparse.indices: byteOffset 0 + count 2147483647 x 4 reads past "
+                  "bufferViews[2] (6 bytes)");
   EXPECT_LT(time.seconds(), hang_bound(5));
 }
 
@@ -229,11 +256,13 @@ TEST_F(HostileGltf, ZeroAccessorBeyondTheMemoryBudget) {
   // No buffer view: the accessor is count zeros, which a 300-byte file could make 24 GiB.
   json j = triangle_gltf();
   j["accessors"].push_back({{"componentType", 5126}, {"count", 2147483647}, {"type", "VEC3"}});
-  EXPECT_CONTAINS(error_of(j), "accessors[3]: decoded data would exceed the limit of 4294967296 bytes");
+  EXPECT_CONTAINS(error_of(j),
+                  "accessors[3]: decoded data would exceed the limit of 4294967296 bytes");
   j["accessors"][3]["count"] = 100000;
   ReadOptions small;
   small.max_bytes = 1 << 20;
-  EXPECT_CONTAINS(error_of(j, "bad.gltf", small), "accessors[3]: decoded data would exceed the limit of 1048576 bytes");
+  EXPECT_CONTAINS(error_of(j, "bad.gltf", small),
+                  "accessors[3]: decoded data would exceed the limit of 1048576 bytes");
 }
 
 // ---- indices and values -------------------------------------------------------------------
@@ -251,32 +280,40 @@ TEST_F(HostileGltf, IndicesOutOfRangeInEveryWidth) {
   std::vector<std::uint8_t> u32;
   append<std::uint32_t>(u32, {0, 1, 0xFFFFFFFF});
   EXPECT_CONTAINS(error_of(with_indices(5125, u32)),
-                  "meshes[0].primitives[0]: index 4294967295 (accessors[2], element 2) is not below the vertex count 3");
-  EXPECT_CONTAINS(error_of(with_indices(5121, {0, 1, 255, 0})), "index 255 (accessors[2], element 2) is not below the vertex count 3");
+                  "meshes[0].primitives[0]: index 4294967295 (accessors[2], element 2) is not "
+                  "below the vertex count 3");
+  EXPECT_CONTAINS(error_of(with_indices(5121, {0, 1, 255, 0})),
+                  "index 255 (accessors[2], element 2) is not below the vertex count 3");
   // A strip is checked before it is made a list.
   json strip = with_indices(5121, {0, 1, 2, 3});
   strip["accessors"][2]["count"] = 4;
   strip["meshes"][0]["primitives"][0]["mode"] = 5;
-  EXPECT_CONTAINS(error_of(strip), "index 3 (accessors[2], element 3) is not below the vertex count 3");
+  EXPECT_CONTAINS(error_of(strip),
+                  "index 3 (accessors[2], element 3) is not below the vertex count 3");
   // Float indices are not indices.
   json floats = triangle_gltf();
   floats["meshes"][0]["primitives"][0]["indices"] = 0;
-  EXPECT_CONTAINS(error_of(floats), "meshes[0].primitives[0]: indices accessors[0] are not SCALAR UNSIGNED_BYTE, _SHORT or _INT");
+  EXPECT_CONTAINS(
+      error_of(floats),
+      "meshes[0].primitives[0]: indices accessors[0] are not SCALAR UNSIGNED_BYTE, _SHORT or _INT");
 }
 
 TEST_F(HostileGltf, InfinitePositionsAndNanMorphTargets) {
   auto buffer = triangle_buffer();
   const float inf = std::numeric_limits<float>::infinity();
   std::memcpy(buffer.data() + 12, &inf, 4);  // element 1, x
-  EXPECT_CONTAINS(error_of(triangle_gltf(buffer)),
-                  "accessors[0]: POSITION of meshes[0].primitives[0]: element 1 is not finite (inf)");
+  EXPECT_CONTAINS(
+      error_of(triangle_gltf(buffer)),
+      "accessors[0]: POSITION of meshes[0].primitives[0]: element 1 is not finite (inf)");
   // A morph target's positions are positions too.
   buffer = triangle_buffer();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::memcpy(buffer.data() + 36 + 20, &nan, 4);  // normals' element 1, z: used as a target
   json j = triangle_gltf(buffer);
   j["meshes"][0]["primitives"][0]["targets"] = json::array({{{"POSITION", 1}}});
-  EXPECT_CONTAINS(error_of(j), "accessors[1]: targets[0].POSITION of meshes[0].primitives[0]: element 1 is not finite");
+  EXPECT_CONTAINS(
+      error_of(j),
+      "accessors[1]: targets[0].POSITION of meshes[0].primitives[0]: element 1 is not finite");
 }
 
 TEST_F(HostileGltf, ZeroLengthAndNanNormalsRead) {
@@ -334,7 +371,8 @@ TEST_F(HostileGltf, DeeplyNestedJsonIsRefusedNotAStackOverflow) {
   EXPECT_CONTAINS(error_of_file(dir_ / "nested.gltf"), "nested deeper than");
   // Deep but reasonable nesting reads and writes back.
   text = triangle_gltf().dump();
-  text.insert(text.size() - 1, ",\"extras\":{\"a\":" + std::string(100, '[') + "1" + std::string(100, ']') + "}");
+  text.insert(text.size() - 1,
+              ",\"extras\":{\"a\":" + std::string(100, '[') + "1" + std::string(100, ']') + "}");
   write_text(dir_ / "fine.gltf", text);
   Scene scene;
   ASSERT_NO_THROW(scene = read_scene(dir_ / "fine.gltf"));
@@ -385,18 +423,20 @@ TEST_F(HostileGltf, EscapingUrisInEveryDisguise) {
   fs::create_directories(dir_ / "asset");
   write_bytes(dir_ / "outside.bin", triangle_buffer());
   json j = triangle_gltf();
-  for (const char* uri : {"%2E%2E/outside.bin", "%2e%2e%2foutside.bin", "..\\outside.bin", "sub/../../outside.bin",
-                          "./../outside.bin"}) {
+  for (const char* uri : {"%2E%2E/outside.bin", "%2e%2e%2foutside.bin", "..\\outside.bin",
+                          "sub/../../outside.bin", "./../outside.bin"}) {
     j["buffers"][0]["uri"] = uri;
     write_text(dir_ / "asset" / "up.gltf", j.dump());
     EXPECT_CONTAINS(error_of_file(dir_ / "asset" / "up.gltf"), "leaves the asset's folder") << uri;
   }
-  for (const char* uri : {"C:/outside.bin", "c:\\outside.bin", "//server/share/outside.bin", "/etc/passwd"}) {
+  for (const char* uri :
+       {"C:/outside.bin", "c:\\outside.bin", "//server/share/outside.bin", "/etc/passwd"}) {
     j["buffers"][0]["uri"] = uri;
     write_text(dir_ / "asset" / "abs.gltf", j.dump());
     EXPECT_CONTAINS(error_of_file(dir_ / "asset" / "abs.gltf"), "is an absolute path") << uri;
   }
-  for (const char* uri : {"file:outside.bin", "FILE:///etc/passwd", "http://localhost/x.bin", "javascript:x"}) {
+  for (const char* uri :
+       {"file:outside.bin", "FILE:///etc/passwd", "http://localhost/x.bin", "javascript:x"}) {
     j["buffers"][0]["uri"] = uri;
     write_text(dir_ / "asset" / "scheme.gltf", j.dump());
     error_of_file(dir_ / "asset" / "scheme.gltf");
@@ -438,11 +478,14 @@ TEST_F(HostileGltf, HugeDataUris) {
   write_bytes(dir_ / "part0.bin", part);
   for (int k = 1; k < 3; ++k) {
     write_bytes(dir_ / ("part" + std::to_string(k) + ".bin"), part);
-    j["buffers"].push_back({{"byteLength", part.size()}, {"uri", "part" + std::to_string(k) + ".bin"}});
+    j["buffers"].push_back(
+        {{"byteLength", part.size()}, {"uri", "part" + std::to_string(k) + ".bin"}});
   }
   ReadOptions two_and_a_half;
   two_and_a_half.max_bytes = std::uint64_t(5) << 19;
-  EXPECT_CONTAINS(error_of(j, "parts.gltf", two_and_a_half), "buffers[2]: uri 'part2.bin': file is 1048576 bytes, more than the limit of 524288");
+  EXPECT_CONTAINS(
+      error_of(j, "parts.gltf", two_and_a_half),
+      "buffers[2]: uri 'part2.bin': file is 1048576 bytes, more than the limit of 524288");
   expect_reads(j, "parts.gltf");
   // Malformed data URIs.
   j = triangle_gltf();
@@ -479,7 +522,10 @@ TEST_F(HostileGltf, WritingNamesThatAreNotUtf8GivesAnError) {
     write_scene(scene, dir_ / "out.glb");
     ADD_FAILURE() << "written";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind((dir_ / "out.glb").string() + ": cannot write the document: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(
+                  (dir_ / "out.glb").string() + ": cannot write the document: ", 0),
+              0u)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "out.glb"));
 }
@@ -497,8 +543,9 @@ TEST_F(HostileGltf, IntegerAccessorsBeyondIntRangeWriteExactMinMax) {
   std::memcpy(d.bytes.data(), values, 8);
   scene.add_accessor(d, "big");
   write_scene(scene, dir_ / "big.gltf");
-  const json out = json::parse(std::string(reinterpret_cast<const char*>(read_bytes(dir_ / "big.gltf").data()),
-                                           read_bytes(dir_ / "big.gltf").size()));
+  const json out =
+      json::parse(std::string(reinterpret_cast<const char*>(read_bytes(dir_ / "big.gltf").data()),
+                              read_bytes(dir_ / "big.gltf").size()));
   EXPECT_EQ(out["accessors"][3]["min"], json::array({7}));
   EXPECT_EQ(out["accessors"][3]["max"], json::array({4000000000u}));
   EXPECT_EQ(read_error(dir_ / "big.gltf"), "");
@@ -509,7 +556,8 @@ TEST_F(HostileGltf, DracoEncoderGetsNonFiniteOrHugeAttributes) {
   // Draco, crashed libdraco's entropy coder (max - min is not finite). Such attributes are
   // now written without Draco, with a warning.
   write_text(dir_ / "ok.gltf", triangle_gltf().dump());
-  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 3e38f}) {
+  for (const float bad :
+       {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 3e38f}) {
     Scene scene = read_scene(dir_ / "ok.gltf");
     const float tangents[12] = {1, 0, 0, 1, -3e38f, 0, 0, 1, bad, 0, 0, 1};
     scene.document.meshes[0].primitives[0].attributes["TANGENT"] =
@@ -531,7 +579,8 @@ TEST_F(HostileGltf, AnimationChannelsWithoutTargetOrNode) {
   // did not read back. A missing target or path is refused; a target without a node (the
   // spec allows one that an extension defines) is dropped with a warning, not silently.
   json j = triangle_gltf();
-  j["accessors"].push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "SCALAR"}});
+  j["accessors"].push_back(
+      {{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "SCALAR"}});
   j["animations"] = json::parse(R"([{"samplers": [{"input": 3, "output": 0}],
                                      "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}])");
   expect_reads(j);
@@ -539,7 +588,8 @@ TEST_F(HostileGltf, AnimationChannelsWithoutTargetOrNode) {
   channel = json::parse(R"({"sampler": 0})");
   EXPECT_CONTAINS(error_of(j), "animations[0].channels[0]: required property 'target' is missing");
   channel = json::parse(R"({"sampler": 0, "target": {"node": 0}})");
-  EXPECT_CONTAINS(error_of(j), "animations[0].channels[0].target: required property 'path' is missing");
+  EXPECT_CONTAINS(error_of(j),
+                  "animations[0].channels[0].target: required property 'path' is missing");
   channel = json::parse(R"({"sampler": 0, "target": {"path": "translation"}})");
   write_text(dir_ / "nodeless.gltf", j.dump());
   std::vector<std::string> warnings;
@@ -577,7 +627,8 @@ TEST_F(HostileGltf, NotARegularFile) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   std::atomic<bool> done{false};
   std::thread unblock([&] {  // if the reader blocks, let it go after 3 s so the test ends
-    for (int k = 0; k < 30 && !done; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int k = 0; k < 30 && !done; ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (!done) {
       const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
       if (fd >= 0) ::close(fd);

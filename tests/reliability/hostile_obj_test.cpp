@@ -43,8 +43,10 @@ TEST_F(HostileObj, AbsurdIndices) {
   EXPECT_CONTAINS(obj_error(write("e.obj", kTriangle + "vt 0 0\nf 1/999999999999999999 2/1 3/1\n")),
                   "e.obj: line 5: face texture coordinate index 999999999999999999 out of range");
   EXPECT_CONTAINS(obj_error(write("f.obj", kTriangle + "f 1/1/1/1 2 3\n")), "f.obj: line 4:");
-  EXPECT_CONTAINS(obj_error(write("g.obj", kTriangle + "f --1 2 3\n")), "g.obj: line 4: bad face index '--1'");
-  EXPECT_CONTAINS(obj_error(write("h.obj", kTriangle + "p 0\n")), "h.obj: line 4: point index 0 out of range");
+  EXPECT_CONTAINS(obj_error(write("g.obj", kTriangle + "f --1 2 3\n")),
+                  "g.obj: line 4: bad face index '--1'");
+  EXPECT_CONTAINS(obj_error(write("h.obj", kTriangle + "p 0\n")),
+                  "h.obj: line 4: point index 0 out of range");
 }
 
 std::string million_corner_face(std::size_t n, bool star) {
@@ -68,7 +70,8 @@ TEST_F(HostileObj, MillionCornerConvexFaceInBoundedTime) {
   ASSERT_NO_THROW(scene = read_scene(file));
   EXPECT_LT(time.seconds(), hang_bound(120));
   ASSERT_EQ(scene.document.meshes.size(), 1u);
-  EXPECT_EQ(scene.accessor(scene.document.meshes[0].primitives[0].indices).count, 3u * (1000000 - 2));
+  EXPECT_EQ(scene.accessor(scene.document.meshes[0].primitives[0].indices).count,
+            3u * (1000000 - 2));
 }
 
 TEST_F(HostileObj, MillionCornersOfThreeVerticesInBoundedTime) {
@@ -89,7 +92,9 @@ TEST_F(HostileObj, MillionCornerFaceBeyondTheMemoryBudgetIsRefusedAtOnce) {
   ReadOptions o;
   o.max_bytes = 64 << 20;  // the file (~30 MB) fits; a million corners at 512 bytes do not
   Stopwatch time;
-  EXPECT_CONTAINS(obj_error(file, o), "budget.obj: line 1000001: face with 1000000 vertices exceeds the limit of 131072");
+  EXPECT_CONTAINS(
+      obj_error(file, o),
+      "budget.obj: line 1000001: face with 1000000 vertices exceeds the limit of 131072");
   EXPECT_LT(time.seconds(), hang_bound(30));
 }
 
@@ -100,7 +105,8 @@ TEST_F(HostileObj, FoldersAndFifosNamedLikeFiles) {
   fs::create_directories(dir_ / "lib.mtl");
   fs::create_directories(dir_ / "tex.png");
   write("m.mtl", "newmtl red\nKd 1 0 0\nmap_Kd tex.png\n");
-  const auto file = write("uses.obj", "mtllib lib.mtl m.mtl\n" + kTriangle + "usemtl red\nf 1 2 3\n");
+  const auto file =
+      write("uses.obj", "mtllib lib.mtl m.mtl\n" + kTriangle + "usemtl red\nf 1 2 3\n");
   std::vector<std::string> warnings;
   ReadOptions o;
   o.warn = [&](const std::string& w) { warnings.push_back(w); };
@@ -142,7 +148,8 @@ TEST_F(HostileObj, Latin1NamesAreReadAndWrittenAsUtf8) {
   // Found by the obj and mtl fuzzers: names that are not UTF-8 made the glTF writer throw
   // a JSON exception. They are read as Latin-1 now, with a warning.
   write("latin1.mtl", "newmtl caf\xE9\nKd 1 0 0\nmap_Kd t\xFFxture.png\n");
-  const auto file = write("latin1.obj", "mtllib latin1.mtl\no ch\xE2teau\n" + kTriangle + "g gr\xFC\xDF\nusemtl caf\xE9\nf 1 2 3\n");
+  const auto file = write("latin1.obj", "mtllib latin1.mtl\no ch\xE2teau\n" + kTriangle +
+                                            "g gr\xFC\xDF\nusemtl caf\xE9\nf 1 2 3\n");
   std::vector<std::string> warnings;
   ReadOptions o;
   o.warn = [&](const std::string& w) { warnings.push_back(w); };
@@ -177,7 +184,14 @@ TEST_F(HostileObj, OddBytesAndLineEndings) {
       "# " + std::string(16 << 20, 'x') + "\n" + kTriangle + "f 1 2 3\n",
       "v " + std::string(1 << 20, '1') + " 0 0\n",
       "\xEF\xBB\xBF" + kTriangle + "f 1 2 3\n",
-      "f\n", "usemtl\n", "mtllib\n", "o\n", "g\n", "s off\n", "vt\n", "vn 1\n",
+      "f\n",
+      "usemtl\n",
+      "mtllib\n",
+      "o\n",
+      "g\n",
+      "s off\n",
+      "vt\n",
+      "vn 1\n",
   };
   for (std::size_t k = 0; k < texts.size(); ++k) {
     const auto file = write("odd" + std::to_string(k) + ".obj", texts[k]);

@@ -37,9 +37,9 @@ inline std::vector<std::uint8_t> triangle_buffer(const float normal[3] = nullptr
   static const float up[3] = {0, 0, 1};
   if (normal == nullptr) normal = up;
   std::vector<std::uint8_t> b;
-  append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                       // 0: positions, 36 bytes
+  append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});  // 0: positions, 36 bytes
   for (int k = 0; k < 3; ++k) append<float>(b, {normal[0], normal[1], normal[2]});  // 36: normals
-  append<std::uint16_t>(b, {0, 1, 2, 0});                              // 72: indices + padding
+  append<std::uint16_t>(b, {0, 1, 2, 0});  // 72: indices + padding
   return b;
 }
 
@@ -75,15 +75,16 @@ inline std::string read_error(const fs::path& file, const ReadOptions& options =
 }
 
 // Checks the contract of a refused file: one line that starts with the file's name.
-#define EXPECT_ONE_LINE_ERROR(message, file)                                                \
-  do {                                                                                      \
-    const std::string m_ = (message);                                                       \
-    EXPECT_FALSE(m_.empty()) << (file) << " was read without an error";                     \
-    EXPECT_EQ(m_.find('\n'), std::string::npos) << "not one line: " << m_;                 \
+#define EXPECT_ONE_LINE_ERROR(message, file)                                                       \
+  do {                                                                                             \
+    const std::string m_ = (message);                                                              \
+    EXPECT_FALSE(m_.empty()) << (file) << " was read without an error";                            \
+    EXPECT_EQ(m_.find('\n'), std::string::npos) << "not one line: " << m_;                         \
     EXPECT_EQ(m_.rfind(fs::path(file).string(), 0), 0u) << "does not start with the file: " << m_; \
   } while (0)
 
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+#define EXPECT_CONTAINS(text, part) \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
 // The time bounds of these tests are hang guards (a quadratic walk or a blocked read takes
 // minutes), not speed goals (those are benchmarks). ASan+UBSan run this code 2 to 4 times
@@ -102,7 +103,9 @@ inline constexpr double kSanitizerSlowdown = 1;
 #endif
 
 // A hang guard of `seconds` (in an unsanitized build).
-inline double hang_bound(double seconds) { return seconds * kSanitizerSlowdown; }
+inline double hang_bound(double seconds) {
+  return seconds * kSanitizerSlowdown;
+}
 
 class Stopwatch {
  public:

@@ -63,7 +63,8 @@ TEST_F(ViewCli, RendersACurvedFileToPng) {
   EXPECT_EQ(image->spec().height, 64);
   // The sphere is drawn: the centre differs from the background corner.
   std::vector<unsigned char> px(std::size_t(96 * 64 * image->spec().nchannels));
-  ASSERT_TRUE(image->read_image(0, 0, 0, image->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
+  ASSERT_TRUE(
+      image->read_image(0, 0, 0, image->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
   const int nc = image->spec().nchannels;
   EXPECT_NE(px[std::size_t((32 * 96 + 48) * nc)], px[0]);
   // Atomic: no temporary left beside the output.
@@ -76,7 +77,8 @@ TEST_F(ViewCli, DepthAovIsAFloatZChannel) {
   SKIP_WITHOUT_GL();
   const std::string in = curved_file();
   const fs::path out = dir_ / "depth.exr";
-  const Result r = run_view(in + " -o " + out.string() + " --size 65x65 --camera front --aov depth");
+  const Result r =
+      run_view(in + " -o " + out.string() + " --size 65x65 --camera front --aov depth");
   ASSERT_EQ(r.code, 0) << r.output;
   auto image = OIIO::ImageInput::open(out.string());
   ASSERT_TRUE(image) << OIIO::geterror();
@@ -101,7 +103,8 @@ TEST_F(ViewCli, MissingCameraIsAnInputError) {
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera 5");
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("no camera 5"), std::string::npos) << r.output;
-  const Result named = run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera side");
+  const Result named =
+      run_view(curved_file() + " -o " + (dir_ / "x.png").string() + " --camera side");
   EXPECT_EQ(named.code, 3) << named.output;
   EXPECT_NE(named.output.find("no camera 'side'"), std::string::npos) << named.output;
 }
@@ -115,7 +118,7 @@ TEST_F(ViewCli, UnwritableOutputIsAnOutputError) {
 TEST_F(ViewCli, NoOpenGlIsItsOwnError) {
   // GLVND with no EGL vendor: no display can be created.
   const Result r = run_view(curved_file() + " -o " + (dir_ / "x.png").string(),
-                    "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+                            "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
   EXPECT_EQ(r.code, 5) << r.output;
   EXPECT_NE(r.output.find("no OpenGL 3.3"), std::string::npos) << r.output;
 }
@@ -134,9 +137,10 @@ TEST_F(ViewCli, BadOptionsAreUsageErrors) {
 TEST_F(ViewCli, OrbitWritesNumberedFrames) {
   SKIP_WITHOUT_GL();
   const Result r = run_view(curved_file() + " -o " + (dir_ / "f.png").string() +
-                    " --size 48x48 --samples 1 --frames 3 --orbit");
+                            " --size 48x48 --samples 1 --frames 3 --orbit");
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"}) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  for (const char* f : {"f_0000.png", "f_0001.png", "f_0002.png"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
 }
 
 // A converted file's camera renders in every geometry: the image through `--camera` shows the
@@ -257,8 +261,8 @@ TEST_F(ViewCli, WindowRunsUnderXvfb) {
   SKIP_WITHOUT_GL();
   if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) GTEST_SKIP() << "no xvfb-run";
   const fs::path shot = dir_ / "shot.png";
-  const Result r = run_view(curved_file() + " --window --exit-after 3 --size 64x64 -o " + shot.string(),
-                    kXvfb);
+  const Result r =
+      run_view(curved_file() + " --window --exit-after 3 --size 64x64 -o " + shot.string(), kXvfb);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(shot));
 }
@@ -279,10 +283,12 @@ class ViewWindow : public ViewCli {
   // Runs the window with the key script and returns the covered pixels of the final frame.
   double coverage(const std::string& keys, int frames, const std::string& name) {
     const fs::path out = dir_ / (name + ".png");
-    const Result r = run_view(file_ + " --window --camera front --size 96x96 --samples 1 --shading unlit --background 0,0,0" +
-                                  (keys.empty() ? "" : " --keys '" + keys + "'") +
-                                  " --exit-after " + std::to_string(frames) + " -o " + out.string(),
-                              kXvfb);
+    const Result r = run_view(
+        file_ +
+            " --window --camera front --size 96x96 --samples 1 --shading unlit --background 0,0,0" +
+            (keys.empty() ? "" : " --keys '" + keys + "'") + " --exit-after " +
+            std::to_string(frames) + " -o " + out.string(),
+        kXvfb);
     EXPECT_EQ(r.code, 0) << r.output;
     auto in = OIIO::ImageInput::open(out.string());
     if (!in) {
@@ -317,7 +323,8 @@ TEST_F(ViewWindow, GeometryAndRadiusKeys) {
   // asin(sinh 0.3 / sinh 1.2) in hyperbolic space; on the image plane the radii go as the
   // tangents: about 1.57 times the area.
   const double euclidean = coverage("1", 3, "euclidean");
-  const double ratio = std::tan(std::asin(0.25)) / std::tan(std::asin(std::sinh(0.3) / std::sinh(1.2)));
+  const double ratio =
+      std::tan(std::asin(0.25)) / std::tan(std::asin(std::sinh(0.3) / std::sinh(1.2)));
   EXPECT_NEAR(euclidean / base, ratio * ratio, 0.1);
   const double round_trip = coverage("1,4", 3, "round-trip");
   EXPECT_NEAR(round_trip, base, base * 0.05);

@@ -102,7 +102,8 @@ int add_textured_plane(Scene& s, int material, const PlaneOptions& o = {}) {
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.material = material;
   prim.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, fp));
-  prim.attributes["_POSITION4D"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, f4));
+  prim.attributes["_POSITION4D"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, f4));
   prim.attributes["NORMAL"] = s.add_accessor(
       AccessorData::from_floats(TINYGLTF_TYPE_VEC3, std::vector<float>(fp.size(), 0)));
   prim.attributes["_NORMAL4D"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, fn));
@@ -111,7 +112,8 @@ int add_textured_plane(Scene& s, int material, const PlaneOptions& o = {}) {
     prim.attributes["_TANGENT4D"] =
         s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, ft4));
   }
-  prim.attributes["TEXCOORD_0"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uv0));
+  prim.attributes["TEXCOORD_0"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uv0));
   if (!uv1.empty())
     prim.attributes["TEXCOORD_1"] =
         s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uv1));
@@ -185,18 +187,28 @@ TEST_P(MaterialTest, TextureTransformFollowsTheSpec) {
       {"none", {}, "100", "010", "001", "111"},
       {"offset (0.5, 0) and scale 0.5: the top right quadrant",
        {{"offset", number_array({0.5, 0})}, {"scale", number_array({0.5, 0.5})}},
-       "010", "010", "010", "010"},
+       "010",
+       "010",
+       "010",
+       "010"},
       // The spec's example: "only the lower left quadrant of the source image, rotated
       // clockwise 90 degrees".
       {"offset (0, 1), rotation pi/2, scale 0.5: the lower left quadrant",
-       {{"offset", number_array({0, 1})}, {"rotation", tinygltf::Value(kPi / 2)},
+       {{"offset", number_array({0, 1})},
+        {"rotation", tinygltf::Value(kPi / 2)},
         {"scale", number_array({0.5, 0.5})}},
-       "001", "001", "001", "001"},
+       "001",
+       "001",
+       "001",
+       "001"},
       // u' = v, v' = 1 - u: the image turned clockwise, so its top left corner appears at
       // the top right (the opposite direction would put white there).
       {"offset (0, 1), rotation pi/2",
        {{"offset", number_array({0, 1})}, {"rotation", tinygltf::Value(kPi / 2)}},
-       "001", "100", "111", "010"},
+       "001",
+       "100",
+       "111",
+       "010"},
   };
   for (const Case& c : cases) {
     Scene s = curved_scene(g, 2.0);
@@ -253,9 +265,9 @@ int add_normal_mapped_material(Scene& s, double x, double y, double z, double sc
 // (hyperbolic), (0, 0, 1, 0) (Euclidean), while t and b stay (1,0,0,0) and (0,1,0,0).
 void expect_normal(Geometry g, const Image& image, std::array<double, 3> expected,
                    const std::string& what) {
-  const double len = std::sqrt(expected[0] * expected[0] + expected[1] * expected[1] +
-                               expected[2] * expected[2]);
-  const double nz = g == Geometry::hyperbolic ? std::cosh(kDistance)
+  const double len =
+      std::sqrt(expected[0] * expected[0] + expected[1] * expected[1] + expected[2] * expected[2]);
+  const double nz = g == Geometry::hyperbolic  ? std::cosh(kDistance)
                     : g == Geometry::euclidean ? 1.0
                                                : std::cos(kDistance);
   const std::array<double, 3> xyz = {expected[0] / len, expected[1] / len, expected[2] / len * nz};
@@ -323,7 +335,8 @@ Scene lit_plane(Geometry g, const tinygltf::Material& m) {
 
 TEST_P(MaterialTest, MetallicRoughnessTextureScalesTheFactors) {
   const Geometry g = GetParam();
-  for (const auto& [roughness, metallic] : std::vector<std::pair<int, int>>{{128, 0}, {64, 255}, {200, 100}}) {
+  for (const auto& [roughness, metallic] :
+       std::vector<std::pair<int, int>>{{128, 0}, {64, 255}, {200, 100}}) {
     tinygltf::Material textured;
     textured.pbrMetallicRoughness.baseColorFactor = {0.8, 0.5, 0.3, 1};
     textured.pbrMetallicRoughness.metallicFactor = 1;
@@ -350,7 +363,8 @@ TEST_P(MaterialTest, OcclusionTextureDarkensOnlyTheAmbientTerm) {
   plain.pbrMetallicRoughness.metallicFactor = 0;
   for (double strength : {1.0, 0.5}) {
     Scene occluded = lit_plane(g, plain);
-    occluded.document.materials[0].occlusionTexture.index = add_constant_texture(occluded, 64, 0, 0);
+    occluded.document.materials[0].occlusionTexture.index =
+        add_constant_texture(occluded, 64, 0, 0);
     occluded.document.materials[0].occlusionTexture.strength = strength;
     const double ao = 1 + strength * (64 / 255.0 - 1);
     const double ambient = 0.5;
@@ -363,7 +377,8 @@ TEST_P(MaterialTest, OcclusionTextureDarkensOnlyTheAmbientTerm) {
   // Direct light is not occluded.
   Scene occluded = lit_plane(g, plain);
   occluded.document.materials[0].occlusionTexture.index = add_constant_texture(occluded, 64, 0, 0);
-  EXPECT_LT(max_difference(render(occluded, Shading::lit, 0), render(lit_plane(g, plain), Shading::lit, 0)),
+  EXPECT_LT(max_difference(render(occluded, Shading::lit, 0),
+                           render(lit_plane(g, plain), Shading::lit, 0)),
             1e-3);
 }
 

@@ -25,11 +25,13 @@ struct Sample {
   const char* name;
   const char* path;  // under tests/data/glTF-Sample-Assets/Models
   Geometry geometry;
-  double radius;     // source units
+  double radius;  // source units
   Shading shading;
 };
 
-void PrintTo(const Sample& s, std::ostream* os) { *os << s.name; }
+void PrintTo(const Sample& s, std::ostream* os) {
+  *os << s.name;
+}
 
 class Reference : public ::testing::TestWithParam<Sample> {};
 
@@ -65,23 +67,28 @@ TEST_P(Reference, MatchesTheStoredImage) {
     GTEST_SKIP() << "reference written: " << reference;
   }
   ASSERT_TRUE(fs::exists(reference)) << reference << " is missing (CURVIFY_UPDATE_REFERENCES=1)";
-  const fs::path rendered = fs::temp_directory_path() / ("curvify-" + std::string(sample.name) + ".png");
+  const fs::path rendered =
+      fs::temp_directory_path() / ("curvify-" + std::string(sample.name) + ".png");
   write_image(image, rendered);  // through the same 8-bit sRGB path as the reference
   OIIO::ImageBuf a(rendered.string()), b(reference.string());
   const auto result = OIIO::ImageBufAlgo::compare(a, b, /*failthresh=*/0.1f, /*warnthresh=*/0.02f);
   fs::remove(rendered);
   ASSERT_FALSE(result.error) << a.geterror() << b.geterror();
   // Rasterization may move an edge pixel; allow 0.5% of pixels over 0.1, a small mean error.
-  EXPECT_LE(result.nfail, 128u * 128u / 200) << sample.name << ": " << result.nfail << " pixels off";
+  EXPECT_LE(result.nfail, 128u * 128u / 200)
+      << sample.name << ": " << result.nfail << " pixels off";
   EXPECT_LT(result.meanerror, 0.01) << sample.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Samples, Reference,
     ::testing::Values(
-        Sample{"cesium_man_euclidean", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::euclidean, 2, Shading::lit},
-        Sample{"cesium_man_hyperbolic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::hyperbolic, 2, Shading::lit},
-        Sample{"cesium_man_elliptic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::elliptic, 4, Shading::lit},
+        Sample{"cesium_man_euclidean", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::euclidean,
+               2, Shading::lit},
+        Sample{"cesium_man_hyperbolic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::hyperbolic,
+               2, Shading::lit},
+        Sample{"cesium_man_elliptic", "CesiumMan/glTF-Binary/CesiumMan.glb", Geometry::elliptic, 4,
+               Shading::lit},
         Sample{"vertex_colors_hyperbolic", "BoxVertexColors/glTF/BoxVertexColors.gltf",
                Geometry::hyperbolic, 1, Shading::unlit},
         Sample{"primitive_modes_spherical", "MeshPrimitiveModes/glTF/MeshPrimitiveModes.gltf",

@@ -37,7 +37,9 @@ RenderSettings settings(Shading shading, int samples = 4, bool depth = false) {
   return s;
 }
 
-const char* name(Geometry g) { return geometry_name(g).data(); }
+const char* name(Geometry g) {
+  return geometry_name(g).data();
+}
 
 // The camera at the origin looking along -z, near and far to suit the geometry.
 View origin_camera(Geometry g) {
@@ -85,11 +87,12 @@ TEST_P(AngularRadius, MatchesTheGeometryWithinAPixel) {
 
 INSTANTIATE_TEST_SUITE_P(
     Spheres, AngularRadius,
-    ::testing::Values(SphereCase{Geometry::euclidean, 0.3, 1.2}, SphereCase{Geometry::euclidean, 0.5, 2.0},
-                      SphereCase{Geometry::hyperbolic, 0.3, 1.2}, SphereCase{Geometry::hyperbolic, 0.5, 2.0},
-                      SphereCase{Geometry::hyperbolic, 1.0, 2.5}, SphereCase{Geometry::elliptic, 0.3, 1.2},
-                      SphereCase{Geometry::elliptic, 0.4, 2.0},  // past the equator, still in front
-                      SphereCase{Geometry::spherical, 0.3, 1.2}, SphereCase{Geometry::spherical, 0.4, 2.0}),
+    ::testing::Values(
+        SphereCase{Geometry::euclidean, 0.3, 1.2}, SphereCase{Geometry::euclidean, 0.5, 2.0},
+        SphereCase{Geometry::hyperbolic, 0.3, 1.2}, SphereCase{Geometry::hyperbolic, 0.5, 2.0},
+        SphereCase{Geometry::hyperbolic, 1.0, 2.5}, SphereCase{Geometry::elliptic, 0.3, 1.2},
+        SphereCase{Geometry::elliptic, 0.4, 2.0},  // past the equator, still in front
+        SphereCase{Geometry::spherical, 0.3, 1.2}, SphereCase{Geometry::spherical, 0.4, 2.0}),
     [](const auto& info) {
       return std::string(geometry_name(info.param.g)) + "_" + std::to_string(info.index);
     });
@@ -129,9 +132,11 @@ TEST_P(DepthAov, PlaneMatchesTheRightTriangleAtEveryPixel) {
       const double cos_theta = 1 / std::sqrt(1 + nx * nx + ny * ny);
       double c = D / cos_theta;
       if (g == Geometry::hyperbolic) c = std::atanh(std::tanh(D) / cos_theta);
-      if (g == Geometry::elliptic || g == Geometry::spherical) c = std::atan(std::tan(D) / cos_theta);
+      if (g == Geometry::elliptic || g == Geometry::spherical)
+        c = std::atan(std::tan(D) / cos_theta);
       // The plane piece ends at exp((+-1.4, +-1.4, 0)); check only well inside it.
-      const double offset = std::hypot(nx, ny) / std::sqrt(nx * nx + ny * ny + 1) * c;  // ~ along the plane
+      const double offset =
+          std::hypot(nx, ny) / std::sqrt(nx * nx + ny * ny + 1) * c;  // ~ along the plane
       if (std::abs(offset) > 1.0) continue;
       const float depth = image.depth_at(x, y);
       ASSERT_TRUE(std::isfinite(depth)) << name(g) << " pixel " << x << "," << y;
@@ -160,7 +165,8 @@ TEST_P(FarAway, SameImageTwelveRadiiFromTheOrigin) {
     const int white = add_material(s, 1, 1, 1), red = add_material(s, 1, 0.2, 0.1);
     add_node(s, add_sphere(s, 0.3, white, 96, 48), M * move(g, {0, 0, -1.2}));
     add_node(s, add_sphere(s, 0.15, red, 64, 32), M * move(g, {0.35, 0.2, -0.8}));
-    add_node(s, add_plane(s, 0.8, red, 8), M * move(g, {0, -0.4, -1.0}) * rotation({-0.7071068, 0, 0, 0.7071068}));
+    add_node(s, add_plane(s, 0.8, red, 8),
+             M * move(g, {0, -0.4, -1.0}) * rotation({-0.7071068, 0, 0, 0.7071068}));
     return s;
   };
   const Isometry far = move(g, Vec3{0.6, 0.8, 0} * 12.0) * rotation({0.2, 0.5, -0.1, 0.84});
@@ -176,7 +182,8 @@ TEST_P(FarAway, SameImageTwelveRadiiFromTheOrigin) {
   for (std::size_t i = 0; i < a.depth.size(); ++i) {
     if (std::isfinite(a.depth[i])) ++lit;
     double diff = 0;
-    for (int c = 0; c < 3; ++c) diff = std::max(diff, double(std::abs(a.rgba[i * 4 + c] - b.rgba[i * 4 + c])));
+    for (int c = 0; c < 3; ++c)
+      diff = std::max(diff, double(std::abs(a.rgba[i * 4 + c] - b.rgba[i * 4 + c])));
     if (diff > 0.02) ++differing;
     if (std::isfinite(a.depth[i]) && std::isfinite(b.depth[i]))
       depth_errors.push_back(std::abs(a.depth[i] - b.depth[i]) / a.depth[i]);
@@ -238,9 +245,11 @@ TEST_F(RenderTest, EveryObjectIsSeenTwiceInFrontAndBehind) {
   }
   // Spherical: a sphere in front at d hides its own long-way image and one seen the long way.
   Scene s = curved_scene(Geometry::spherical, 1.0);
-  add_node(s, add_sphere(s, 0.3, add_material(s, 1, 1, 1)), move(Geometry::spherical, {0, 0, -1.0}));
+  add_node(s, add_sphere(s, 0.3, add_material(s, 1, 1, 1)),
+           move(Geometry::spherical, {0, 0, -1.0}));
   add_node(s, add_sphere(s, 0.6, add_material(s, 1, 1, 1)), move(Geometry::spherical, {0, 0, 1.0}));
-  const Image image = render(s, origin_camera(Geometry::spherical), settings(Shading::unlit, 1, true));
+  const Image image =
+      render(s, origin_camera(Geometry::spherical), settings(Shading::unlit, 1, true));
   EXPECT_NEAR(image.depth_at(kSize / 2, kSize / 2), 1.0 - 0.3, 2e-3);
   // Off the small sphere (angular radius 0.36) but on the big one's long-way image (0.74): the
   // ray at angle theta meets it at the first t in (pi, 2 pi) of the spherical law of cosines
@@ -251,7 +260,8 @@ TEST_F(RenderTest, EveryObjectIsSeenTwiceInFrontAndBehind) {
   const double tc = 2 * kPi - 1.0;
   double t = kPi;
   auto f = [&](double u) {
-    return std::cos(u) * std::cos(tc) + std::sin(u) * std::sin(tc) * std::cos(pixel_theta) - std::cos(0.6);
+    return std::cos(u) * std::cos(tc) + std::sin(u) * std::sin(tc) * std::cos(pixel_theta) -
+           std::cos(0.6);
   };
   while (t < 2 * kPi && f(t) < 0) t += 1e-5;
   EXPECT_NEAR(image.depth_at(x, kSize / 2), t, 2e-3);
@@ -274,7 +284,8 @@ TEST_P(Falloff, FollowsTheAttenuationOfTheGeometry) {
     const Image image = render(s, origin_camera(g), settings(Shading::lit, 1));
     double a = s_light * s_light;
     if (g == Geometry::hyperbolic) a = std::sinh(s_light) * std::sinh(s_light);
-    if (g == Geometry::elliptic || g == Geometry::spherical) a = std::sin(s_light) * std::sin(s_light);
+    if (g == Geometry::elliptic || g == Geometry::spherical)
+      a = std::sin(s_light) * std::sin(s_light);
     const double expected = 1.04 * intensity / (R * R * a);
     const double got = image.pixel(kSize / 2, kSize / 2)[0];
     EXPECT_NEAR(got / expected, 1.0, 0.01) << name(g) << " light at " << s_light;

@@ -39,7 +39,8 @@ int add_mesh(Scene& s, const std::vector<Vec3>& positions, const std::vector<Vec
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.material = material;
   prim.attributes["POSITION"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, fp));
-  prim.attributes["_POSITION4D"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, f4));
+  prim.attributes["_POSITION4D"] =
+      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, f4));
   prim.attributes["_NORMAL4D"] = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, fn));
   prim.indices = s.add_accessor(AccessorData::from_indices(indices));
   tinygltf::Mesh mesh;
@@ -81,7 +82,8 @@ int add_sphere(Scene& s, double r, int material, int slices, int stacks) {
     const double theta = pi * i / stacks;  // from +y
     for (int j = 0; j <= slices; ++j) {
       const double phi = 2 * pi * j / slices;
-      const Vec3 u{std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)};
+      const Vec3 u{std::sin(theta) * std::sin(phi), std::cos(theta),
+                   std::sin(theta) * std::cos(phi)};
       positions.push_back(u * r);
       normals.push_back(u);
     }
@@ -140,7 +142,9 @@ std::vector<std::uint32_t> grid_indices(int rows, int cols) {
   return indices;
 }
 
-Isometry move(Geometry g, const Vec3& X) { return translation(g, exp_map(g, X)); }
+Isometry move(Geometry g, const Vec3& X) {
+  return translation(g, exp_map(g, X));
+}
 
 View camera(const Isometry& M, double yfov, double near, double far) {
   View v;
@@ -154,7 +158,8 @@ View camera(const Isometry& M, double yfov, double near, double far) {
 
 double covered_area(const Image& image) {
   double sum = 0;
-  for (std::size_t i = 0; i < image.rgba.size(); i += 4) sum += std::clamp(image.rgba[i], 0.0f, 1.0f);
+  for (std::size_t i = 0; i < image.rgba.size(); i += 4)
+    sum += std::clamp(image.rgba[i], 0.0f, 1.0f);
   return sum;
 }
 
@@ -166,10 +171,13 @@ double row_coverage(const Image& image, int row) {
 
 double angular_radius(Geometry g, double r, double d) {
   switch (g) {
-    case Geometry::hyperbolic: return std::asin(std::sinh(r) / std::sinh(d));
+    case Geometry::hyperbolic:
+      return std::asin(std::sinh(r) / std::sinh(d));
     case Geometry::elliptic:
-    case Geometry::spherical: return std::asin(std::sin(r) / std::abs(std::sin(d)));
-    case Geometry::euclidean: break;
+    case Geometry::spherical:
+      return std::asin(std::sin(r) / std::abs(std::sin(d)));
+    case Geometry::euclidean:
+      break;
   }
   return std::asin(r / d);
 }

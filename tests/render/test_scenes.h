@@ -45,8 +45,8 @@ Isometry move(Geometry g, const Vec3& X);
 View camera(const Isometry& M, double yfov_radians, double near, double far);
 
 // Coverage measurements of a white-on-black image (the red channel).
-double covered_area(const Image& image);               // in pixels
-double row_coverage(const Image& image, int row);      // in pixels
+double covered_area(const Image& image);           // in pixels
+double row_coverage(const Image& image, int row);  // in pixels
 
 // The expected angular radius of a geodesic sphere of radius r seen from distance d
 // (docs/math.md): asin(sinh r / sinh d), asin(sin r / sin d), asin(r / d).

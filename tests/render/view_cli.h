@@ -42,7 +42,8 @@ inline const char* const kXvfb =
     "xvfb-run -a -s '-screen 0 640x480x24' env LD_PRELOAD=\"${CURVIFY_SANITIZER_PRELOAD:-}\"";
 
 inline Result run_view(const std::string& arguments, const std::string& environment = "") {
-  const std::string command = environment + " '" + std::string(CURVIFY_VIEW_EXE) + "' " + arguments + " 2>&1";
+  const std::string command =
+      environment + " '" + std::string(CURVIFY_VIEW_EXE) + "' " + arguments + " 2>&1";
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;

@@ -55,7 +55,8 @@ TEST_F(Samples, GeneratorReproducesTheCommittedFilesByteForByte) {
   ASSERT_EQ(exit_code_, 0) << bytes(dir_.string() + ".log");
   for (const char* name : kSamples) {
     SCOPED_TRACE(name);
-    ASSERT_TRUE(fs::exists(committed(name))) << committed(name) << " is missing: run scripts/make_samples.sh";
+    ASSERT_TRUE(fs::exists(committed(name)))
+        << committed(name) << " is missing: run scripts/make_samples.sh";
     const std::string fresh = bytes(dir_ / (std::string(name) + ".glb"));
     ASSERT_FALSE(fresh.empty());
     EXPECT_TRUE(fresh == bytes(committed(name)))

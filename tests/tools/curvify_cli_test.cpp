@@ -28,7 +28,7 @@ struct ToolRun {
 
 // Runs the tool with the given arguments (already quoted), in `dir`.
 ToolRun run(const std::string& args, const fs::path& dir = fs::temp_directory_path(),
-        const std::string& stdin_text = "") {
+            const std::string& stdin_text = "") {
   const fs::path log = dir / "cli.log";
   std::string command = "cd '" + dir.string() + "' && ";
   if (!stdin_text.empty()) {
@@ -80,26 +80,25 @@ TEST_F(Cli, VersionAndHelp) {
   EXPECT_NE(r.output.find("curvify 0."), std::string::npos) << r.output;
   r = run("--help", dir_);
   EXPECT_EQ(r.code, 0);
-  for (const char* s : {"--geometry", "hyperbolic", "--placement", "object", "--refine",
-                        "adaptive", "compact", "--tolerance", "--max-edge", "--jobs", "--shard",
-                        "--inputs-from", "--report", "--draco", "--format", "50000000",
-                        "--max-memory", "4G", "130/143", "SIGINT"})
+  for (const char* s : {"--geometry", "hyperbolic",    "--placement", "object",     "--refine",
+                        "adaptive",   "compact",       "--tolerance", "--max-edge", "--jobs",
+                        "--shard",    "--inputs-from", "--report",    "--draco",    "--format",
+                        "50000000",   "--max-memory",  "4G",          "130/143",    "SIGINT"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
 }
 
 TEST_F(Cli, UsageErrorsExitOneWithAReason) {
-  for (const char* args :
-       {"in/a.glb",                                  // no -o
-        "in/a.glb -o x.glb --geometry flat",         // unknown geometry
-        "in/a.glb -o x.glb --radius 2 --fit 1",      // exclusive
-        "in/a.glb -o x.glb --refine none --tolerance 0.1",
-        "in/a.glb -o x.glb --refine finest",         // unknown refinement
-        "in/a.glb in/sub/c.glb -o x.glb",            // several inputs need a folder
-        "in/a.glb -o x.txt",                         // not .glb/.gltf
-        "in/a.glb -o x.glb --format gltf",           // contradiction
-        "in/a.glb -o x.glb --shard 0/3", "in/a.glb -o x.glb --shard 4/3",
-        "in/a.glb -o x.glb --radius -1", "-o out",   // no inputs
-        "empty -o out"}) {
+  for (const char* args : {"in/a.glb",                              // no -o
+                           "in/a.glb -o x.glb --geometry flat",     // unknown geometry
+                           "in/a.glb -o x.glb --radius 2 --fit 1",  // exclusive
+                           "in/a.glb -o x.glb --refine none --tolerance 0.1",
+                           "in/a.glb -o x.glb --refine finest",  // unknown refinement
+                           "in/a.glb in/sub/c.glb -o x.glb",     // several inputs need a folder
+                           "in/a.glb -o x.txt",                  // not .glb/.gltf
+                           "in/a.glb -o x.glb --format gltf",    // contradiction
+                           "in/a.glb -o x.glb --shard 0/3", "in/a.glb -o x.glb --shard 4/3",
+                           "in/a.glb -o x.glb --radius -1", "-o out",  // no inputs
+                           "empty -o out"}) {
     if (std::string(args) == "empty -o out") fs::create_directories(dir_ / "empty");
     const ToolRun r = run(args, dir_);
     EXPECT_EQ(r.code, 1) << args << "\n" << r.output;
@@ -111,11 +110,15 @@ TEST_F(Cli, UsageErrorsExitOneWithAReason) {
 TEST_F(Cli, OneFile) {
   const auto start = std::chrono::steady_clock::now();
   const ToolRun r = run("in/a.glb -o out.gltf", dir_);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.code, 0) << r.output;
   const Scene s = read_scene(dir_ / "out.gltf");
   EXPECT_TRUE(s.document.extensions.count(std::string(curved_space::kExtension)));
-  const CheckResult c = check_converted(s, s.document.extensions.at(std::string(curved_space::kExtension)).Get("tolerance").GetNumberAsDouble());
+  const CheckResult c =
+      check_converted(s, s.document.extensions.at(std::string(curved_space::kExtension))
+                             .Get("tolerance")
+                             .GetNumberAsDouble());
   for (const auto& f : c.failures) ADD_FAILURE() << f;
   // A tiny file, start-up included (the requirement is well under 0.1 s; this bound leaves
   // room for a loaded test machine).
@@ -265,7 +268,8 @@ TEST_F(Cli, ShardsAreDisjointAndCoverTheBatch) {
   std::set<std::string> seen;
   for (int k = 1; k <= 3; ++k) {
     const std::string out = "shard" + std::to_string(k);
-    const ToolRun r = run("in -o " + out + " -q --shard " + std::to_string(k) + "/3 --report " + out + ".json", dir_);
+    const ToolRun r = run(
+        "in -o " + out + " -q --shard " + std::to_string(k) + "/3 --report " + out + ".json", dir_);
     EXPECT_TRUE(r.code == 0 || r.code == 2 || r.code == 3) << r.output;
     const auto report = nlohmann::json::parse(bytes(dir_ / (out + ".json")));
     for (const auto& f : report["files"]) {
@@ -323,8 +327,8 @@ TEST_F(Cli, MaxMemoryStopsAFileWithAClearErrorAndTheBatchGoesOn) {
   EXPECT_EQ(report["files"][1]["status"], "failed");
   const std::string error = report["files"][1]["error"];
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-  for (const char* part : {"b-big.obj", "7200 triangles", "memory budget of 1048576 bytes",
-                           "raise --max-memory"})
+  for (const char* part :
+       {"b-big.obj", "7200 triangles", "memory budget of 1048576 bytes", "raise --max-memory"})
     EXPECT_NE(error.find(part), std::string::npos) << part << " not in: " << error;
   EXPECT_NE(r.output.find(error), std::string::npos) << r.output;
   // The default budget (4 GiB) converts it.

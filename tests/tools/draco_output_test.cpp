@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 int run(const std::string& args, const fs::path& log) {
-  const std::string command = "'" + std::string(CURVIFY_TOOL) + "' " + args + " > '" + log.string() + "' 2>&1";
+  const std::string command =
+      "'" + std::string(CURVIFY_TOOL) + "' " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -48,10 +49,11 @@ TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
       SCOPED_TRACE(std::string(geometry) + " " + placement);
       const fs::path out = dir_ / (std::string(geometry) + "-" + placement);
       const fs::path report = out.string() + ".json";
-      ASSERT_EQ(run("'" + samples_.string() + "' -o '" + out.string() + "' --draco -q -g " + geometry +
-                        " --placement " + placement + " --report '" + report.string() + "'",
-                    dir_ / "log.txt"),
-                0)
+      ASSERT_EQ(
+          run("'" + samples_.string() + "' -o '" + out.string() + "' --draco -q -g " + geometry +
+                  " --placement " + placement + " --report '" + report.string() + "'",
+              dir_ / "log.txt"),
+          0)
           << text_of(dir_ / "log.txt");
       const auto j = nlohmann::json::parse(text_of(report));
       for (const auto& record : j["files"]) {
@@ -59,11 +61,13 @@ TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
         ASSERT_TRUE(record["placement_error"].is_number()) << record.dump();
         const Scene back = read_scene(record["output"].get<std::string>());
         // Compressed indeed (the reader decodes Draco and drops the extension from the scene).
-        EXPECT_NE(text_of(record["output"].get<std::string>()).find("\"extensionsRequired\":[\"KHR_draco_mesh_compression\"]"),
+        EXPECT_NE(text_of(record["output"].get<std::string>())
+                      .find("\"extensionsRequired\":[\"KHR_draco_mesh_compression\"]"),
                   std::string::npos);
         const InspectReport inspected = inspect_scene(back);
         for (const InspectCheck& c : inspected.checks) {
-          EXPECT_TRUE(c.passed) << record["output"] << ": " << c.name << " " << c.max_error << " > " << c.limit;
+          EXPECT_TRUE(c.passed) << record["output"] << ": " << c.name << " " << c.max_error << " > "
+                                << c.limit;
           if (c.name == "placement_rule") {
             EXPECT_DOUBLE_EQ(c.max_error, record["placement_error"].get<double>());
           }
@@ -71,13 +75,16 @@ TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
         ++files;
       }
     }
-  EXPECT_EQ(files, 6 * std::size_t(std::distance(fs::directory_iterator(samples_), fs::directory_iterator()) - 1))
+  EXPECT_EQ(files,
+            6 * std::size_t(
+                    std::distance(fs::directory_iterator(samples_), fs::directory_iterator()) - 1))
       << "every .glb of samples/ (less its README)";
 }
 
 TEST_F(DracoOutput, TooCoarseBitsFailTheFileAndRemoveIt) {
   const fs::path in = samples_ / "museum.glb", out = dir_ / "coarse.glb";
-  const int code = run("'" + in.string() + "' -o '" + out.string() + "' --draco --draco-bits position=12,normal=8,4d=12",
+  const int code = run("'" + in.string() + "' -o '" + out.string() +
+                           "' --draco --draco-bits position=12,normal=8,4d=12",
                        dir_ / "log.txt");
   const std::string log = text_of(dir_ / "log.txt");
   EXPECT_EQ(code, 3) << log;  // the only input failed
@@ -85,7 +92,8 @@ TEST_F(DracoOutput, TooCoarseBitsFailTheFileAndRemoveIt) {
   EXPECT_NE(log.find("museum.glb: its Draco-compressed output"), std::string::npos) << log;
   EXPECT_NE(log.find("--draco-bits"), std::string::npos) << log;
   // Lossless floats pass, like the default.
-  EXPECT_EQ(run("'" + in.string() + "' -o '" + out.string() + "' --draco --draco-bits position=lossless,normal=lossless,4d=lossless",
+  EXPECT_EQ(run("'" + in.string() + "' -o '" + out.string() +
+                    "' --draco --draco-bits position=lossless,normal=lossless,4d=lossless",
                 dir_ / "log.txt"),
             0)
       << text_of(dir_ / "log.txt");
@@ -93,12 +101,13 @@ TEST_F(DracoOutput, TooCoarseBitsFailTheFileAndRemoveIt) {
 }
 
 TEST_F(DracoOutput, DracoBitsUsageErrors) {
-  const std::string in = "'" + (samples_ / "lattice.glb").string() + "' -o '" + (dir_ / "x.glb").string() + "' ";
-  for (const char* bad : {"--draco-bits position=14",                    // without --draco
-                          "--draco --draco-bits pos=14",                 // unknown kind
-                          "--draco --draco-bits position=31",            // out of range
-                          "--draco --draco-bits normal=fine",            // not a number
-                          "--draco --draco-bits position"}) {            // no value
+  const std::string in =
+      "'" + (samples_ / "lattice.glb").string() + "' -o '" + (dir_ / "x.glb").string() + "' ";
+  for (const char* bad : {"--draco-bits position=14",          // without --draco
+                          "--draco --draco-bits pos=14",       // unknown kind
+                          "--draco --draco-bits position=31",  // out of range
+                          "--draco --draco-bits normal=fine",  // not a number
+                          "--draco --draco-bits position"}) {  // no value
     EXPECT_EQ(run(in + bad, dir_ / "log.txt"), 1) << bad << ": " << text_of(dir_ / "log.txt");
     EXPECT_FALSE(fs::exists(dir_ / "x.glb")) << bad;
   }

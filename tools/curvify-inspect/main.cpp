@@ -17,10 +17,11 @@ constexpr int kOk = 0, kUsage = 1, kCheckFailed = 2, kUnreadable = 3;
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Checks curved-space glTF files (CURVIFY_curved_space) and reports distortion.\n"
-               "Exit codes (docs/exit-codes.md): 0 all checks pass, 1 usage, 2 a check failed, "
-               "3 unreadable or not curved.",
-               "curvify-inspect"};
+  CLI::App app{
+      "Checks curved-space glTF files (CURVIFY_curved_space) and reports distortion.\n"
+      "Exit codes (docs/exit-codes.md): 0 all checks pass, 1 usage, 2 a check failed, "
+      "3 unreadable or not curved.",
+      "curvify-inspect"};
   std::vector<std::string> files;
   bool json = false, allow_external = false;
   curvify::InspectOptions options;
@@ -65,12 +66,14 @@ int main(int argc, char** argv) {
       read.allow_external_uris = allow_external;
       const curvify::Scene scene = curvify::read_scene(file, read);
       const curvify::InspectReport report = curvify::inspect_scene(scene, options);
-      const std::string text = json ? curvify::report_to_json(report) + "\n" : curvify::report_to_text(report);
+      const std::string text =
+          json ? curvify::report_to_json(report) + "\n" : curvify::report_to_text(report);
       std::fputs(text.c_str(), stdout);
       if (!report.passed()) status = std::max(status, kCheckFailed);
     } catch (const std::exception& e) {
       if (json) {
-        const nlohmann::ordered_json record = {{"file", file}, {"passed", false}, {"error", e.what()}};
+        const nlohmann::ordered_json record = {
+            {"file", file}, {"passed", false}, {"error", e.what()}};
         std::printf("%s\n", record.dump().c_str());
       }
       std::fprintf(stderr, "curvify-inspect: %s\n", e.what());

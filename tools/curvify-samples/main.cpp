@@ -36,9 +36,11 @@ int main(int argc, char** argv) {
   for (const char* n : curvify::samples::feature_scene_names) known.emplace_back(n);
   bool gltf = false, features = false;
   app.add_option("output", out_dir, "Folder to write into (created if missing)")->required();
-  app.add_option("names", names, "Scenes to write, samples or feature scenes (default: the four samples)")
+  app.add_option("names", names,
+                 "Scenes to write, samples or feature scenes (default: the four samples)")
       ->check(CLI::IsMember(known));
-  app.add_flag("--features", features, "Write the feature scenes (all four, unless NAMEs are given)");
+  app.add_flag("--features", features,
+               "Write the feature scenes (all four, unless NAMEs are given)");
   app.add_flag("--gltf", gltf, "Write .gltf with a .bin beside it instead of .glb");
   try {
     app.parse(argc, argv);
@@ -47,7 +49,8 @@ int main(int argc, char** argv) {
   }
   if (names.empty()) {
     if (features)
-      names.assign(curvify::samples::feature_scene_names.begin(), curvify::samples::feature_scene_names.end());
+      names.assign(curvify::samples::feature_scene_names.begin(),
+                   curvify::samples::feature_scene_names.end());
     else
       names.assign(curvify::samples::sample_names.begin(), curvify::samples::sample_names.end());
   }

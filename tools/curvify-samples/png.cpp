@@ -36,17 +36,19 @@ void put_chunk(std::vector<std::uint8_t>& out, const char* type,
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_png_rgb(int width, int height, const std::vector<std::uint8_t>& rgb) {
+std::vector<std::uint8_t> encode_png_rgb(int width, int height,
+                                         const std::vector<std::uint8_t>& rgb) {
   // Raw scanlines, each prefixed by filter type 0.
   std::vector<std::uint8_t> raw;
   const std::size_t row = std::size_t(width) * 3;
   for (int y = 0; y < height; ++y) {
     raw.push_back(0);
-    raw.insert(raw.end(), rgb.begin() + std::ptrdiff_t(y * row), rgb.begin() + std::ptrdiff_t((y + 1) * row));
+    raw.insert(raw.end(), rgb.begin() + std::ptrdiff_t(y * row),
+               rgb.begin() + std::ptrdiff_t((y + 1) * row));
   }
   // zlib stream of stored (uncompressed) deflate blocks of at most 65535 bytes.
   std::vector<std::uint8_t> z = {0x78, 0x01};
-  for (std::size_t pos = 0; pos < raw.size() || pos == 0; ) {
+  for (std::size_t pos = 0; pos < raw.size() || pos == 0;) {
     const std::size_t n = std::min<std::size_t>(65535, raw.size() - pos);
     const bool last = pos + n == raw.size();
     z.push_back(last ? 1 : 0);

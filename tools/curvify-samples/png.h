@@ -8,6 +8,7 @@
 namespace curvify::samples {
 
 // Encodes width x height RGB pixels (row-major, 3 bytes each) as a PNG file's bytes.
-std::vector<std::uint8_t> encode_png_rgb(int width, int height, const std::vector<std::uint8_t>& rgb);
+std::vector<std::uint8_t> encode_png_rgb(int width, int height,
+                                         const std::vector<std::uint8_t>& rgb);
 
 }  // namespace curvify::samples

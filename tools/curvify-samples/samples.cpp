@@ -74,19 +74,26 @@ Scene make_lego() {
   const int plate_mat = b.material("baseplate", {1, 1, 1, 1}, 0.0, 0.5, studs);
   const int plate = b.box_mesh("baseplate", {16, 0.1, 16}, plate_mat, 1.0);
   b.node("baseplate", plate, {0, -0.1, 0});
-  const Rgba colors[] = {{0.8, 0.1, 0.1, 1}, {0.1, 0.3, 0.8, 1}, {0.95, 0.8, 0.1, 1},
-                         {0.95, 0.95, 0.95, 1}, {0.1, 0.1, 0.1, 1}};
+  const Rgba colors[] = {{0.8, 0.1, 0.1, 1},
+                         {0.1, 0.3, 0.8, 1},
+                         {0.95, 0.8, 0.1, 1},
+                         {0.95, 0.95, 0.95, 1},
+                         {0.1, 0.1, 0.1, 1}};
   int brick_mats[5];
-  for (int i = 0; i < 5; ++i) brick_mats[i] = b.material("brick_" + std::to_string(i), colors[i], 0.0, 0.35);
+  for (int i = 0; i < 5; ++i)
+    brick_mats[i] = b.material("brick_" + std::to_string(i), colors[i], 0.0, 0.35);
   int bricks[5];
-  for (int i = 0; i < 5; ++i) bricks[i] = b.box_mesh("brick_" + std::to_string(i), {1, 0.6, 0.5}, brick_mats[i]);
+  for (int i = 0; i < 5; ++i)
+    bricks[i] = b.box_mesh("brick_" + std::to_string(i), {1, 0.6, 0.5}, brick_mats[i]);
   for (int tower = 0; tower < 24; ++tower) {
     const double x = std::round(rng.uniform(-14, 14)), z = std::round(rng.uniform(-14, 14));
     const int height = 1 + rng.below(8);
-    const int parent = b.node("tower_" + std::to_string(tower), -1, {x, 0, z}, yaw(rng.below(4) * std::numbers::pi / 2));
+    const int parent = b.node("tower_" + std::to_string(tower), -1, {x, 0, z},
+                              yaw(rng.below(4) * std::numbers::pi / 2));
     for (int level = 0; level < height; ++level)
       b.node("brick_" + std::to_string(tower) + "_" + std::to_string(level), bricks[rng.below(5)],
-             {level % 2 ? 0.5 : 0.0, 0.6 + 1.2 * level, 0}, yaw(level % 2 ? std::numbers::pi / 2 : 0), {1, 1, 1}, parent);
+             {level % 2 ? 0.5 : 0.0, 0.6 + 1.2 * level, 0},
+             yaw(level % 2 ? std::numbers::pi / 2 : 0), {1, 1, 1}, parent);
   }
   b.camera("overview", {0, 6, 22}, {0, 0, 0}, 55, 100);
   b.point_light("sun_lamp", {0, 12, 0}, {1, 0.95, 0.9}, 300);
@@ -157,7 +164,8 @@ Scene make_space() {
     const double orbit = 10 + 9 * i, angle = rng.uniform(0, 2 * std::numbers::pi);
     const double size = rng.uniform(0.6, 2.5);
     const std::string id = std::to_string(i);
-    const int p = b.node("planet_" + id, planet, {orbit * std::cos(angle), rng.uniform(-2, 2), orbit * std::sin(angle)},
+    const int p = b.node("planet_" + id, planet,
+                         {orbit * std::cos(angle), rng.uniform(-2, 2), orbit * std::sin(angle)},
                          {0, 0, 0, 1}, {size, size, size});
     for (int m = 0; m < i % 3; ++m) {
       const double a = rng.uniform(0, 2 * std::numbers::pi), r = 2.0 + m;
@@ -176,7 +184,9 @@ Scene make_space() {
     b.node("engine_" + id + "_r", engine, {0.3, 0, 1.1}, {0, 0, 0, 1}, {1, 1, 1}, ship);
   }
   const int cam = b.camera("flyby", {0, 4, 40}, {0, 0, 0}, 60, 400);
-  b.translation_path("camera_path", cam, {{0, 4, 40}, {30, 6, 20}, {40, 4, -10}, {10, 2, -40}, {-30, 4, -20}, {0, 4, 40}}, 20.0);
+  b.translation_path(
+      "camera_path", cam,
+      {{0, 4, 40}, {30, 6, 20}, {40, 4, -10}, {10, 2, -40}, {-30, 4, -20}, {0, 4, 40}}, 20.0);
   return std::move(b.scene());
 }
 

@@ -76,7 +76,8 @@ int SceneBuilder::checker_texture(const std::string& name, int cells, std::array
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < size; ++x) {
       const bool odd = ((x * cells / size) + (y * cells / size)) % 2;
-      for (int c = 0; c < 3; ++c) rgb[std::size_t((y * size + x) * 3 + c)] = std::uint8_t(odd ? a[c] : b[c]);
+      for (int c = 0; c < 3; ++c)
+        rgb[std::size_t((y * size + x) * 3 + c)] = std::uint8_t(odd ? a[c] : b[c]);
     }
   auto& doc = scene_.document;
   tinygltf::Image image;
@@ -103,7 +104,8 @@ int SceneBuilder::material(const std::string& name, Rgba base_color, double meta
                            double roughness, int base_texture, Vec3d emissive) {
   tinygltf::Material m;
   m.name = name;
-  m.pbrMetallicRoughness.baseColorFactor = {base_color[0], base_color[1], base_color[2], base_color[3]};
+  m.pbrMetallicRoughness.baseColorFactor = {base_color[0], base_color[1], base_color[2],
+                                            base_color[3]};
   m.pbrMetallicRoughness.metallicFactor = metallic;
   m.pbrMetallicRoughness.roughnessFactor = roughness;
   m.pbrMetallicRoughness.baseColorTexture.index = base_texture;
@@ -130,9 +132,12 @@ int SceneBuilder::add_mesh(const std::string& name, const std::vector<float>& po
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.material = material;
-  prim.attributes["POSITION"] = scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
-  prim.attributes["NORMAL"] = scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, normals));
-  prim.attributes["TEXCOORD_0"] = scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uvs));
+  prim.attributes["POSITION"] =
+      scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, positions));
+  prim.attributes["NORMAL"] =
+      scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, normals));
+  prim.attributes["TEXCOORD_0"] =
+      scene_.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, uvs));
   prim.indices = scene_.add_accessor(AccessorData::from_indices(indices));
   tinygltf::Mesh mesh;
   mesh.name = name;
@@ -144,7 +149,8 @@ int SceneBuilder::add_mesh(const std::string& name, const std::vector<float>& po
 int SceneBuilder::box_mesh(const std::string& name, Vec3d half, int material, double uv_scale) {
   std::vector<float> p, n, t;
   std::vector<std::uint32_t> idx;
-  // Each face: normal axis a with sign s; tangent axes u, v chosen so (u, v, normal) is right-handed.
+  // Each face: normal axis a with sign s; tangent axes u, v chosen so (u, v, normal) is
+  // right-handed.
   for (int a = 0; a < 3; ++a)
     for (int s = -1; s <= 1; s += 2) {
       const int u = (a + 1) % 3, v = (a + 2) % 3;
@@ -173,7 +179,8 @@ int SceneBuilder::sphere_mesh(const std::string& name, double radius, int rings,
     const double theta = std::numbers::pi * i / rings;
     for (int j = 0; j <= segments; ++j) {
       const double phi = 2 * std::numbers::pi * j / segments;
-      const double d[3] = {std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi)};
+      const double d[3] = {std::sin(theta) * std::cos(phi), std::cos(theta),
+                           -std::sin(theta) * std::sin(phi)};
       for (double x : d) {
         p.push_back(float(radius * x));
         n.push_back(float(x));
@@ -184,7 +191,8 @@ int SceneBuilder::sphere_mesh(const std::string& name, double radius, int rings,
   }
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < segments; ++j) {
-      const std::uint32_t a = std::uint32_t(i * (segments + 1) + j), b = a + std::uint32_t(segments + 1);
+      const std::uint32_t a = std::uint32_t(i * (segments + 1) + j),
+                          b = a + std::uint32_t(segments + 1);
       if (i != 0) idx.insert(idx.end(), {a, b, a + 1});
       if (i != rings - 1) idx.insert(idx.end(), {a + 1, b, b + 1});
     }
@@ -197,7 +205,8 @@ int SceneBuilder::node(const std::string& name, int mesh, Vec3d translation,
   tinygltf::Node nd;
   nd.name = name;
   nd.mesh = mesh;
-  if (translation != Vec3d{0, 0, 0}) nd.translation = {translation[0], translation[1], translation[2]};
+  if (translation != Vec3d{0, 0, 0})
+    nd.translation = {translation[0], translation[1], translation[2]};
   if (rotation != std::array<double, 4>{0, 0, 0, 1})
     nd.rotation = {rotation[0], rotation[1], rotation[2], rotation[3]};
   if (scale != Vec3d{1, 1, 1}) nd.scale = {scale[0], scale[1], scale[2]};
@@ -229,7 +238,8 @@ int SceneBuilder::camera(const std::string& name, Vec3d eye, Vec3d target, doubl
   return index;
 }
 
-int SceneBuilder::point_light(const std::string& name, Vec3d position, Vec3d color, double intensity) {
+int SceneBuilder::point_light(const std::string& name, Vec3d position, Vec3d color,
+                              double intensity) {
   auto& doc = scene_.document;
   tinygltf::Light light;
   light.name = name;
@@ -238,7 +248,8 @@ int SceneBuilder::point_light(const std::string& name, Vec3d position, Vec3d col
   light.intensity = intensity;
   doc.lights.push_back(light);
   const int index = node(name, -1, position);
-  doc.nodes[std::size_t(index)].extensions["KHR_lights_punctual"] = light_ref(int(doc.lights.size()) - 1);
+  doc.nodes[std::size_t(index)].extensions["KHR_lights_punctual"] =
+      light_ref(int(doc.lights.size()) - 1);
   if (std::find(doc.extensionsUsed.begin(), doc.extensionsUsed.end(), "KHR_lights_punctual") ==
       doc.extensionsUsed.end())
     doc.extensionsUsed.push_back("KHR_lights_punctual");

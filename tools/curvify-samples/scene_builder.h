@@ -18,8 +18,8 @@ class SceneBuilder {
 
   // A checkerboard texture of `cells` x `cells` squares in colours a and b (sRGB 0..255),
   // `size` x `size` pixels.
-  int checker_texture(const std::string& name, int cells, std::array<int, 3> a, std::array<int, 3> b,
-                      int size = 64);
+  int checker_texture(const std::string& name, int cells, std::array<int, 3> a,
+                      std::array<int, 3> b, int size = 64);
   // A metallic-roughness material; texture -1 for none. Emissive components above 1 are
   // written as a factor in [0, 1] times KHR_materials_emissive_strength (glTF limits the factor).
   int material(const std::string& name, Rgba base_color, double metallic, double roughness,

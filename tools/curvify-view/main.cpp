@@ -48,9 +48,11 @@ void check_writable(const std::filesystem::path& output) {
   const std::filesystem::path dir = output.parent_path().empty() ? "." : output.parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec))
-    throw Failure{kOutput, output.string() + ": cannot write: folder " + dir.string() + " does not exist"};
+    throw Failure{kOutput,
+                  output.string() + ": cannot write: folder " + dir.string() + " does not exist"};
   if (::access(dir.c_str(), W_OK) != 0)
-    throw Failure{kOutput, output.string() + ": cannot write: folder " + dir.string() + " is not writable"};
+    throw Failure{kOutput,
+                  output.string() + ": cannot write: folder " + dir.string() + " is not writable"};
 }
 
 void write(const Image& image, const std::filesystem::path& file) {

@@ -28,7 +28,8 @@ std::vector<double> numbers(const std::string& text, const char* option) {
 
 Vec3 vec3(const std::string& text, const char* option) {
   const std::vector<double> v = numbers(text, option);
-  if (v.size() != 3) throw Failure{kUsage, std::string(option) + " wants X,Y,Z, got '" + text + "'"};
+  if (v.size() != 3)
+    throw Failure{kUsage, std::string(option) + " wants X,Y,Z, got '" + text + "'"};
   return {v[0], v[1], v[2]};
 }
 
@@ -43,8 +44,8 @@ Geometry geometry(const std::string& name, const char* option) {
 }  // namespace
 
 std::vector<std::string> parse_key_script(const std::string& script) {
-  static const std::set<std::string> known = {"w", "a", "s", "d", "q", "e", "1", "2", "3",
-                                              "4", "+", "-", "p", "esc", "."};
+  static const std::set<std::string> known = {"w", "a", "s", "d", "q", "e",   "1", "2",
+                                              "3", "4", "+", "-", "p", "esc", "."};
   std::vector<std::string> frames;
   std::stringstream items(script);
   std::string item;
@@ -82,31 +83,40 @@ Options parse_options(int argc, char** argv) {
   app.add_option("-o,--output", o.output,
                  "Output image: .png/.jpg (sRGB 8-bit), .exr (linear float), .gif");
   app.add_option("--size", size, "Image size WxH")->capture_default_str();
-  app.add_option("--background", background, "Background R,G,B[,A], linear 0..1 (default 0.05,0.05,0.06,1)");
+  app.add_option("--background", background,
+                 "Background R,G,B[,A], linear 0..1 (default 0.05,0.05,0.06,1)");
   app.add_option("--samples", o.samples, "MSAA samples per pixel")->capture_default_str();
   app.add_option("--shading", shading, "lit | unlit | normals | depth")->capture_default_str();
-  app.add_option("--ambient", o.ambient, "Ambient light, times the base colour")->capture_default_str();
+  app.add_option("--ambient", o.ambient, "Ambient light, times the base colour")
+      ->capture_default_str();
   app.add_option("--exposure", exposure,
                  "auto, or a number: scales lit radiance before the ACES filmic tone map of "
                  ".png/.jpg/.gif output (auto: the 95th percentile of the lit luminance maps to "
                  "1; .exr stays linear and unscaled)")
       ->capture_default_str();
-  app.add_option("--fog", o.fog, "Fog: colour tends to the background as 1 - exp(-path/DIST), source units");
+  app.add_option("--fog", o.fog,
+                 "Fog: colour tends to the background as 1 - exp(-path/DIST), source units");
   app.add_option("--camera", o.camera, "The file's camera, by index or name");
   app.add_option("--eye", eye, "Eye X,Y,Z in source coordinates (ported with the file's mapping)");
   app.add_option("--target", target, "Target X,Y,Z in source coordinates");
   app.add_option("--up", up, "Up X,Y,Z (default 0,1,0)");
-  app.add_option("--fov", o.fov_degrees, "Vertical field of view, degrees (default 45, or the camera's)");
+  app.add_option("--fov", o.fov_degrees,
+                 "Vertical field of view, degrees (default 45, or the camera's)");
   app.add_option("--near", o.near, "Near plane, geodesic distance in source units");
   app.add_option("--far", o.far, "Far plane, geodesic distance in source units");
   app.add_option("--geometry", geometry_name,
                  "Convert a Euclidean input in-process: euclidean|elliptic|spherical|hyperbolic");
   app.add_option("--radius", o.radius, "Curvature radius for --geometry/--compare (source units)");
-  app.add_option("--fit", o.fit, "Instead of --radius: the farthest vertex at this curved distance");
-  app.add_option("--refine", o.refine, "Refinement of the in-process conversion: adaptive|compact|uniform|none (the converter's default)");
-  app.add_option("--aov", aov, "depth: add a float Z channel (.exr) with the geodesic distance "
-                               "from the eye in source units (+inf where nothing is hit)");
-  app.add_option("--compare", compare, "Side-by-side grid of geometries, e.g. euclidean,elliptic,hyperbolic");
+  app.add_option("--fit", o.fit,
+                 "Instead of --radius: the farthest vertex at this curved distance");
+  app.add_option("--refine", o.refine,
+                 "Refinement of the in-process conversion: adaptive|compact|uniform|none (the "
+                 "converter's default)");
+  app.add_option("--aov", aov,
+                 "depth: add a float Z channel (.exr) with the geodesic distance "
+                 "from the eye in source units (+inf where nothing is hit)");
+  app.add_option("--compare", compare,
+                 "Side-by-side grid of geometries, e.g. euclidean,elliptic,hyperbolic");
   app.add_option("--columns", o.columns, "Grid columns for --compare (default: one row)");
   app.add_option("--frames", o.frames, "Render N frames: numbered images, or one animated .gif");
   app.add_flag("--orbit", o.orbit, "Frames orbit the scene's centre");
@@ -134,8 +144,8 @@ Options parse_options(int argc, char** argv) {
     throw Failure{kUsage, e.what()};
   }
 
-  if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 1 ||
-      o.height < 1 || o.width > 16384 || o.height > 16384)
+  if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 1 || o.height < 1 ||
+      o.width > 16384 || o.height > 16384)
     throw Failure{kUsage, "--size wants WxH within 1..16384, got '" + size + "'"};
   if (!background.empty()) {
     const std::vector<double> b = numbers(background, "--background");
@@ -160,7 +170,8 @@ Options parse_options(int argc, char** argv) {
     throw Failure{kUsage, "--eye and --target go together"};
   if (o.up && !o.eye) throw Failure{kUsage, "--up needs --eye and --target"};
   if (o.eye && !o.camera.empty()) throw Failure{kUsage, "--camera and --eye exclude each other"};
-  if (o.fov_degrees && !(*o.fov_degrees > 0 && *o.fov_degrees < 180)) throw Failure{kUsage, "--fov must be in (0, 180) degrees"};
+  if (o.fov_degrees && !(*o.fov_degrees > 0 && *o.fov_degrees < 180))
+    throw Failure{kUsage, "--fov must be in (0, 180) degrees"};
   if (o.near && !(*o.near > 0)) throw Failure{kUsage, "--near must be positive"};
   if (o.far && !(*o.far > 0)) throw Failure{kUsage, "--far must be positive"};
   if (o.near && o.far && *o.far <= *o.near) throw Failure{kUsage, "--far must exceed --near"};
@@ -180,8 +191,8 @@ Options parse_options(int argc, char** argv) {
     if (o.geometry) throw Failure{kUsage, "--compare and --geometry exclude each other"};
     if (!o.camera.empty()) throw Failure{kUsage, "--compare takes --eye/--target, not --camera"};
   }
-  if (!o.refine.empty() && o.refine != "adaptive" && o.refine != "compact" && o.refine != "uniform" &&
-      o.refine != "none")
+  if (!o.refine.empty() && o.refine != "adaptive" && o.refine != "compact" &&
+      o.refine != "uniform" && o.refine != "none")
     throw Failure{kUsage, "--refine: '" + o.refine + "' is not adaptive, compact, uniform or none"};
   if (!o.refine.empty() && !o.geometry && o.compare.empty() && !o.window)
     throw Failure{kUsage, "--refine applies to --geometry, --compare or --window"};
@@ -196,7 +207,8 @@ Options parse_options(int argc, char** argv) {
     if (!o.window) throw Failure{kUsage, "--keys needs --window"};
     o.keys = parse_key_script(keys);
   }
-  if (!o.window && o.output.empty()) throw Failure{kUsage, "an output is required: -o OUT.png|.jpg|.exr"};
+  if (!o.window && o.output.empty())
+    throw Failure{kUsage, "an output is required: -o OUT.png|.jpg|.exr"};
 
   std::string ext = o.output.extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -206,7 +218,8 @@ Options parse_options(int argc, char** argv) {
   if (o.depth_aov && ext != ".exr") throw Failure{kUsage, "--aov depth needs an .exr output"};
   if (ext == ".gif" && o.frames == 0 && !o.window)
     throw Failure{kUsage, "a .gif output needs --frames N (use .png for one image)"};
-  if (o.frames && !o.compare.empty()) throw Failure{kUsage, "--frames and --compare exclude each other"};
+  if (o.frames && !o.compare.empty())
+    throw Failure{kUsage, "--frames and --compare exclude each other"};
   if (o.window && (o.frames || !o.compare.empty()))
     throw Failure{kUsage, "--window excludes --frames and --compare"};
   return o;

@@ -16,10 +16,10 @@ namespace curvify::view {
 // Exit codes: the scheme every curvify tool shares (docs/exit-codes.md; also in --help).
 enum Exit : int {
   kOk = 0,
-  kUsage = 1,     // bad options or combinations
-  kInput = 3,     // cannot read the input, not a curved file, no such camera, conversion failed
-  kOutput = 4,    // cannot write an output image
-  kNoGl = 5,      // no OpenGL 3.3 context (EGL, or a window)
+  kUsage = 1,   // bad options or combinations
+  kInput = 3,   // cannot read the input, not a curved file, no such camera, conversion failed
+  kOutput = 4,  // cannot write an output image
+  kNoGl = 5,    // no OpenGL 3.3 context (EGL, or a window)
 };
 
 // An error with its exit code; main prints "curvify-view: <message>" and exits with it.
@@ -36,24 +36,24 @@ struct Options {
   int samples = 4;
   Shading shading = Shading::lit;
   double ambient = 0.03;
-  std::optional<double> exposure;      // nullopt: auto (auto_exposure)
-  double fog = 0;                      // source units, 0: none
-  std::string camera;                  // index or name
+  std::optional<double> exposure;  // nullopt: auto (auto_exposure)
+  double fog = 0;                  // source units, 0: none
+  std::string camera;              // index or name
   std::optional<Vec3> eye, target, up;
   std::optional<double> fov_degrees;  // default 45, or the file camera's
-  std::optional<double> near, far;     // source units
-  std::optional<Geometry> geometry;    // convert in-process
-  std::optional<double> radius, fit;   // for the conversion
-  std::string refine;                  // for the conversion: adaptive|uniform|none (its default)
+  std::optional<double> near, far;    // source units
+  std::optional<Geometry> geometry;   // convert in-process
+  std::optional<double> radius, fit;  // for the conversion
+  std::string refine;                 // for the conversion: adaptive|uniform|none (its default)
   bool depth_aov = false;
   std::vector<Geometry> compare;
-  int columns = 0;                     // --compare grid columns; 0: all in one row
+  int columns = 0;  // --compare grid columns; 0: all in one row
   int frames = 0;
   bool orbit = false, fly = false;
   double fps = 24;
   double time = 0;
   bool window = false;
-  int exit_after = 0;                  // --window: close after this many frames (0: never)
+  int exit_after = 0;  // --window: close after this many frames (0: never)
   // --keys: scripted key presses for --window, one entry a frame ("w", "1", "+", "p", "esc";
   // "" for a frame without a key), for demos and tests.
   std::vector<std::string> keys;
@@ -74,8 +74,8 @@ Options parse_options(int argc, char** argv);
 Scene load_source(const Options& options, const WarningSink& warn);
 // `source` converted to geometry g (its Euclidean fallback, when it is already curved), with
 // options.fit/--refine and `radius` (else options.radius, else the source's or the converter's).
-Scene convert_to(const Scene& source, Geometry g, const Options& options, std::optional<double> radius,
-                 const WarningSink& warn);
+Scene convert_to(const Scene& source, Geometry g, const Options& options,
+                 std::optional<double> radius, const WarningSink& warn);
 bool can_convert();  // built with curvify_convert
 
 // The view the options ask for: --camera, --eye/--target/--up, else the default framing.

@@ -197,7 +197,8 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
       const Point4 eye = project_to_geometry(g, (st.view.world_from_camera * origin()).v);
       const Tangent4 ahead = st.view.world_from_camera * Tangent4{{0, 0, -1, 0}};
       const Tangent4 up = st.view.world_from_camera * Tangent4{{0, 1, 0, 0}};
-      st.view.world_from_camera = look_at(g, eye, exp_at(g, eye, normalized(g, project_to_tangent(g, eye, ahead.v))), up);
+      st.view.world_from_camera =
+          look_at(g, eye, exp_at(g, eye, normalized(g, project_to_tangent(g, eye, ahead.v))), up);
 
       const Geometry keys[4] = {Geometry::euclidean, Geometry::elliptic, Geometry::spherical,
                                 Geometry::hyperbolic};

@@ -15,7 +15,14 @@ namespace curvify::tool {
 // The exit codes of docs/exit-codes.md (one scheme for every curvify tool). After SIGINT,
 // SIGTERM or SIGHUP the tool exits with 128 + the signal's number (130, 143, 129), as shells
 // report a process that a signal ended.
-enum ExitCode { kOk = 0, kUsage = 1, kSomeFailed = 2, kAllFailed = 3, kOutput = 4, kSignalBase = 128 };
+enum ExitCode {
+  kOk = 0,
+  kUsage = 1,
+  kSomeFailed = 2,
+  kAllFailed = 3,
+  kOutput = 4,
+  kSignalBase = 128
+};
 
 struct BatchOptions {
   std::vector<std::filesystem::path> inputs;  // files and folders, as given
@@ -43,8 +50,8 @@ struct UsageError : std::runtime_error {
 };
 std::vector<Job> plan_jobs(const BatchOptions& options);
 
-// Runs the jobs and returns the exit code. SIGINT/SIGTERM/SIGHUP (block_stop_signals() must have run
-// before any thread was created): the first starts no new job, lets the running ones finish,
+// Runs the jobs and returns the exit code. SIGINT/SIGTERM/SIGHUP (block_stop_signals() must have
+// run before any thread was created): the first starts no new job, lets the running ones finish,
 // writes the report (the rest "cancelled") and returns 128 + the signal; the second writes the
 // report, removes the temporary files of the writes in progress and ends the process at once.
 int run_batch(const BatchOptions& options, std::vector<Job> jobs);

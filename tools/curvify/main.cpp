@@ -43,9 +43,10 @@ void parse_draco_bits(const std::string& spec, DracoOptions& draco) {
     const std::size_t end = std::min(spec.find(',', start), spec.size());
     const std::string item = spec.substr(start, end - start);
     const std::size_t eq = item.find('=');
-    const std::string kind = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
-    int* target = kind == "position" ? &draco.position_bits
-                  : kind == "normal"  ? &draco.normal_bits
+    const std::string kind = item.substr(0, eq),
+                      value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    int* target = kind == "position"   ? &draco.position_bits
+                  : kind == "normal"   ? &draco.normal_bits
                   : kind == "texcoord" ? &draco.texcoord_bits
                   : kind == "color"    ? &draco.color_bits
                   : kind == "4d"       ? &draco.generic_bits
@@ -55,9 +56,12 @@ void parse_draco_bits(const std::string& spec, DracoOptions& draco) {
                        "' (position, normal, texcoord, color, 4d)");
     char* rest = nullptr;
     const long bits = std::strtol(value.c_str(), &rest, 10);
-    if (value == "auto") *target = DracoOptions::kAutoBits;
-    else if (value == "lossless") *target = 0;
-    else if (!value.empty() && *rest == 0 && bits >= 1 && bits <= 30) *target = int(bits);
+    if (value == "auto")
+      *target = DracoOptions::kAutoBits;
+    else if (value == "lossless")
+      *target = 0;
+    else if (!value.empty() && *rest == 0 && bits >= 1 && bits <= 30)
+      *target = int(bits);
     else
       throw UsageError("--draco-bits " + spec + ": " + kind + "=" + value +
                        ": expected 1 to 30, lossless or auto");
@@ -91,8 +95,9 @@ int main(int argc, char** argv) {
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool draco = false, quiet = false, verbose = false, external = false;
 
-  app.add_option("inputs", inputs, "Input .gltf, .glb, .obj files or folders (searched "
-                                   "recursively)");
+  app.add_option("inputs", inputs,
+                 "Input .gltf, .glb, .obj files or folders (searched "
+                 "recursively)");
   app.add_option("-o,--output", output,
                  "Output file (.glb or .gltf) for one input; a folder for several inputs or a "
                  "folder, mirroring their relative paths")
@@ -124,7 +129,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-memory", max_memory,
                  "Memory budget of one file (512M, 4G; K/M/G/T = 2^10..2^40 bytes): bounds the "
-                 "data read and, at " + std::to_string(kBytesPerOutputTriangle) +
+                 "data read and, at " +
+                     std::to_string(kBytesPerOutputTriangle) +
                      " bytes an output triangle, refinement; with --jobs N up to N times this")
       ->capture_default_str();
   app.add_option("--light-distance", light_distance,
@@ -133,18 +139,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--format", format, "Output format for folders: glb or gltf (default glb)")
       ->check(CLI::IsMember({"glb", "gltf"}));
-  auto* draco_opt = app.add_flag("--draco", draco, "Compress meshes with KHR_draco_mesh_compression");
+  auto* draco_opt =
+      app.add_flag("--draco", draco, "Compress meshes with KHR_draco_mesh_compression");
   std::string draco_bits;
-  app.add_option("--draco-bits", draco_bits,
-                 "Draco quantization: KIND=BITS,... with KIND position, normal, texcoord, color, 4d "
-                 "and BITS 1-30, lossless, or auto (the fewest bits that keep the file within "
-                 "curvify-inspect's float limits); defaults position=auto,normal=auto,texcoord=12,"
-                 "color=8,4d=auto")
+  app.add_option(
+         "--draco-bits", draco_bits,
+         "Draco quantization: KIND=BITS,... with KIND position, normal, texcoord, color, 4d "
+         "and BITS 1-30, lossless, or auto (the fewest bits that keep the file within "
+         "curvify-inspect's float limits); defaults position=auto,normal=auto,texcoord=12,"
+         "color=8,4d=auto")
       ->needs(draco_opt);
   app.add_option("-j,--jobs", jobs, "Files converted in parallel")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--inputs-from", inputs_from, "Read more inputs from FILE, one a line ('-': stdin)");
+  app.add_option("--inputs-from", inputs_from,
+                 "Read more inputs from FILE, one a line ('-': stdin)");
   app.add_option("--shard", shard, "Convert only share K of N (K/N, 1 <= K <= N) of the inputs");
   app.add_option("--report", report, "Write a JSON report, one record a file");
   app.add_flag("--allow-external-uris", external,

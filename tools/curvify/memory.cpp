@@ -53,21 +53,33 @@ void release(void* p) noexcept {
 
 namespace curvify::tool {
 
-void reset_thread_peak() { t_peak = t_current; }
+void reset_thread_peak() {
+  t_peak = t_current;
+}
 std::size_t thread_peak_since_reset(long long baseline) {
   return t_peak > baseline ? std::size_t(t_peak - baseline) : 0;
 }
-long long thread_current() { return t_current; }
+long long thread_current() {
+  return t_current;
+}
 
 }  // namespace curvify::tool
 
-void* operator new(std::size_t n) { return allocate(n, 0, false); }
-void* operator new[](std::size_t n) { return allocate(n, 0, false); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return allocate(n, 0, true); }
+void* operator new(std::size_t n) {
+  return allocate(n, 0, false);
+}
+void* operator new[](std::size_t n) {
+  return allocate(n, 0, false);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return allocate(n, 0, true);
+}
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
   return allocate(n, 0, true);
 }
-void* operator new(std::size_t n, std::align_val_t a) { return allocate(n, std::size_t(a), false); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  return allocate(n, std::size_t(a), false);
+}
 void* operator new[](std::size_t n, std::align_val_t a) {
   return allocate(n, std::size_t(a), false);
 }
@@ -77,15 +89,39 @@ void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noe
 void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return allocate(n, std::size_t(a), true);
 }
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
+void operator delete(void* p) noexcept {
+  release(p);
+}
+void operator delete[](void* p) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  release(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  release(p);
+}

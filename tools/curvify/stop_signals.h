@@ -1,5 +1,5 @@
-// SIGINT, SIGTERM and SIGHUP for the curvify tool (docs/cli.md, "Signals"). No code runs in a signal
-// handler: the signals are blocked in every thread and one watcher thread takes them with
+// SIGINT, SIGTERM and SIGHUP for the curvify tool (docs/cli.md, "Signals"). No code runs in a
+// signal handler: the signals are blocked in every thread and one watcher thread takes them with
 // sigwait, so what it does on a signal (printing, writing the report) is ordinary code.
 #pragma once
 

@@ -111,7 +111,8 @@ void interpolate(AccessorData& out, std::size_t first_new, std::span<const Verte
       v.write(i, src);
       continue;
     }
-    for (int comp = 0; comp < v.n; ++comp) r[comp] = w[0] * a[comp] + w[1] * b[comp] + w[2] * c[comp];
+    for (int comp = 0; comp < v.n; ++comp)
+      r[comp] = w[0] * a[comp] + w[1] * b[comp] + w[2] * c[comp];
     if (kind == Kind::normal || kind == Kind::tangent) {
       const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
       if (len > 0) {

@@ -28,8 +28,10 @@ void convert_cameras_and_lights(Converter& c) {
   double distance = c.options.directional_light_distance;
   if (!(distance > 0)) {
     distance = c.farthest > 0 ? 2 * c.farthest : c.radius;
-    if (c.g == Geometry::elliptic) distance = std::min(distance, 0.9 * std::numbers::pi / 2 * c.radius);
-    if (c.g == Geometry::spherical) distance = std::min(distance, 0.9 * std::numbers::pi * c.radius);
+    if (c.g == Geometry::elliptic)
+      distance = std::min(distance, 0.9 * std::numbers::pi / 2 * c.radius);
+    if (c.g == Geometry::spherical)
+      distance = std::min(distance, 0.9 * std::numbers::pi * c.radius);
   }
   std::vector<char> converted(doc.lights.size(), 0);
   const std::size_t n = doc.nodes.size();

@@ -141,7 +141,9 @@ void* allocate_chunk(std::size_t bytes) {
   return p;
 }
 
-void free_chunk(void* p) { std::free(p); }
+void free_chunk(void* p) {
+  std::free(p);
+}
 
 namespace {
 

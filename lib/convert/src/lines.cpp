@@ -4,9 +4,9 @@
 // into the same number of parts. The primitive keeps its mode (LINES, LINE_STRIP, LINE_LOOP).
 #include <algorithm>
 #include <array>
-#include <tuple>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 
 #include "convert_internal.h"
@@ -21,7 +21,10 @@ using convert_detail::edge_key;
 class LineRefiner {
  public:
   LineRefiner(std::span<const Vec3> positions, const RefineParams& params, RefinedLines& out)
-      : positions_(positions), params_(params), ctx_(convert_detail::deviation_measure(params)), out_(out) {}
+      : positions_(positions),
+        params_(params),
+        ctx_(convert_detail::deviation_measure(params)),
+        out_(out) {}
 
   Vec3 position(std::uint32_t v) const {
     return v < positions_.size() ? positions_[v] : out_.new_positions[v - positions_.size()];
@@ -55,7 +58,8 @@ class LineRefiner {
       out_.new_positions.push_back(pm);
       midpoints_.emplace(key, m);
       if (out_.new_vertices.size() > params_.max_triangles)
-        convert_detail::throw_over_triangle_budget("line refinement", params_.max_triangles, "vertices");
+        convert_detail::throw_over_triangle_budget("line refinement", params_.max_triangles,
+                                                   "vertices");
     }
     subdivide(a, m, seq, depth + 1);
     seq.push_back(m);
@@ -96,8 +100,7 @@ class LineRefiner {
     if (n <= 1) return;
     std::uint32_t lo = a, hi = b;
     const Vec3 pa = position(a), pb = position(b);
-    const bool flip =
-        std::make_tuple(pb.x, pb.y, pb.z) < std::make_tuple(pa.x, pa.y, pa.z);
+    const bool flip = std::make_tuple(pb.x, pb.y, pb.z) < std::make_tuple(pa.x, pa.y, pa.z);
     if (flip) std::swap(lo, hi);
     const std::uint64_t key = (std::uint64_t(lo) << 32) | hi;
     auto it = midpoints_.find(key);
@@ -167,8 +170,8 @@ RefinedLines refine_lines(std::span<const Vec3> positions, std::span<const std::
     for (const auto& s : segments) {
       between(s[0], s[1]);
       std::uint32_t prev = s[0];
-      for (const std::uint32_t v : inner) out.indices.push_back(prev), out.indices.push_back(v),
-                                          prev = v;
+      for (const std::uint32_t v : inner)
+        out.indices.push_back(prev), out.indices.push_back(v), prev = v;
       out.indices.push_back(prev), out.indices.push_back(s[1]);
     }
   } else {

@@ -17,7 +17,7 @@ void store(const Isometry* frame_inverse, std::span<const Vec4> in, float* out) 
   for (std::size_t i = 0; i < in.size(); ++i) {
     const Vec4 v = frame_inverse ? frame_inverse->m * in[i] : in[i];
     out[i * 4] = float(v.x), out[i * 4 + 1] = float(v.y), out[i * 4 + 2] = float(v.z),
-    out[i * 4 + 3] = float(v.w);
+            out[i * 4 + 3] = float(v.w);
   }
 }
 
@@ -41,7 +41,8 @@ std::ptrdiff_t first_non_finite(const AccessorData& d) {
 // and the exponential map (cosh of a large distance) can overflow float or double for finite
 // huge inputs. Such a file stops here, naming the primitive, instead of being written with
 // infinities that no reader takes back.
-void require_finite_source(const Converter& c, const tinygltf::Primitive& p, const std::string& where) {
+void require_finite_source(const Converter& c, const tinygltf::Primitive& p,
+                           const std::string& where) {
   auto check = [&](const std::map<std::string, int>& attributes, const std::string& what) {
     for (const auto& [name, acc] : attributes) {
       if (acc < 0) continue;
@@ -62,8 +63,10 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   const std::size_t n = P.count;
   const AccessorData* N = nrm >= 0 ? &c.scene.accessor(nrm) : nullptr;
   const AccessorData* T = tan >= 0 ? &c.scene.accessor(tan) : nullptr;
-  if (N && (N->count != n || N->components() != 3)) c.fail(where + ": NORMAL does not match POSITION");
-  if (T && (T->count != n || T->components() != 4)) c.fail(where + ": TANGENT does not match POSITION");
+  if (N && (N->count != n || N->components() != 3))
+    c.fail(where + ": NORMAL does not match POSITION");
+  if (T && (T->count != n || T->components() != 4))
+    c.fail(where + ": TANGENT does not match POSITION");
 
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   for (std::size_t i = 0; i < n; ++i) {
@@ -77,8 +80,7 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   if (n > 0) {
     const Vec3 centre = (lo + hi) * 0.5;
     const double half = length(hi - lo) * 0.5;
-    const bool use = c.placement == Placement::world ? !(centre == Vec3{})
-                                                      : length(centre) > half;
+    const bool use = c.placement == Placement::world ? !(centre == Vec3{}) : length(centre) > half;
     if (use) {
       out.frame = translation(c.g, exp_map(c.g, centre / c.radius));
       inv = inverse(c.g, *out.frame);
@@ -120,8 +122,10 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   // and for flat space the extent of the stored coordinates.
   double local_max = 0;
   if (n > 0) {
-    if (c.g == Geometry::hyperbolic) local_max = std::acosh(std::max(1.0, w_max));
-    else if (c.g != Geometry::euclidean) local_max = std::acos(std::clamp(w_min, -1.0, 1.0));
+    if (c.g == Geometry::hyperbolic)
+      local_max = std::acosh(std::max(1.0, w_max));
+    else if (c.g != Geometry::euclidean)
+      local_max = std::acos(std::clamp(w_min, -1.0, 1.0));
   }
   // float32 rounds each coordinate by 6e-8 of its size. A drawn hyperbolic point at distance
   // D (coordinates ~cosh D) moves by about 6e-8 cosh^2 D: the relative errors of x and w
@@ -159,8 +163,8 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   for (const auto& [name, data] : ported)
     if (const std::ptrdiff_t i = first_non_finite(*data); i >= 0)
       c.fail(where + ": coordinates too large to port (|x| up to " +
-             number(std::max(length(lo), length(hi))) + ", radius " + number(c.radius) + "): " +
-             name + " " + std::to_string(i) + " is not finite in float");
+             number(std::max(length(lo), length(hi))) + ", radius " + number(c.radius) +
+             "): " + name + " " + std::to_string(i) + " is not finite in float");
   out.position4d = c.scene.add_accessor(std::move(p4));
   if (N) out.normal4d = c.scene.add_accessor(std::move(n4));
   if (T) out.tangent4d = c.scene.add_accessor(std::move(t4));
@@ -182,13 +186,15 @@ void port_primitive(Converter& c, const MeshUnit& u, int prim) {
   auto it = c.ported.find(key);
   const bool fresh = it == c.ported.end();
   if (fresh)
-    it = c.ported.emplace(key, compute(c, std::get<0>(key), std::get<1>(key), std::get<2>(key),
-                                       where)).first;
+    it = c.ported
+             .emplace(key, compute(c, std::get<0>(key), std::get<1>(key), std::get<2>(key), where))
+             .first;
   const Converter::Ported& ported = it->second;
   p.attributes["_POSITION4D"] = ported.position4d;
   if (ported.normal4d >= 0) p.attributes["_NORMAL4D"] = ported.normal4d;
   if (ported.tangent4d >= 0) p.attributes["_TANGENT4D"] = ported.tangent4d;
-  curved_space::set_primitive_frame(p, ported.frame ? std::optional<Mat4>(ported.frame->m) : std::nullopt);
+  curved_space::set_primitive_frame(
+      p, ported.frame ? std::optional<Mat4>(ported.frame->m) : std::nullopt);
 
   // How far the scene reaches (curved units), per node that draws it: only the w row of
   // C F matters, w = cosh d (H) or cos d (S; elliptic measured on S^3 so that pi/2 shows).

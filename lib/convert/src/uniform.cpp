@@ -4,9 +4,9 @@
 // from its lower welded endpoint, so both faces of a welded edge get the same points.
 #include <algorithm>
 #include <array>
-#include <tuple>
 #include <cmath>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 
 #include "convert_internal.h"
@@ -160,7 +160,8 @@ class Uniform {
 
   void check_budget(int n) const {
     if (double(faces_.size()) * n * n > double(params_.max_triangles))
-      convert_detail::throw_over_triangle_budget("uniform refinement", params_.max_triangles, "triangles");
+      convert_detail::throw_over_triangle_budget("uniform refinement", params_.max_triangles,
+                                                 "triangles");
   }
 
   RefineResult build(int n, double max_dev) {

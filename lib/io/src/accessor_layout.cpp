@@ -35,7 +35,8 @@ std::size_t buffer_element_size(int type, int component_type) {
 
 void unpack_elements(const std::uint8_t* src, std::size_t stride, std::size_t count, int type,
                      int component_type, std::uint8_t* dst) {
-  const std::size_t packed = std::size_t(component_count(type)) * std::size_t(component_size(component_type));
+  const std::size_t packed =
+      std::size_t(component_count(type)) * std::size_t(component_size(component_type));
   const Columns c = padded_columns(type, component_type);
   if (c.rows == 0) {
     if (stride == packed) {
@@ -45,7 +46,8 @@ void unpack_elements(const std::uint8_t* src, std::size_t stride, std::size_t co
     for (std::size_t i = 0; i < count; ++i) std::memcpy(dst + i * packed, src + i * stride, packed);
     return;
   }
-  const std::size_t column_bytes = std::size_t(c.rows) * std::size_t(component_size(component_type));
+  const std::size_t column_bytes =
+      std::size_t(c.rows) * std::size_t(component_size(component_type));
   for (std::size_t i = 0; i < count; ++i)
     for (int col = 0; col < c.columns; ++col)
       std::memcpy(dst + i * packed + std::size_t(col) * column_bytes,
@@ -54,7 +56,8 @@ void unpack_elements(const std::uint8_t* src, std::size_t stride, std::size_t co
 
 void pack_elements(const std::uint8_t* src, std::size_t count, int type, int component_type,
                    std::size_t stride, std::uint8_t* dst) {
-  const std::size_t packed = std::size_t(component_count(type)) * std::size_t(component_size(component_type));
+  const std::size_t packed =
+      std::size_t(component_count(type)) * std::size_t(component_size(component_type));
   const Columns c = padded_columns(type, component_type);
   if (c.rows == 0) {
     if (stride == packed) {
@@ -67,7 +70,8 @@ void pack_elements(const std::uint8_t* src, std::size_t count, int type, int com
     }
     return;
   }
-  const std::size_t column_bytes = std::size_t(c.rows) * std::size_t(component_size(component_type));
+  const std::size_t column_bytes =
+      std::size_t(c.rows) * std::size_t(component_size(component_type));
   std::memset(dst, 0, count * stride);
   for (std::size_t i = 0; i < count; ++i)
     for (int col = 0; col < c.columns; ++col)

@@ -90,7 +90,9 @@ bool count(Cursor& in, std::uint32_t stream_version, std::uint32_t version, std:
   return stream_version < version ? in.u32(v) : in.varint(v);
 }
 
-constexpr std::uint32_t bitstream(std::uint32_t major, std::uint32_t minor) { return major << 8 | minor; }
+constexpr std::uint32_t bitstream(std::uint32_t major, std::uint32_t minor) {
+  return major << 8 | minor;
+}
 
 }  // namespace
 
@@ -103,7 +105,8 @@ std::optional<DracoCounts> read_draco_counts(std::span<const std::uint8_t> data)
   if (!in.u8(major) || !in.u8(minor) || !in.u8(encoder_type) || !in.u8(method) || !in.u16(flags))
     return std::nullopt;
   const std::uint32_t version = bitstream(major, minor);
-  if (version >= bitstream(1, 3) && (flags & 0x8000) && !skip_geometry_metadata(in)) return std::nullopt;
+  if (version >= bitstream(1, 3) && (flags & 0x8000) && !skip_geometry_metadata(in))
+    return std::nullopt;
 
   DracoCounts counts;
   std::uint32_t a = 0, b = 0;
@@ -125,7 +128,8 @@ std::optional<DracoCounts> read_draco_counts(std::span<const std::uint8_t> data)
   // Edgebreaker: the traversal type, (new vertices before 2.2), encoded vertices, faces.
   std::uint32_t traversal = 0, new_vertices = 0;
   if (!in.u8(traversal)) return std::nullopt;
-  if (version < bitstream(2, 2) && !count(in, version, bitstream(2, 0), new_vertices)) return std::nullopt;
+  if (version < bitstream(2, 2) && !count(in, version, bitstream(2, 0), new_vertices))
+    return std::nullopt;
   if (!count(in, version, bitstream(2, 0), a) || !count(in, version, bitstream(2, 0), b))
     return std::nullopt;
   counts.faces = b;

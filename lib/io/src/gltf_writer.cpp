@@ -27,8 +27,8 @@ namespace curvify {
 namespace {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using io::index_name;
+using nlohmann::json;
 
 enum Usage : unsigned { kVertex = 1, kIndex = 2, kOther = 4 };
 
@@ -46,7 +46,8 @@ struct ViewBytes {
 };
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return s;
 }
 
@@ -81,13 +82,28 @@ void min_max_of(const AccessorData& d, std::vector<double>& mn, std::vector<doub
 
 void min_max(const AccessorData& d, std::vector<double>& mn, std::vector<double>& mx) {
   switch (d.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: min_max_of<float>(d, mn, mx); break;
-    case TINYGLTF_COMPONENT_TYPE_BYTE: min_max_of<std::int8_t>(d, mn, mx); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: min_max_of<std::uint8_t>(d, mn, mx); break;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: min_max_of<std::int16_t>(d, mn, mx); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: min_max_of<std::uint16_t>(d, mn, mx); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: min_max_of<std::uint32_t>(d, mn, mx); break;
-    default: mn.clear(); mx.clear(); break;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      min_max_of<float>(d, mn, mx);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      min_max_of<std::int8_t>(d, mn, mx);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      min_max_of<std::uint8_t>(d, mn, mx);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      min_max_of<std::int16_t>(d, mn, mx);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      min_max_of<std::uint16_t>(d, mn, mx);
+      break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      min_max_of<std::uint32_t>(d, mn, mx);
+      break;
+    default:
+      mn.clear();
+      mx.clear();
+      break;
   }
 }
 
@@ -240,7 +256,8 @@ void GltfWriter::compress_with_draco() {
         continue;
       }
       std::vector<io::DracoAttributeInput> inputs;
-      for (const auto& [name, a] : p.attributes) inputs.push_back({name, &scene_.data[std::size_t(a)]});
+      for (const auto& [name, a] : p.attributes)
+        inputs.push_back({name, &scene_.data[std::size_t(a)]});
       std::vector<std::uint32_t> indices;
       if (p.indices >= 0) {
         indices = scene_.data[std::size_t(p.indices)].to_indices();
@@ -249,7 +266,8 @@ void GltfWriter::compress_with_draco() {
         for (std::size_t k = 0; k < indices.size(); ++k) indices[k] = std::uint32_t(k);
       }
       io::DracoEncoded encoded;
-      if (!io::encode_draco_primitive(inputs, indices, options_.draco, encoded, options_, what_ + ": " + where))
+      if (!io::encode_draco_primitive(inputs, indices, options_.draco, encoded, options_,
+                                      what_ + ": " + where))
         continue;
       used_draco_ = true;
       auto& prim = out_.meshes[mi].primitives[pi];
@@ -260,7 +278,8 @@ void GltfWriter::compress_with_draco() {
           draco_owned_[std::size_t(original)] = true;
           return original;
         }
-        tinygltf::Accessor copy = original >= 0 ? m.accessors[std::size_t(original)] : tinygltf::Accessor();
+        tinygltf::Accessor copy =
+            original >= 0 ? m.accessors[std::size_t(original)] : tinygltf::Accessor();
         copy.bufferView = -1;
         out_.accessors.push_back(copy);
         return int(out_.accessors.size() - 1);
@@ -310,7 +329,9 @@ void GltfWriter::lay_out_accessors() {
     if (draco_owned_[i]) continue;
     const AccessorData& d = scene_.data[i];
     auto& acc = out_.accessors[i];
-    if (d.count == 0) throw Error(what_ + ": " + index_name("accessors", i) + ": count is 0 (glTF needs at least one element)");
+    if (d.count == 0)
+      throw Error(what_ + ": " + index_name("accessors", i) +
+                  ": count is 0 (glTF needs at least one element)");
     acc.byteOffset = 0;
     acc.sparse = tinygltf::Accessor().sparse;
     acc.componentType = d.component_type;
@@ -324,9 +345,11 @@ void GltfWriter::lay_out_accessors() {
          d.component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
       min_max(d, acc.minValues, acc.maxValues);
       const double max = acc.maxValues.empty() ? 0 : acc.maxValues[0];
-      const int type = max < 65535 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      const int type = max < 65535 ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT
+                                   : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
       if (max >= 4294967295.0)
-        throw Error(what_ + ": " + index_name("accessors", i) + ": index 4294967295 is reserved (primitive restart)");
+        throw Error(what_ + ": " + index_name("accessors", i) +
+                    ": index 4294967295 is reserved (primitive restart)");
       acc.componentType = type;
       ViewBytes bytes = type == d.component_type ? ViewBytes::borrow(d.bytes)
                                                  : ViewBytes::own(convert_indices(d, type));
@@ -372,7 +395,8 @@ void GltfWriter::lay_out_images() {
     if (mime.empty()) mime = io::sniff_image_mime_type(image.image);
     if (image.image.empty()) {
       if (image.uri.empty()) throw Error(what_ + ": " + where + ": has neither bytes nor a uri");
-      warn(where + ": no image bytes (the file was missing); uri '" + image.uri + "' written as it was");
+      warn(where + ": no image bytes (the file was missing); uri '" + image.uri +
+           "' written as it was");
       out.uri = image.uri;
       out.bufferView = -1;
       continue;
@@ -400,13 +424,15 @@ void GltfWriter::lay_out_images() {
 json GltfWriter::serialize() {
   tinygltf::TinyGLTF serializer;
   serializer.SetImageWriter(
-      [](const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*, void*) {
+      [](const std::string*, const std::string*, const tinygltf::Image*, bool, std::string*,
+         void*) {
         return false;  // images are written by us; tinygltf keeps the uri we set
       },
       nullptr);
   // tinygltf 2.7 writes min/max of integer accessors through static_cast<int>, undefined
   // for UNSIGNED_INT values from 2^31 up: it gets none, and the exact values are put in below.
-  std::vector<std::pair<std::vector<double>, std::vector<double>>> integer_min_max(out_.accessors.size());
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> integer_min_max(
+      out_.accessors.size());
   for (std::size_t i = 0; i < out_.accessors.size(); ++i) {
     auto& a = out_.accessors[i];
     if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) continue;
@@ -438,7 +464,8 @@ json GltfWriter::serialize() {
   }
   const auto& m = out_;
   auto put = [](json& o, const auto& x) {
-    io::put_extras_and_extensions(o, x.extras, x.extras_json_string, x.extensions, x.extensions_json_string);
+    io::put_extras_and_extensions(o, x.extras, x.extras_json_string, x.extensions,
+                                  x.extensions_json_string);
   };
   auto each = [&](const char* key, const auto& list, auto&& f) {
     if (list.empty() || !j.contains(key)) return;
@@ -452,7 +479,8 @@ json GltfWriter::serialize() {
       put(c, a.channels[k]);
       // tinygltf writes node -1 for a target without a node (one an extension defines).
       if (a.channels[k].target_node < 0) c["target"].erase("node");
-      io::put_extras_and_extensions(c["target"], tinygltf::Value(), "", a.channels[k].target_extensions,
+      io::put_extras_and_extensions(c["target"], tinygltf::Value(), "",
+                                    a.channels[k].target_extensions,
                                     a.channels[k].target_extensions_json_string);
     }
     for (std::size_t k = 0; k < a.samplers.size(); ++k) put(o["samplers"][k], a.samplers[k]);
@@ -476,12 +504,13 @@ json GltfWriter::serialize() {
       if (present) put(o[key], info);
     };
     const auto& pbr = x.pbrMetallicRoughness;
-    if (o.contains("pbrMetallicRoughness") || pbr.extras.Type() != tinygltf::NULL_TYPE || !pbr.extensions.empty() ||
-        !pbr.extras_json_string.empty()) {
+    if (o.contains("pbrMetallicRoughness") || pbr.extras.Type() != tinygltf::NULL_TYPE ||
+        !pbr.extensions.empty() || !pbr.extras_json_string.empty()) {
       json& po = o["pbrMetallicRoughness"];
       put(po, pbr);
       if (pbr.baseColorTexture.index >= 0) put(po["baseColorTexture"], pbr.baseColorTexture);
-      if (pbr.metallicRoughnessTexture.index >= 0) put(po["metallicRoughnessTexture"], pbr.metallicRoughnessTexture);
+      if (pbr.metallicRoughnessTexture.index >= 0)
+        put(po["metallicRoughnessTexture"], pbr.metallicRoughnessTexture);
       if (po.empty()) o.erase("pbrMetallicRoughness");
     }
     sub("normalTexture", x.normalTexture, x.normalTexture.index >= 0);
@@ -503,7 +532,8 @@ json GltfWriter::serialize() {
 
   // Root: tinygltf writes KHR_lights_punctual from document.lights; keep that one.
   json lights;
-  if (!m.lights.empty() && j.contains("extensions") && j["extensions"].contains("KHR_lights_punctual"))
+  if (!m.lights.empty() && j.contains("extensions") &&
+      j["extensions"].contains("KHR_lights_punctual"))
     lights = j["extensions"]["KHR_lights_punctual"];
   put(j, m);  // KHR_lights_punctual verbatim here if its value is unchanged
   if (!lights.is_null()) {
@@ -556,17 +586,21 @@ void GltfWriter::write() {
     if (auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
     throw Error(what_ + ": cannot write the document: " + io::printable(why, 400));
   }
-  std::string text = binary_ ? j.dump(-1, ' ', false, json::error_handler_t::replace)
-                             : j.dump(options_.pretty_json ? 2 : -1, ' ', false, json::error_handler_t::replace);
+  std::string text =
+      binary_ ? j.dump(-1, ' ', false, json::error_handler_t::replace)
+              : j.dump(options_.pretty_json ? 2 : -1, ' ', false, json::error_handler_t::replace);
 
   if (binary_) {
     const std::size_t json_padded = (text.size() + 3) & ~std::size_t(3);
     const std::size_t bin_padded = (bin_size_ + 3) & ~std::size_t(3);
-    const std::uint64_t total = 12 + 8 + std::uint64_t(json_padded) + (bin_size_ ? 8 + std::uint64_t(bin_padded) : 0);
+    const std::uint64_t total =
+        12 + 8 + std::uint64_t(json_padded) + (bin_size_ ? 8 + std::uint64_t(bin_padded) : 0);
     if (total > std::numeric_limits<std::uint32_t>::max())
-      throw Error(what_ + ": " + std::to_string(total) + " bytes are too many for a .glb (4 GiB); write .gltf");
+      throw Error(what_ + ": " + std::to_string(total) +
+                  " bytes are too many for a .glb (4 GiB); write .gltf");
     auto u32 = [](std::uint32_t v) {
-      std::array<std::uint8_t, 4> b{std::uint8_t(v), std::uint8_t(v >> 8), std::uint8_t(v >> 16), std::uint8_t(v >> 24)};
+      std::array<std::uint8_t, 4> b{std::uint8_t(v), std::uint8_t(v >> 8), std::uint8_t(v >> 16),
+                                    std::uint8_t(v >> 24)};
       return b;
     };
     io::AtomicFile out(file_);
@@ -595,7 +629,8 @@ void GltfWriter::write() {
     bin.commit();
   }
   for (std::size_t i = 0; i < image_files_.size(); ++i)
-    if (!image_files_[i].empty()) write_file_atomically(folder / image_files_[i], scene_.document.images[i].image);
+    if (!image_files_[i].empty())
+      write_file_atomically(folder / image_files_[i], scene_.document.images[i].image);
   text.push_back('\n');
   io::AtomicFile out(file_);
   out.write(text);
@@ -604,7 +639,8 @@ void GltfWriter::write() {
 
 }  // namespace
 
-void write_scene(const Scene& scene, const std::filesystem::path& file, const WriteOptions& options) {
+void write_scene(const Scene& scene, const std::filesystem::path& file,
+                 const WriteOptions& options) {
   GltfWriter writer(scene, file, options);
   writer.write();
 }

@@ -13,10 +13,14 @@ using nlohmann::json;
 
 json value_to_json(const tinygltf::Value& v) {
   switch (v.Type()) {
-    case tinygltf::REAL_TYPE: return json(v.Get<double>());
-    case tinygltf::INT_TYPE: return json(v.Get<int>());
-    case tinygltf::BOOL_TYPE: return json(v.Get<bool>());
-    case tinygltf::STRING_TYPE: return json(v.Get<std::string>());
+    case tinygltf::REAL_TYPE:
+      return json(v.Get<double>());
+    case tinygltf::INT_TYPE:
+      return json(v.Get<int>());
+    case tinygltf::BOOL_TYPE:
+      return json(v.Get<bool>());
+    case tinygltf::STRING_TYPE:
+      return json(v.Get<std::string>());
     case tinygltf::ARRAY_TYPE: {
       json out = json::array();
       for (std::size_t i = 0; i < v.ArrayLen(); ++i) {
@@ -31,7 +35,8 @@ json value_to_json(const tinygltf::Value& v) {
         if (e.Type() != tinygltf::NULL_TYPE) out[key] = value_to_json(e);
       return out;
     }
-    default: return json();
+    default:
+      return json();
   }
 }
 
@@ -53,12 +58,17 @@ tinygltf::Value json_to_value(const json& j) {
       }
       return a.empty() ? tinygltf::Value() : tinygltf::Value(std::move(a));
     }
-    case json::value_t::string: return tinygltf::Value(j.get<std::string>());
-    case json::value_t::boolean: return tinygltf::Value(j.get<bool>());
+    case json::value_t::string:
+      return tinygltf::Value(j.get<std::string>());
+    case json::value_t::boolean:
+      return tinygltf::Value(j.get<bool>());
     case json::value_t::number_integer:
-    case json::value_t::number_unsigned: return tinygltf::Value(static_cast<int>(j.get<std::int64_t>()));
-    case json::value_t::number_float: return tinygltf::Value(j.get<double>());
-    default: return tinygltf::Value();
+    case json::value_t::number_unsigned:
+      return tinygltf::Value(static_cast<int>(j.get<std::int64_t>()));
+    case json::value_t::number_float:
+      return tinygltf::Value(j.get<double>());
+    default:
+      return tinygltf::Value();
   }
 }
 

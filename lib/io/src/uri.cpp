@@ -64,7 +64,8 @@ std::vector<std::uint8_t> base64_decode(std::string_view s, const std::string& w
     if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
     const int v = kBase64[c];
     if (v < 0 || padding > 0)
-      throw Error(where + ": data URI has an invalid base64 character at offset " + std::to_string(i));
+      throw Error(where + ": data URI has an invalid base64 character at offset " +
+                  std::to_string(i));
     acc = (acc << 6) | std::uint32_t(v);
     bits += 6;
     if (bits >= 8) {
@@ -97,7 +98,9 @@ bool is_inside(const fs::path& path, const fs::path& folder) {
 
 }  // namespace
 
-bool is_data_uri(std::string_view uri) { return uri.size() >= 5 && uri.substr(0, 5) == "data:"; }
+bool is_data_uri(std::string_view uri) {
+  return uri.size() >= 5 && uri.substr(0, 5) == "data:";
+}
 
 std::vector<std::uint8_t> decode_data_uri(std::string_view uri, std::string& mime_type,
                                           const std::string& where) {
@@ -129,8 +132,9 @@ fs::path resolve_uri(std::string_view uri, const fs::path& folder, bool allow_ex
   if (!scheme.empty()) {
     std::string lower(scheme);
     for (auto& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (lower != "file") throw Error(where + ": " + quoted + " has scheme '" + lower +
-                                     ":', which is not read (only data: URIs and relative paths)");
+    if (lower != "file")
+      throw Error(where + ": " + quoted + " has scheme '" + lower +
+                  ":', which is not read (only data: URIs and relative paths)");
     if (!allow_external) throw Error(where + ": " + quoted + " is a file: URI" + unless);
     std::string_view rest = uri.substr(scheme.size() + 1);
     if (rest.substr(0, 2) == "//") {

@@ -6,7 +6,9 @@
 
 namespace curvify {
 
-Mat4 view_matrix(Geometry g, const Isometry& camera) { return inverse(g, camera).m; }
+Mat4 view_matrix(Geometry g, const Isometry& camera) {
+  return inverse(g, camera).m;
+}
 
 Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_curved,
                  double far_curved) {
@@ -105,8 +107,7 @@ Isometry look_at(Geometry g, const Point4& eye, const Point4& target, const Tang
   for (const Vec4& c : candidates) {
     const Tangent4 t = project_to_tangent(g, eye, project_to_tangent(g, eye, c).v);
     const double before = metric_norm(g, t);
-    const Tangent4 o =
-        project_to_tangent(g, eye, reject(g, reject(g, t, back), back).v);
+    const Tangent4 o = project_to_tangent(g, eye, reject(g, reject(g, t, back), back).v);
     if (before > 0 && metric_norm(g, o) > 1e-6 * before) {
       up_unit = normalized(g, o);
       break;

@@ -74,7 +74,8 @@ Point4 DeviationMeasure::port(const Vec3& source) const {
   return {{x.x * S, x.y * S, x.z * S, C}};
 }
 
-double DeviationMeasure::point_segment_s2(const Point4& m, const Point4& pa, const Point4& pb) const {
+double DeviationMeasure::point_segment_s2(const Point4& m, const Point4& pa,
+                                          const Point4& pb) const {
   const Vec4 d = pb.v - pa.v;
   const double dd = mdot(L, d, d);
   const bool near = g == Geometry::hyperbolic || dot4(pa.v, pb.v) > 0;
@@ -133,8 +134,8 @@ double DeviationMeasure::segment_s2(const Vec3& a, const Vec3& b, const Point4& 
   return std::min(1.0, peak * peak);
 }
 
-double DeviationMeasure::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c,
-                                     const Point4& pa, const Point4& pb, const Point4& pc) const {
+double DeviationMeasure::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c, const Point4& pa,
+                                     const Point4& pb, const Point4& pc) const {
   if (g == Geometry::euclidean) return 0;
   const Vec4 d1 = pb.v - pa.v, d2 = pc.v - pa.v;
   const Vec4 m = cross4(pa.v, d1, d2);  // dot4(m, y) = 0 on the plane
@@ -165,7 +166,8 @@ double DeviationMeasure::centroid_s2(const Vec3& a, const Vec3& b, const Vec3& c
       if (sum != 0) {
         const double u0 = l0 / sum, u1 = l1 / sum, u2 = l2 / sum;
         if (u0 >= 0 && u1 >= 0 && u2 >= 0)
-          best = std::max(best, std::abs(k01 * u0 * u1 + k12 * u1 * u2 + k20 * u2 * u0 + k * u0 * u1 * u2));
+          best = std::max(
+              best, std::abs(k01 * u0 * u1 + k12 * u1 * u2 + k20 * u2 * u0 + k * u0 * u1 * u2));
       }
     }
     return best * best;
@@ -187,7 +189,8 @@ bool DeviationMeasure::too_long(const Point4& pa, const Point4& pb) const {
 
 double DeviationMeasure::distance_of(double s2) const {
   if (g == Geometry::euclidean || !(s2 > 0)) return 0;
-  return g == Geometry::hyperbolic ? std::asinh(std::sqrt(s2)) : std::asin(std::min(1.0, std::sqrt(s2)));
+  return g == Geometry::hyperbolic ? std::asinh(std::sqrt(s2))
+                                   : std::asin(std::min(1.0, std::sqrt(s2)));
 }
 
 double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b) {
@@ -195,8 +198,7 @@ double segment_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b
   return ctx.segment(a, b, ctx.port(a), ctx.port(b));
 }
 
-double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b,
-                          const Vec3& c) {
+double triangle_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b, const Vec3& c) {
   const DeviationMeasure ctx(g, radius);
   return ctx.distance_of(ctx.triangle_s2(a, b, c, ctx.port(a), ctx.port(b), ctx.port(c)));
 }

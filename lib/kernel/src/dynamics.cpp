@@ -23,8 +23,7 @@ Particle integrate_step(Geometry g, const Particle& particle, const Tangent4& ac
   const Vec4 v1 =
       particle.velocity.v + dt * project_to_tangent(g, particle.position, acceleration.v).v;
   if (!detail::is_curved(g)) {
-    return {{{p.x + dt * v1.x, p.y + dt * v1.y, p.z + dt * v1.z, 1.0}},
-            {{v1.x, v1.y, v1.z, 0.0}}};
+    return {{{p.x + dt * v1.x, p.y + dt * v1.y, p.z + dt * v1.z, 1.0}}, {{v1.x, v1.y, v1.z, 0.0}}};
   }
   // Drift along the geodesic with speed s (Eq. 15): p(t) = p c(s t) + u s(s t), whose velocity is
   // the parallel-carried v1: v(t) = v1 c(s t) - L s^2 t (s(s t) / (s t)) p.
@@ -39,8 +38,7 @@ Particle integrate_step(Geometry g, const Particle& particle, const Tangent4& ac
   return {position, project_to_tangent(g, position, v2)};
 }
 
-Point4 center_of_mass(Geometry g, std::span<const Point4> points,
-                      std::span<const double> weights) {
+Point4 center_of_mass(Geometry g, std::span<const Point4> points, std::span<const double> weights) {
   if (points.empty()) return origin();
   // The critical point of sum m_i <q_i, c>^2 on <c, c> = L (Eq. 39) is approximated, as Eq. 37
   // suggests, by the weighted sum projected back onto the geometry.

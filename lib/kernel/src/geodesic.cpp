@@ -64,7 +64,7 @@ double curved_segment_distance(Geometry g, const Vec4& x, const Vec4& a, const V
   const Tangent4 u = normalized(g, direction(g, pa, pb));
   if (length_ab > 0 && u.v != Vec4{}) {
     const double L = curvature_sign(g);
-    const double along = metric_dot(g, x, u.v);  // sin-like coordinate
+    const double along = metric_dot(g, x, u.v);     // sin-like coordinate
     const double toward = L * metric_dot(g, x, a);  // cos-like coordinate (> 0 for hyperbolic)
     const double t =
         L > 0 ? std::atan2(along, toward) : std::atanh(std::clamp(along / toward, -1.0, 1.0));
@@ -93,7 +93,8 @@ double point_segment_distance(Geometry g, const Point4& x, const Point4& a, cons
                       curved_segment_distance(Geometry::spherical, -x.v, a.v, bb));
     }
     case Geometry::spherical:
-    case Geometry::hyperbolic: break;
+    case Geometry::hyperbolic:
+      break;
   }
   return curved_segment_distance(g, x.v, a.v, b.v);
 }

@@ -30,9 +30,13 @@ inline double sinhc(double x) {
 }
 
 // The curved "sin(x) / x" of a geometry with L = +1 or -1.
-inline double sinc_l(double L, double x) { return L > 0 ? sinc(x) : sinhc(x); }
+inline double sinc_l(double L, double x) {
+  return L > 0 ? sinc(x) : sinhc(x);
+}
 // The curved cosine: cos (L = +1) or cosh (L = -1).
-inline double cos_l(double L, double x) { return L > 0 ? std::cos(x) : std::cosh(x); }
+inline double cos_l(double L, double x) {
+  return L > 0 ? std::cos(x) : std::cosh(x);
+}
 
 // Coefficients of the exponential map at the origin and of the translation to its result, for a
 // vector X with |X| = d:  exp(X) = (S X, C),  T(exp(X)) = | I - L K X X^T   S X |
@@ -64,14 +68,19 @@ inline ExpCoefficients hyperbolic_exp_coefficients(double d2) {
 inline ExpCoefficients exp_coefficients(Geometry g, double d2) {
   switch (g) {
     case Geometry::elliptic:
-    case Geometry::spherical: return spherical_exp_coefficients(d2);
-    case Geometry::hyperbolic: return hyperbolic_exp_coefficients(d2);
-    case Geometry::euclidean: break;
+    case Geometry::spherical:
+      return spherical_exp_coefficients(d2);
+    case Geometry::hyperbolic:
+      return hyperbolic_exp_coefficients(d2);
+    case Geometry::euclidean:
+      break;
   }
   return {};
 }
 
-inline bool is_curved(Geometry g) { return g != Geometry::euclidean; }
+inline bool is_curved(Geometry g) {
+  return g != Geometry::euclidean;
+}
 inline bool is_spherical_like(Geometry g) {
   return g == Geometry::elliptic || g == Geometry::spherical;
 }

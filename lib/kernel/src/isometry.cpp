@@ -37,7 +37,8 @@ Isometry translation_from_block(double L, const TranslationBlock& b, const Vec3&
   const double u[3] = {b.u.x, b.u.y, b.u.z};
   const double q[3] = {qv.x, qv.y, qv.z};
   for (int col = 0; col < 3; ++col) {
-    for (int row = 0; row < 3; ++row) m(row, col) = (row == col ? 1.0 : 0.0) - b.f * u[row] * u[col];
+    for (int row = 0; row < 3; ++row)
+      m(row, col) = (row == col ? 1.0 : 0.0) - b.f * u[row] * u[col];
     m(3, col) = -L * q[col];  // last row -L qv^T
     m(col, 3) = q[col];       // last column q
   }
@@ -96,8 +97,7 @@ Isometry inverse(Geometry g, const Isometry& M) {
   return r;
 }
 
-Isometry node_isometry(Geometry g, const Vec3& translation_source, const Quat& rot,
-                       double radius) {
+Isometry node_isometry(Geometry g, const Vec3& translation_source, const Quat& rot, double radius) {
   const double L = curvature_sign(g);
   const Vec3 X = translation_source / radius;
   // T(exp(X)) straight from X (see detail::ExpCoefficients): f u u^T = L K X X^T with no

@@ -20,7 +20,9 @@ double metric_norm(Geometry g, const Tangent4& v) {
   return std::sqrt(std::max(0.0, metric_dot(g, v.v, v.v)));
 }
 
-Point4 origin() { return {{0, 0, 0, 1}}; }
+Point4 origin() {
+  return {{0, 0, 0, 1}};
+}
 
 Point4 project_to_geometry(Geometry g, const Vec4& p) {
   switch (g) {
@@ -34,7 +36,8 @@ Point4 project_to_geometry(Geometry g, const Vec4& p) {
       if (n == 0) return origin();
       return {p / n};
     }
-    case Geometry::hyperbolic: break;
+    case Geometry::hyperbolic:
+      break;
   }
   // Hyperbolic: upper sheet first.
   Vec3 v = p.w < 0 ? -p.xyz() : p.xyz();
@@ -84,15 +87,18 @@ Vec3 log_map(Geometry g, const Point4& p) {
 
 double distance(Geometry g, const Point4& p, const Point4& q) {
   switch (g) {
-    case Geometry::euclidean: return length(q.v.xyz() - p.v.xyz());
-    case Geometry::spherical: return detail::spherical_distance(p.v, q.v);
+    case Geometry::euclidean:
+      return length(q.v.xyz() - p.v.xyz());
+    case Geometry::spherical:
+      return detail::spherical_distance(p.v, q.v);
     case Geometry::elliptic: {
       // Antipodes are one point: the shorter of the two arcs, 2 atan2(min, max) <= pi / 2.
       const Vec4 dm = p.v - q.v, dp = p.v + q.v;
       const double a = std::sqrt(dot4(dm, dm)), b = std::sqrt(dot4(dp, dp));
       return 2.0 * std::atan2(std::min(a, b), std::max(a, b));
     }
-    case Geometry::hyperbolic: break;
+    case Geometry::hyperbolic:
+      break;
   }
   // Chord <p - q, p - q> = 4 sinh^2(d / 2): accurate while the points are close. Far apart it
   // cancels (terms ~ cosh^2 of their distances from the origin) while -<p, q> = cosh d does not

@@ -60,8 +60,8 @@ template <typename Coefficients>
 void port_with_vectors(double L, Rule rule, Coefficients coefficients,
                        std::span<const Vec3> positions, std::span<const Vec3> vectors,
                        std::span<Vec4> out_points, std::span<Vec4> out_vectors) {
-  const size_t n = std::min({positions.size(), vectors.size(), out_points.size(),
-                             out_vectors.size()});
+  const size_t n =
+      std::min({positions.size(), vectors.size(), out_points.size(), out_vectors.size()});
   for (size_t i = 0; i < n; ++i) {
     const Vec3 P = positions[i];
     const double d2 = dot(P, P);
@@ -82,10 +82,13 @@ const auto euclidean = [](double) { return detail::ExpCoefficients{1.0, 1.0, 0.0
 
 void port_points(Geometry g, std::span<const Vec3> positions_curved_units, std::span<Vec4> out) {
   switch (g) {
-    case Geometry::euclidean: return port_points_with(euclidean, positions_curved_units, out);
+    case Geometry::euclidean:
+      return port_points_with(euclidean, positions_curved_units, out);
     case Geometry::elliptic:
-    case Geometry::spherical: return port_points_with(spherical, positions_curved_units, out);
-    case Geometry::hyperbolic: return port_points_with(hyperbolic, positions_curved_units, out);
+    case Geometry::spherical:
+      return port_points_with(spherical, positions_curved_units, out);
+    case Geometry::hyperbolic:
+      return port_points_with(hyperbolic, positions_curved_units, out);
   }
 }
 

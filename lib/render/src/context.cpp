@@ -18,12 +18,12 @@ namespace gl {
 void check(const char* what) {
   const GLenum e = glGetError();
   if (e == GL_NO_ERROR) return;
-  const char* name = e == GL_INVALID_ENUM                  ? "invalid enum"
-                     : e == GL_INVALID_VALUE               ? "invalid value"
-                     : e == GL_INVALID_OPERATION           ? "invalid operation"
-                     : e == GL_OUT_OF_MEMORY               ? "out of memory"
+  const char* name = e == GL_INVALID_ENUM                    ? "invalid enum"
+                     : e == GL_INVALID_VALUE                 ? "invalid value"
+                     : e == GL_INVALID_OPERATION             ? "invalid operation"
+                     : e == GL_OUT_OF_MEMORY                 ? "out of memory"
                      : e == GL_INVALID_FRAMEBUFFER_OPERATION ? "invalid framebuffer operation"
-                                                           : "unknown";
+                                                             : "unknown";
   char code[16];
   std::snprintf(code, sizeof code, "0x%04x", unsigned(e));
   throw Error(std::string("OpenGL error ") + code + " (" + name + ") after " + what);
@@ -65,8 +65,8 @@ HeadlessContext::HeadlessContext() : impl_(std::make_unique<Impl>()) {
         {get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
          "surfaceless"});
   if (get_platform_display && has_extension(client, "EGL_EXT_platform_device")) {
-    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(
-        eglGetProcAddress("eglQueryDevicesEXT"));
+    auto query_devices =
+        reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     EGLDeviceEXT devices[8];
     EGLint count = 0;
     if (query_devices && query_devices(8, devices, &count))
@@ -99,10 +99,11 @@ HeadlessContext::HeadlessContext() : impl_(std::make_unique<Impl>()) {
     EGLint config_count = 0;
     const bool no_config =
         has_extension(eglQueryString(c.display, EGL_EXTENSIONS), "EGL_KHR_no_config_context");
-    if (!no_config)
-      eglChooseConfig(c.display, config_attributes, &config, 1, &config_count);
-    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3,
-                                         EGL_CONTEXT_MINOR_VERSION, 3,
+    if (!no_config) eglChooseConfig(c.display, config_attributes, &config, 1, &config_count);
+    const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                         3,
+                                         EGL_CONTEXT_MINOR_VERSION,
+                                         3,
                                          EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                          EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                          EGL_NONE};

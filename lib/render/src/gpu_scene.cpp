@@ -36,13 +36,20 @@ std::vector<float> floats(const AccessorData& a, int components) {
 
 GLenum gl_mode(int mode) {
   switch (mode) {
-    case TINYGLTF_MODE_POINTS: return GL_POINTS;
-    case TINYGLTF_MODE_LINE: return GL_LINES;
-    case TINYGLTF_MODE_LINE_LOOP: return GL_LINE_LOOP;
-    case TINYGLTF_MODE_LINE_STRIP: return GL_LINE_STRIP;
-    case TINYGLTF_MODE_TRIANGLE_STRIP: return GL_TRIANGLE_STRIP;
-    case TINYGLTF_MODE_TRIANGLE_FAN: return GL_TRIANGLE_FAN;
-    default: return GL_TRIANGLES;
+    case TINYGLTF_MODE_POINTS:
+      return GL_POINTS;
+    case TINYGLTF_MODE_LINE:
+      return GL_LINES;
+    case TINYGLTF_MODE_LINE_LOOP:
+      return GL_LINE_LOOP;
+    case TINYGLTF_MODE_LINE_STRIP:
+      return GL_LINE_STRIP;
+    case TINYGLTF_MODE_TRIANGLE_STRIP:
+      return GL_TRIANGLE_STRIP;
+    case TINYGLTF_MODE_TRIANGLE_FAN:
+      return GL_TRIANGLE_FAN;
+    default:
+      return GL_TRIANGLES;
   }
 }
 
@@ -76,7 +83,8 @@ struct Pixels {
 std::optional<Pixels> decode(const tinygltf::Image& image, std::string& why) {
   const std::string ext = image_extension(image);
   if (ext.empty()) {
-    why = "unknown image format (" + (image.mimeType.empty() ? "no MIME type" : image.mimeType) + ")";
+    why =
+        "unknown image format (" + (image.mimeType.empty() ? "no MIME type" : image.mimeType) + ")";
     return std::nullopt;
   }
   const std::string name = "image." + ext;
@@ -88,7 +96,8 @@ std::optional<Pixels> decode(const tinygltf::Image& image, std::string& why) {
     temporary = std::filesystem::temp_directory_path() /
                 ("curvify-image-" + std::to_string(random()) + "." + ext);
     std::ofstream(temporary, std::ios::binary)
-        .write(reinterpret_cast<const char*>(image.image.data()), std::streamsize(image.image.size()));
+        .write(reinterpret_cast<const char*>(image.image.data()),
+               std::streamsize(image.image.size()));
     input = OIIO::ImageInput::open(temporary.string());
   }
   auto cleanup = [&] {
@@ -146,9 +155,9 @@ TextureTransform texture_transform(const tinygltf::Value& extension) {
   // image's (u right, v down) frame: u' = c u + s v, v' = -s u + c v (the spec's example: offset
   // (0, 1), rotation pi/2, scale 0.5 samples the lower left quadrant).
   const double c = std::cos(rotation), s = std::sin(rotation);
-  out.matrix = {float(c * scale[0]),  float(-s * scale[0]), 0,
-                float(s * scale[1]),  float(c * scale[1]),  0,
-                float(offset[0]),     float(offset[1]),     1};
+  out.matrix = {float(c * scale[0]), float(-s * scale[0]), 0,
+                float(s * scale[1]), float(c * scale[1]),  0,
+                float(offset[0]),    float(offset[1]),     1};
   return out;
 }
 
@@ -214,7 +223,8 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       std::string why;
       it = decoded.emplace(image, decode(doc.images[std::size_t(image)], why)).first;
       if (!it->second)
-        warning("images[" + std::to_string(image) + "] cannot be decoded (" + why + "); drawn untextured");
+        warning("images[" + std::to_string(image) + "] cannot be decoded (" + why +
+                "); drawn untextured");
     }
     if (!it->second) continue;
     const Pixels& px = *it->second;
@@ -298,7 +308,8 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       }
       GpuPrimitive g;
       g.mode = gl_mode(prim.mode);
-      g.material = prim.material >= 0 && prim.material < int(materials_.size()) ? prim.material : -1;
+      g.material =
+          prim.material >= 0 && prim.material < int(materials_.size()) ? prim.material : -1;
       glGenVertexArrays(1, &g.vertex_array);
       glBindVertexArray(g.vertex_array);
       auto upload = [&](GLuint location, const std::vector<float>& data, int components) {
@@ -332,7 +343,8 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       };
       g.has_normals = optional_attribute("_NORMAL4D", kNormal4, 4);
       // Normal maps need the handedness too; a _TANGENT4D without TANGENT is not drawn with it.
-      if (g.has_normals && prim.attributes.count("_TANGENT4D") && prim.attributes.count("TANGENT")) {
+      if (g.has_normals && prim.attributes.count("_TANGENT4D") &&
+          prim.attributes.count("TANGENT")) {
         const AccessorData& handed = scene.accessor(prim.attributes.at("TANGENT"));
         if (handed.components() == 4 && handed.count == positions.count &&
             optional_attribute("_TANGENT4D", kTangent4, 4)) {

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 std::string lower_extension(const fs::path& file) {
   std::string e = file.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(e.begin(), e.end(), e.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
   return e;
 }
 
@@ -44,7 +45,8 @@ std::vector<unsigned char> to_srgb8(const Image& image, int channels) {
     const float a = p[3];
     const float un = channels == 4 && a > 0 && a < 1 ? 1 / a : 1;  // un-premultiply
     for (int c = 0; c < 3; ++c) out[i * std::size_t(channels) + std::size_t(c)] = srgb8(p[c] * un);
-    if (channels == 4) out[i * 4 + 3] = static_cast<unsigned char>(std::lround(std::clamp(a, 0.0f, 1.0f) * 255));
+    if (channels == 4)
+      out[i * 4 + 3] = static_cast<unsigned char>(std::lround(std::clamp(a, 0.0f, 1.0f) * 255));
   }
   return out;
 }
@@ -52,9 +54,8 @@ std::vector<unsigned char> to_srgb8(const Image& image, int channels) {
 // A temporary name beside `file`, keeping its extension (OpenImageIO picks the format by it).
 fs::path temporary_beside(const fs::path& file) {
   std::random_device random;
-  return file.parent_path() /
-         ("." + file.stem().string() + ".tmp" + std::to_string(random() % 1000000) +
-          file.extension().string());
+  return file.parent_path() / ("." + file.stem().string() + ".tmp" +
+                               std::to_string(random() % 1000000) + file.extension().string());
 }
 
 // Opens `temp`, lets `write` fill it, closes, renames over `file`; cleans up on any failure.
@@ -120,7 +121,8 @@ void write_image(const Image& image, const fs::path& file) {
   }
   const bool png = ext == ".png", jpeg = ext == ".jpg" || ext == ".jpeg", gif = ext == ".gif";
   if (!png && !jpeg && !gif)
-    throw Error(file.string() + ": unknown image type '" + ext + "' (use .png, .jpg, .exr or .gif)");
+    throw Error(file.string() + ": unknown image type '" + ext +
+                "' (use .png, .jpg, .exr or .gif)");
   if (gif) {
     write_gif(std::span<const Image>(&image, 1), file, 10);
     return;
@@ -143,19 +145,22 @@ void write_gif(std::span<const Image> frames, const fs::path& file, double fps) 
   spec.attribute("oiio:LoopCount", 0);
   spec.attribute("oiio:ColorSpace", "sRGB");
   std::vector<OIIO::ImageSpec> specs(frames.size(), spec);
-  write_atomically(file, spec, int(frames.size()), specs, [&](OIIO::ImageOutput& out, const std::string& name) {
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      if (frames[i].width != spec.width || frames[i].height != spec.height) return false;
-      if (i > 0 && !out.open(name, specs[i], OIIO::ImageOutput::AppendSubimage)) return false;
-      const std::vector<unsigned char> pixels = to_srgb8(frames[i], 4);
-      if (!out.write_image(OIIO::TypeDesc::UINT8, pixels.data())) return false;
-    }
-    return true;
-  });
+  write_atomically(file, spec, int(frames.size()), specs,
+                   [&](OIIO::ImageOutput& out, const std::string& name) {
+                     for (std::size_t i = 0; i < frames.size(); ++i) {
+                       if (frames[i].width != spec.width || frames[i].height != spec.height)
+                         return false;
+                       if (i > 0 && !out.open(name, specs[i], OIIO::ImageOutput::AppendSubimage))
+                         return false;
+                       const std::vector<unsigned char> pixels = to_srgb8(frames[i], 4);
+                       if (!out.write_image(OIIO::TypeDesc::UINT8, pixels.data())) return false;
+                     }
+                     return true;
+                   });
 }
 
-Image compose_grid(std::span<const Image> images, std::span<const std::string> labels,
-                   int columns, const WarningSink& warn) {
+Image compose_grid(std::span<const Image> images, std::span<const std::string> labels, int columns,
+                   const WarningSink& warn) {
   if (images.empty()) return {};
   const int w = images[0].width, h = images[0].height;
   columns = std::clamp(columns, 1, int(images.size()));
@@ -170,7 +175,9 @@ Image compose_grid(std::span<const Image> images, std::span<const std::string> l
     const int ox = int(i) % columns * w, oy = int(i) / columns * h;
     for (int y = 0; y < h; ++y)
       std::copy_n(&im.rgba[std::size_t(y) * std::size_t(w) * 4], std::size_t(w) * 4,
-                  &grid.rgba[((std::size_t(oy) + std::size_t(y)) * std::size_t(grid.width) + std::size_t(ox)) * 4]);
+                  &grid.rgba[((std::size_t(oy) + std::size_t(y)) * std::size_t(grid.width) +
+                              std::size_t(ox)) *
+                             4]);
   }
   const char* fonts[] = {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
                          "/usr/share/fonts/TTF/DejaVuSans.ttf",

@@ -28,8 +28,7 @@ std::vector<double> sample(const Scene& scene, const tinygltf::AnimationSampler&
   if (keys == 0 || output.count < keys * stride) return out;
   auto value = [&](std::size_t key, std::size_t part) {
     std::vector<double> v(static_cast<std::size_t>(components));
-    for (int c = 0; c < components; ++c)
-      v[std::size_t(c)] = output.get(key * stride + part, c);
+    for (int c = 0; c < components; ++c) v[std::size_t(c)] = output.get(key * stride + part, c);
     return v;
   };
   const std::size_t mid = cubic ? 1 : 0;
@@ -113,7 +112,9 @@ struct NodePose {
 
 }  // namespace
 
-bool is_curved(const Scene& scene) { return curved_space::is_curved(scene.document); }
+bool is_curved(const Scene& scene) {
+  return curved_space::is_curved(scene.document);
+}
 
 PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) {
   const tinygltf::Model& doc = scene.document;
@@ -124,7 +125,8 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
 
   const std::optional<curved_space::Root> root = curved_space::read_root(doc, what);
   if (!root)
-    throw Error(what + ": not a curved-space file (no " + std::string(curved_space::kExtension) + " extension)");
+    throw Error(what + ": not a curved-space file (no " + std::string(curved_space::kExtension) +
+                " extension)");
   PosedScene posed;
   posed.geometry = root->geometry;
   posed.radius = root->radius;
@@ -159,7 +161,8 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
     Vec3 t;
     Quat r;
     if (node.matrix.size() == 16) fallback_rigid_motion(node.matrix, t, r);
-    if (node.translation.size() == 3) t = {node.translation[0], node.translation[1], node.translation[2]};
+    if (node.translation.size() == 3)
+      t = {node.translation[0], node.translation[1], node.translation[2]};
     if (node.rotation.size() == 4)
       r = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
     const auto anim = animated.find(index);

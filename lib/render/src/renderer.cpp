@@ -88,7 +88,8 @@ struct Framebuffer {
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
       throw Error("framebuffer " + std::to_string(w) + "x" + std::to_string(h) + " with " +
-                  std::to_string(s) + " samples is incomplete (status " + std::to_string(status) + ")");
+                  std::to_string(s) + " samples is incomplete (status " + std::to_string(status) +
+                  ")");
     gl::check("creating a framebuffer");
   }
 };
@@ -300,8 +301,10 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glUniform1f(s.alpha_cutoff, m.alpha_cutoff);
     glUniform1i(s.unlit, m.unlit);
     glUniform1i(s.has_normals, prim.has_normals);
-    if (m.double_sided) glDisable(GL_CULL_FACE);
-    else glEnable(GL_CULL_FACE);
+    if (m.double_sided)
+      glDisable(GL_CULL_FACE);
+    else
+      glEnable(GL_CULL_FACE);
     glDepthRange(pass.depth_near, pass.depth_far);
     // Context state, not vertex-array state: the values of attributes a primitive lacks.
     glVertexAttrib4f(kNormal4, 0, 0, 0, 0);
@@ -311,8 +314,10 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glVertexAttrib4f(kTangent4, 0, 0, 0, 0);
     glVertexAttrib1f(kHandedness, 1);
     glBindVertexArray(prim.vertex_array);
-    if (prim.indexed) glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
-    else glDrawArrays(prim.mode, 0, prim.count);
+    if (prim.indexed)
+      glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
+    else
+      glDrawArrays(prim.mode, 0, prim.count);
   };
 
   // Opaque and masked draws front to back (the early depth test then skips hidden fragments),
@@ -330,11 +335,14 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
       if (!prim) continue;
       const Vec4 c = (V * d.world_from_stored.m) * prim->center * pass.anti;
       const Item item{eye_path(g, c) + pass.path_offset, &d, prim, pass};
-      if (gpu.material(prim->material).alpha_mode == 2 && mode != kDistance) blended.push_back(item);
-      else solid.push_back(item);
+      if (gpu.material(prim->material).alpha_mode == 2 && mode != kDistance)
+        blended.push_back(item);
+      else
+        solid.push_back(item);
     }
   }
-  std::stable_sort(solid.begin(), solid.end(), [](const Item& a, const Item& b) { return a.path < b.path; });
+  std::stable_sort(solid.begin(), solid.end(),
+                   [](const Item& a, const Item& b) { return a.path < b.path; });
   for (const Item& i : solid) draw_one(*i.draw, *i.prim, i.pass);
   if (!blended.empty()) {
     std::stable_sort(blended.begin(), blended.end(),
@@ -359,7 +367,9 @@ Renderer::Renderer(const Scene& scene, const WarningSink& warn)
 
 Renderer::~Renderer() = default;
 
-std::size_t Renderer::triangle_count() const { return impl_->gpu.triangle_count(); }
+std::size_t Renderer::triangle_count() const {
+  return impl_->gpu.triangle_count();
+}
 
 std::size_t Renderer::drawn_triangles(const PosedScene& posed) const {
   std::size_t n = 0;

@@ -11,11 +11,11 @@ constexpr int kMaxLights = 8;
 
 // A material's textures, in the order of the shader's `maps` array; slot i uses texture unit i.
 enum TextureSlot : int {
-  kBaseSlot = 0,        // baseColorTexture (sRGB)
-  kEmissiveSlot,        // emissiveTexture (sRGB)
+  kBaseSlot = 0,           // baseColorTexture (sRGB)
+  kEmissiveSlot,           // emissiveTexture (sRGB)
   kMetallicRoughnessSlot,  // metallicRoughnessTexture: roughness in G, metallic in B
-  kOcclusionSlot,       // occlusionTexture: R
-  kNormalSlot,          // normalTexture, tangent space
+  kOcclusionSlot,          // occlusionTexture: R
+  kNormalSlot,             // normalTexture, tangent space
   kTextureSlots
 };
 

@@ -13,7 +13,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-bool compact(Geometry g) { return g == Geometry::elliptic || g == Geometry::spherical; }
+bool compact(Geometry g) {
+  return g == Geometry::elliptic || g == Geometry::spherical;
+}
 
 // The distance at which a ball of radius r fills the half angle `half` (asin(sinh r / sinh d) =
 // half and its spherical and Euclidean forms); compact spaces stop at the equator pi / 2.
@@ -71,7 +73,9 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed) {
     const AccessorData& p4 = scene.accessor(attributes.at("_POSITION4D"));
     for (std::size_t i = 0; i < p4.count; i += step) {
       const Point4 p = project_to_geometry(
-          g, (d.world_from_stored * Point4{{p4.get(i, 0), p4.get(i, 1), p4.get(i, 2), p4.get(i, 3)}}).v);
+          g,
+          (d.world_from_stored * Point4{{p4.get(i, 0), p4.get(i, 1), p4.get(i, 2), p4.get(i, 3)}})
+              .v);
       const Vec3 x = log_map(g, p);
       lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
       hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
@@ -107,8 +111,8 @@ View default_view(const PosedScene& posed, const Bounds& bounds, double yfov, do
   const double dist = framing_distance(g, bounds.radius * 1.05, half);
   // From the front (+z) and a little above, like a modelling tool's home view.
   const Vec3 from_center = normalize(Vec3{0.5, 0.45, 1});
-  const Point4 eye =
-      exp_at(g, bounds.center, Tangent4{(transport_from_origin(g, bounds.center, from_center).v * dist)});
+  const Point4 eye = exp_at(
+      g, bounds.center, Tangent4{(transport_from_origin(g, bounds.center, from_center).v * dist)});
   const Tangent4 up = transport_from_origin(g, eye, Vec3{0, 1, 0});
   View view;
   view.world_from_camera = look_at(g, eye, bounds.center, up);
@@ -152,9 +156,8 @@ View orbit_view(const PosedScene& posed, const View& start, const Bounds& bounds
   // The rotation about the center's vertical axis: T(c) Rot_y(angle) T(c)^-1 fixes the center.
   const double angle = 2 * kPi * double(k) / double(std::max(n, 1));
   const Isometry to_center = translation(g, bounds.center);
-  const Isometry turn =
-      to_center * rotation(Quat{0, std::sin(angle / 2), 0, std::cos(angle / 2)}) *
-      inverse(g, to_center);
+  const Isometry turn = to_center * rotation(Quat{0, std::sin(angle / 2), 0, std::cos(angle / 2)}) *
+                        inverse(g, to_center);
   View view = start;
   view.world_from_camera = turn * start.world_from_camera;
   return view;
@@ -172,8 +175,10 @@ View fly_view(const PosedScene& posed, const View& start, const Bounds& bounds, 
   // The light rig's subject: the nearest part of the bounds, so flying close does not blind.
   const double now = distance(g, view.world_from_camera * origin(), bounds.center);
   view.focus = std::max(now - bounds.radius, 0.25 * bounds.radius);
-  if (compact(g)) view.far = kPi - view.near;
-  else view.far = std::max(start.far, dist + 2 * bounds.radius);
+  if (compact(g))
+    view.far = kPi - view.near;
+  else
+    view.far = std::max(start.far, dist + 2 * bounds.radius);
   return view;
 }
 

@@ -6,7 +6,9 @@
 
 namespace curvify {
 
-std::string_view placement_name(Placement p) { return p == Placement::object ? "object" : "world"; }
+std::string_view placement_name(Placement p) {
+  return p == Placement::object ? "object" : "world";
+}
 
 std::optional<Placement> parse_placement(std::string_view name) {
   if (name == "object") return Placement::object;
@@ -39,7 +41,9 @@ void set_matrix_field(tinygltf::ExtensionMap& extensions, const char* key, const
 
 }  // namespace
 
-bool is_curved(const tinygltf::Model& document) { return find(document.extensions) != nullptr; }
+bool is_curved(const tinygltf::Model& document) {
+  return find(document.extensions) != nullptr;
+}
 
 std::optional<Root> read_root(const tinygltf::Model& document, const std::string& what) {
   const tinygltf::Value* object = find(document.extensions);
@@ -57,7 +61,8 @@ std::optional<Root> read_root(const tinygltf::Model& document, const std::string
   if (!g) throw Error(at + ".geometry: unknown geometry '" + geometry + "'");
   root.geometry = *g;
   const tinygltf::Value& radius = object->Get("radius");
-  if (!radius.IsNumber() || !(radius.GetNumberAsDouble() > 0) || !std::isfinite(radius.GetNumberAsDouble()))
+  if (!radius.IsNumber() || !(radius.GetNumberAsDouble() > 0) ||
+      !std::isfinite(radius.GetNumberAsDouble()))
     throw Error(at + ".radius: missing or not a positive number");
   root.radius = radius.GetNumberAsDouble();
   const std::string placement = text("placement");
@@ -66,20 +71,22 @@ std::optional<Root> read_root(const tinygltf::Model& document, const std::string
   root.placement = *p;
   const std::string mapping = text("mapping");
   if (mapping != "exponential")
-    throw Error(at + ".mapping: unknown mapping '" + mapping + "' (this version reads exponential)");
+    throw Error(at + ".mapping: unknown mapping '" + mapping +
+                "' (this version reads exponential)");
   root.version = 1;
   if (object->Has("version")) {
     const tinygltf::Value& v = object->Get("version");
     const double n = v.IsNumber() ? v.GetNumberAsDouble() : 0;
     if (!(n >= 1) || n != std::floor(n)) throw Error(at + ".version: not a positive integer");
     if (n > kVersion)
-      throw Error(at + ".version " + std::to_string(std::int64_t(n)) + " is newer than this reader (" +
-                  std::to_string(kVersion) + ")");
+      throw Error(at + ".version " + std::to_string(std::int64_t(n)) +
+                  " is newer than this reader (" + std::to_string(kVersion) + ")");
     root.version = int(n);
   }
   if (object->Has("tolerance")) {
     const tinygltf::Value& t = object->Get("tolerance");
-    if (!t.IsNumber() || !(t.GetNumberAsDouble() >= 0)) throw Error(at + ".tolerance: not a number >= 0");
+    if (!t.IsNumber() || !(t.GetNumberAsDouble() >= 0))
+      throw Error(at + ".tolerance: not a number >= 0");
     root.tolerance = t.GetNumberAsDouble();
   }
   return root;
@@ -117,9 +124,13 @@ std::optional<Mat4> matrix_from_value(const tinygltf::Value& v) {
   return m;
 }
 
-std::optional<Mat4> node_matrix(const tinygltf::Node& node) { return matrix_field(node.extensions, "matrix"); }
+std::optional<Mat4> node_matrix(const tinygltf::Node& node) {
+  return matrix_field(node.extensions, "matrix");
+}
 
-void set_node_matrix(tinygltf::Node& node, const Mat4& m) { set_matrix_field(node.extensions, "matrix", m); }
+void set_node_matrix(tinygltf::Node& node, const Mat4& m) {
+  set_matrix_field(node.extensions, "matrix", m);
+}
 
 std::optional<Mat4> primitive_frame(const tinygltf::Primitive& primitive) {
   return matrix_field(primitive.extensions, "frame");

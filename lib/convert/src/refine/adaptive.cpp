@@ -26,7 +26,7 @@ void Refiner::process(std::uint32_t f) {
         fails = edge_fails(u, v, s2[i]);
         x.edge_state[i] = fails ? kFail : kPass;
         x.edge_s2[i] = float(s2[i]);
-        s2[i] = x.edge_s2[i];  // as the cache holds it, so that every visit ranks alike
+        s2[i] = x.edge_s2[i];   // as the cache holds it, so that every visit ranks alike
         if (x.nb[i] < kZero) {  // the neighbour would compute the same
           Face& n = faces_[x.nb[i]];
           const int j = slot_of(n, u, v);
@@ -83,7 +83,8 @@ void Refiner::process(std::uint32_t f) {
         int other[2], n = 0;
         for (int i = 0; i < 3; ++i)
           if (i != worst && x.nb[i] != kZero && faces_[f].edge_state[i] == kFail) other[n++] = i;
-        if (n == 2 && faces_[f].edge_s2[other[1]] > faces_[f].edge_s2[other[0]]) std::swap(other[0], other[1]);
+        if (n == 2 && faces_[f].edge_s2[other[1]] > faces_[f].edge_s2[other[0]])
+          std::swap(other[0], other[1]);
         for (int k = 0; k < n; ++k)
           if (flip(f, other[k])) return;
       }
@@ -120,9 +121,8 @@ void Refiner::process(std::uint32_t f) {
             const Vec3 pm = blend_position(pos_[a], pos_[b], pos_[a], 0.5, 0.0);
             if (pm == pos_[a] || pm == pos_[b]) continue;
             const Point4 p4 = ctx_.port(pm);
-            const double h =
-                std::max(ctx_.centroid_s2(pos_[a], pm, pos_[o], p4_[a], p4, p4_[o]),
-                         ctx_.centroid_s2(pm, pos_[b], pos_[o], p4, p4_[b], p4_[o]));
+            const double h = std::max(ctx_.centroid_s2(pos_[a], pm, pos_[o], p4_[a], p4, p4_[o]),
+                                      ctx_.centroid_s2(pm, pos_[b], pos_[o], p4, p4_[b], p4_[o]));
             if (h < best) best = h, pick = i;
           }
           if (pick >= 0) std::rotate(order, std::find(order, order + 3, pick), order + 3);

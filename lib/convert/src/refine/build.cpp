@@ -5,7 +5,10 @@
 namespace curvify::refine_detail {
 
 Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params, bool compact)
-    : params_(params), compact_(compact), ctx_(convert_detail::deviation_measure(params)), patches_(patches) {
+    : params_(params),
+      compact_(compact),
+      ctx_(convert_detail::deviation_measure(params)),
+      patches_(patches) {
   std::vector<Vec3> all;
   for (const Patch& p : patches) {
     wedge_base_.push_back(std::uint32_t(all.size()));
@@ -73,7 +76,8 @@ Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params, boo
     return a.key != b.key ? a.key < b.key : a.face != b.face ? a.face < b.face : a.slot < b.slot;
   });
   for (std::size_t f = 0; f < faces_.size(); ++f)
-    for (Face& x = faces_[f]; int i : {0, 1, 2}) x.nb[i] = x.v[i] == x.v[(i + 1) % 3] ? kZero : kBoundary;
+    for (Face& x = faces_[f]; int i : {0, 1, 2})
+      x.nb[i] = x.v[i] == x.v[(i + 1) % 3] ? kZero : kBoundary;
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     while (j < uses.size() && uses[j].key == uses[i].key) ++j;

@@ -168,8 +168,8 @@ bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
   double centroid[kMaxRing];
   int n_tris = 0;
   auto centroid_of = [&](int a, int b, int c) {
-    return ctx_.centroid_s2(pos_[ring[a]], pos_[ring[b]], pos_[ring[c]], p4_[ring[a]],
-                            p4_[ring[b]], p4_[ring[c]]);
+    return ctx_.centroid_s2(pos_[ring[a]], pos_[ring[b]], pos_[ring[c]], p4_[ring[a]], p4_[ring[b]],
+                            p4_[ring[c]]);
   };
   // First the fan from the nearest ring vertex (the edge collapse onto it): n - 3 diagonals,
   // and it is what takes out a vertex that a split placed close to another. Then the DP.
@@ -381,7 +381,8 @@ bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
     // (w's would be a fan of the removal, which failed), halfway from either end to the
     // centroid, the edge's quarters.
     const Vec3 places[7] = {blend_position(pv, pw, pv, 0.5, 0.0),
-                            blend_position(centre, centre, centre, 0.0, 0.0), pv,
+                            blend_position(centre, centre, centre, 0.0, 0.0),
+                            pv,
                             blend_position(pv, centre, pv, 0.5, 0.0),
                             blend_position(pw, centre, pw, 0.5, 0.0),
                             blend_position(pv, pw, pv, 0.25, 0.0),

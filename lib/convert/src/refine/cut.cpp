@@ -10,8 +10,8 @@ float Refiner::split_fraction(const Face& x, int i, std::uint32_t u, std::uint32
     const double ratio = double(x.edge_s2[i]) / ctx_.tolerance_s2;  // ~ (s / tolerance)^2
     if (ratio > 1) k = std::max(k, int(std::ceil(std::sqrt(std::sqrt(ratio)) * (1 - 1e-6))));
     if (ctx_.too_long(p4_[u], p4_[v]))
-      k = std::max(k, int(std::ceil(distance(ctx_.g, p4_[u], p4_[v]) / ctx_.max_edge *
-                                    (1 - 1e-6))));
+      k = std::max(k,
+                   int(std::ceil(distance(ctx_.g, p4_[u], p4_[v]) / ctx_.max_edge * (1 - 1e-6))));
   }
   if (k % 2 == 0 || k > 64) return 0.5f;
   return float(double(k / 2) / k);

@@ -78,8 +78,8 @@ bool Refiner::split(std::uint32_t f, int i) {
     const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
     // Wedge at u first: the canonical parent order.
     const bool u_first = old.v[k] == u;
-    const std::uint32_t mw = u_first ? wedge_between(old.w[k], old.w[k1], m)
-                                     : wedge_between(old.w[k1], old.w[k], m);
+    const std::uint32_t mw =
+        u_first ? wedge_between(old.w[k], old.w[k1], m) : wedge_between(old.w[k1], old.w[k], m);
     const std::uint32_t b = std::uint32_t(faces_.size());
     Face A = old, B = old;
     A.depth = B.depth = deeper(old.depth);
@@ -91,7 +91,7 @@ bool Refiner::split(std::uint32_t f, int i) {
     A.nb[k1] = b, A.edge_state[k] = A.edge_state[k1] = kUnknown;
     B.nb[k2] = x, B.edge_state[k] = B.edge_state[k2] = kUnknown;
     A.nb[k] = B.nb[k] = kBoundary;  // linked below
-    B.queued = 0;  // B is new (A keeps x's place in the queue)
+    B.queued = 0;                   // B is new (A keeps x's place in the queue)
     faces_[x] = A;
     faces_.push_back(B);
     // The old neighbour across (c1, c2) now borders B.
@@ -282,7 +282,7 @@ void Refiner::bisect_shared(std::uint32_t u, std::uint32_t v, std::uint32_t m) {
     }
     // The two halves keep only shared links: edges touching m are shared between the faces
     // of this split, the others keep their old classification (re-derived by position).
-    auto make = [&](Face& x, const std::uint32_t (&w)[3]) {
+    auto make = [&](Face& x, const std::uint32_t(&w)[3]) {
       for (int k = 0; k < 3; ++k) x.w[k] = w[k], x.v[k] = wedge_vertex_[w[k]];
       for (int k = 0; k < 3; ++k) {
         x.edge_state[k] = kUnknown;

@@ -16,15 +16,15 @@ namespace curvify {
 
 // One rule of docs/format.md checked on every element it applies to.
 struct InspectCheck {
-  std::string name;        // e.g. "points_on_manifold"
-  std::string description; // one line: what the rule is
+  std::string name;         // e.g. "points_on_manifold"
+  std::string description;  // one line: what the rule is
   bool passed = true;
   std::size_t checked = 0;   // elements looked at
   std::size_t failures = 0;  // elements that broke the rule
   double max_error = 0;      // largest error seen, in `unit`
   double limit = 0;          // the allowance an element may use, in `unit`
   std::string unit;          // "", "source units", "degrees"
-  std::string worst;         // where the largest error is, e.g. "mesh 3 (Duck), primitive 0, vertex 17"
+  std::string worst;  // where the largest error is, e.g. "mesh 3 (Duck), primitive 0, vertex 17"
 };
 
 // How lengths and angles of the refined mesh differ between Euclidean and curved space.

@@ -47,18 +47,34 @@ struct Vec3 {
   friend bool operator==(const Vec3&, const Vec3&) = default;
 };
 
-inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-inline Vec3 operator*(const Vec3& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-inline Vec3 operator*(double s, const Vec3& a) { return a * s; }
-inline Vec3 operator/(const Vec3& a, double s) { return {a.x / s, a.y / s, a.z / s}; }
-inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 operator+(const Vec3& a, const Vec3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec3 operator-(const Vec3& a, const Vec3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline Vec3 operator-(const Vec3& a) {
+  return {-a.x, -a.y, -a.z};
+}
+inline Vec3 operator*(const Vec3& a, double s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+inline Vec3 operator*(double s, const Vec3& a) {
+  return a * s;
+}
+inline Vec3 operator/(const Vec3& a, double s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
+inline double dot(const Vec3& a, const Vec3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 // Euclidean length.
-inline double length(const Vec3& a) { return std::sqrt(dot(a, a)); }
+inline double length(const Vec3& a) {
+  return std::sqrt(dot(a, a));
+}
 // Returns a / |a|; the zero vector is returned unchanged.
 inline Vec3 normalize(const Vec3& a) {
   const double l = length(a);
@@ -78,10 +94,18 @@ inline Vec4 operator+(const Vec4& a, const Vec4& b) {
 inline Vec4 operator-(const Vec4& a, const Vec4& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w};
 }
-inline Vec4 operator-(const Vec4& a) { return {-a.x, -a.y, -a.z, -a.w}; }
-inline Vec4 operator*(const Vec4& a, double s) { return {a.x * s, a.y * s, a.z * s, a.w * s}; }
-inline Vec4 operator*(double s, const Vec4& a) { return a * s; }
-inline Vec4 operator/(const Vec4& a, double s) { return {a.x / s, a.y / s, a.z / s, a.w / s}; }
+inline Vec4 operator-(const Vec4& a) {
+  return {-a.x, -a.y, -a.z, -a.w};
+}
+inline Vec4 operator*(const Vec4& a, double s) {
+  return {a.x * s, a.y * s, a.z * s, a.w * s};
+}
+inline Vec4 operator*(double s, const Vec4& a) {
+  return a * s;
+}
+inline Vec4 operator/(const Vec4& a, double s) {
+  return {a.x / s, a.y / s, a.z / s, a.w / s};
+}
 // The plain (Euclidean 4D) dot product, for plane covectors and tests; see metric_dot.
 inline double dot4(const Vec4& a, const Vec4& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w;
@@ -291,7 +315,9 @@ struct DeviationMeasure {
   // For geometry g at curvature radius `radius`; tolerance and max_edge in source units.
   DeviationMeasure(Geometry geometry, double radius, double tolerance_source = 0,
                    double max_edge_source = INFINITY)
-      : g(geometry), inv_radius(1 / radius), tolerance(tolerance_source / radius),
+      : g(geometry),
+        inv_radius(1 / radius),
+        tolerance(tolerance_source / radius),
         max_edge(max_edge_source / radius) {
     init();
   }
@@ -303,7 +329,7 @@ struct DeviationMeasure {
   // Called by the constructors; call again after changing the fields above.
   void init();
   double L = -1;
-  double tolerance_s2 = 0;     // s2 of the tolerance
+  double tolerance_s2 = 0;       // s2 of the tolerance
   double max_chord2 = INFINITY;  // <p - q, p - q> of an edge of length max_edge
 
   // exp(source / R), accurate to a few ulps (the decisions do not need the kernel's last bit).
@@ -402,8 +428,7 @@ Particle integrate_step(Geometry g, const Particle& p, const Tangent4& accelerat
 // geometry. weights must be empty (all 1) or have points.size() elements, all positive.
 // Elliptic flips each point to the representative nearer the first point. If the weighted sum
 // vanishes (e.g. two antipodal points on S^3) or points is empty, returns origin().
-Point4 center_of_mass(Geometry g, std::span<const Point4> points,
-                      std::span<const double> weights);
+Point4 center_of_mass(Geometry g, std::span<const Point4> points, std::span<const double> weights);
 
 // ---------------------------------------------------------------------------------------------
 // Batched porting, the converter's hot path (Sect. 5)

@@ -94,10 +94,10 @@ PosedScene pose_scene(const Scene& scene, double time = 0, const WarningSink& wa
 // perspective, all in curved units. Spherical: near and far bound each of the two passes.
 struct View {
   Isometry world_from_camera;
-  double yfov = 0.8;      // vertical, radians
-  double near = 0.01;     // curved units
-  double far = 100;       // curved units; elliptic and spherical at most pi - near
-  double focus = 1;       // curved distance to the subject: the default rig gives it irradiance 1
+  double yfov = 0.8;   // vertical, radians
+  double near = 0.01;  // curved units
+  double far = 100;    // curved units; elliptic and spherical at most pi - near
+  double focus = 1;    // curved distance to the subject: the default rig gives it irradiance 1
 };
 
 // A geodesic ball holding the scene's vertices (every draw, positions sampled).
@@ -183,12 +183,12 @@ struct RenderSettings {
   int samples = 4;  // MSAA samples per pixel (1: none); clamped to what the GL offers
   std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};  // linear RGBA
   Shading shading = Shading::lit;
-  double ambient = 0.03;     // ambient light La, times the base colour
-  double exposure = 1;       // scales lit radiance (see auto_exposure)
+  double ambient = 0.03;  // ambient light La, times the base colour
+  double exposure = 1;    // scales lit radiance (see auto_exposure)
   ToneMap tone_map = ToneMap::linear;
-  double fog_distance = 0;   // source units: colour mixes toward the background by
-                             // 1 - exp(-path / fog_distance); 0: no fog
-  bool depth_aov = false;    // also fill Image::depth
+  double fog_distance = 0;  // source units: colour mixes toward the background by
+                            // 1 - exp(-path / fog_distance); 0: no fog
+  bool depth_aov = false;   // also fill Image::depth
 };
 
 // A rendered frame: linear RGBA float, top row first; depth (when asked) is the length of the
@@ -198,8 +198,8 @@ struct RenderSettings {
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<float> rgba;   // width * height * 4
-  std::vector<float> depth;  // width * height, or empty
+  std::vector<float> rgba;     // width * height * 4
+  std::vector<float> depth;    // width * height, or empty
   bool nothing_drawn = false;  // no fragment of the scene reached the frame (all clipped or culled)
 
   const float* pixel(int x, int y) const { return &rgba[(std::size_t(y) * width + x) * 4]; }
@@ -209,9 +209,9 @@ struct Image {
 // The GPU copy of a scene. Needs a current OpenGL 3.3 core context for its whole life.
 class Renderer {
  public:
-  // Uploads every primitive with _POSITION4D (as float vec4; _NORMAL4D, _TANGENT4D, TEXCOORD_0/1 and COLOR_0
-  // where present), the materials and the textures they use (images decoded from their bytes
-  // with OpenImageIO). `scene` must outlive the Renderer. Warnings go to `warn`.
+  // Uploads every primitive with _POSITION4D (as float vec4; _NORMAL4D, _TANGENT4D, TEXCOORD_0/1
+  // and COLOR_0 where present), the materials and the textures they use (images decoded from their
+  // bytes with OpenImageIO). `scene` must outlive the Renderer. Warnings go to `warn`.
   explicit Renderer(const Scene& scene, const WarningSink& warn = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -277,7 +277,7 @@ void write_gif(std::span<const Image> frames, const std::filesystem::path& file,
 // Places images (all the same size) in a grid of `columns`, each with its label written in its
 // top-left corner when a font is available (DejaVu Sans; else the labels are left out and
 // `warn` says so).
-Image compose_grid(std::span<const Image> images, std::span<const std::string> labels,
-                   int columns, const WarningSink& warn = {});
+Image compose_grid(std::span<const Image> images, std::span<const std::string> labels, int columns,
+                   const WarningSink& warn = {});
 
 }  // namespace curvify
