@@ -344,12 +344,13 @@ TEST_F(Cli, MaxMemoryBoundsReading) {
   EXPECT_NE(r.output.find("the --max-memory budget, 1 KiB; raise --max-memory"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "out.glb"));
-  for (const char* size : {"0", "1x", "-5M", "M", "99999999999T"}) {
+  for (const char* size : {"0", "1x", "-5M", "1.5G", "99999999999T"}) {
     const ToolRun bad = run(std::string("in/a.glb -o out.glb --max-memory ") + size, dir_);
     EXPECT_EQ(bad.code, 1) << size << "\n" << bad.output;
     EXPECT_NE(bad.output.find("--max-memory"), std::string::npos) << bad.output;
   }
-  EXPECT_EQ(run("in/a.glb -o out.glb -q --max-memory 1.5g", dir_).code, 0);
+  EXPECT_EQ(run("in/a.glb -o out.glb -q --max-memory 1536m", dir_).code, 0);
+  EXPECT_EQ(run("in/a.glb -o out.glb -q --max-memory 2GiB", dir_).code, 0);
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include <CLI/CLI.hpp>
 
 #include "batch.h"
-#include "byte_size.h"
 #include "stop_signals.h"
 
 using namespace curvify;
@@ -91,7 +90,7 @@ int main(int argc, char** argv) {
   std::string format, inputs_from, shard, report;
   double light_distance = 0;
   std::size_t max_triangles = ConvertOptions{}.max_triangles;
-  std::string max_memory = "4G";
+  std::uint64_t max_memory = std::uint64_t(4) << 30;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   bool draco = false, quiet = false, verbose = false, external = false;
 
@@ -132,7 +131,8 @@ int main(int argc, char** argv) {
                  "data read and, at " +
                      std::to_string(kBytesPerOutputTriangle) +
                      " bytes an output triangle, refinement; with --jobs N up to N times this")
-      ->capture_default_str();
+      ->transform(CLI::AsSizeValue(false))
+      ->default_str("4G");
   app.add_option("--light-distance", light_distance,
                  "Distance (source units) of the point light that replaces a directional light "
                  "(default 0: twice the scene's radius)")
@@ -194,12 +194,9 @@ int main(int argc, char** argv) {
     positive(max_edge, "--max-edge");
     if (!(light_distance >= 0)) throw UsageError("--light-distance must be 0 or positive");
     if (max_triangles == 0) throw UsageError("--max-triangles must be positive");
-    const std::optional<std::uint64_t> budget = parse_byte_size(max_memory);
-    if (!budget)
-      throw UsageError("--max-memory " + max_memory +
-                       ": expected a positive size such as 512M, 4G or 1073741824");
-    o.read.max_bytes = *budget;
-    o.convert.max_memory = *budget;
+    if (max_memory == 0) throw UsageError("--max-memory must be positive, e.g. 512M or 4G");
+    o.read.max_bytes = max_memory;
+    o.convert.max_memory = max_memory;
     if (o.convert.refine == Refine::none && (tolerance || max_edge))
       throw UsageError("--tolerance and --max-edge have no effect with --refine none");
     o.read.allow_external_uris = external;

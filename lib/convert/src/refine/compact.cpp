@@ -103,18 +103,125 @@ bool Refiner::walk_ring(std::uint32_t vertex, std::uint32_t first_face, Ring& r)
   return true;
 }
 
+// A triangulation of the ring of a vertex to remove (remove_vertex): each diagonal measured once,
+// triangles ranked by their edges' deviation, the chosen triangles' centroids measured after.
+struct Refiner::RingTriangulation {
+  RingTriangulation(const Refiner& refiner, const Ring& r, const Vec3& normal, double area2)
+      : rf(refiner), n(r.n), ring(r.ring), normal(normal), area2(area2) {
+    for (auto& row : diag)
+      for (double& d : row) d = NAN;
+  }
+  // s2 of diagonal (a, b), a < b (0 for a ring edge: it stays); INFINITY if it fails.
+  double diagonal(int a, int b) {
+    if (b == a + 1 || (a == 0 && b == n - 1)) return 0.0;
+    double& d = diag[a][b];
+    if (std::isnan(d)) {
+      double s2 = 0;
+      d = rf.edge_fails(ring[a], ring[b], s2) ? INFINITY : s2;
+    }
+    return d;
+  }
+  static std::uint32_t code(int a, int c, int b) { return std::uint32_t(a | c << 8 | b << 16); }
+  // The largest s2 of triangle (a, c, b)'s edges, a < c < b in the ring's orientation;
+  // INFINITY if one fails, it holds too little of the ring's area, or it was rejected.
+  double triangle(int a, int c, int b) {
+    const Vec3 &pa = rf.pos_[ring[a]], &pc = rf.pos_[ring[c]], &pb = rf.pos_[ring[b]];
+    if (!(dot(cross(pc - pa, pb - pa), normal) > kMinRemovalShare * area2)) return double(INFINITY);
+    for (int k = 0; k < n_rejected; ++k)
+      if (rejected[k] == code(a, c, b)) return double(INFINITY);
+    const double e = std::max({diagonal(a, c), diagonal(c, b), diagonal(a, b)});
+    return e > rf.ctx_.tolerance_s2 ? double(INFINITY) : e;
+  }
+  double centroid_of(int a, int b, int c) const {
+    return rf.ctx_.centroid_s2(rf.pos_[ring[a]], rf.pos_[ring[b]], rf.pos_[ring[c]],
+                               rf.p4_[ring[a]], rf.p4_[ring[b]], rf.p4_[ring[c]]);
+  }
+  // The fan from ring vertex apex (the edge collapse onto it): n - 3 diagonals. False if a
+  // triangle or centroid fails.
+  bool fan(int apex) {
+    n_tris = 0;
+    for (int i = 1; i + 1 < n; ++i) {
+      const int b = (apex + i) % n, c = (apex + i + 1) % n;
+      const int lo = std::min({apex, b, c}), hi = std::max({apex, b, c});
+      const int mid = apex + b + c - lo - hi;
+      if (!(triangle(lo, mid, hi) <= rf.ctx_.tolerance_s2)) return false;
+      tris[n_tris] = {{apex, b, c}};
+      centroid[n_tris] = centroid_of(apex, b, c);
+      if (centroid[n_tris] > rf.ctx_.tolerance_s2) return false;
+      ++n_tris;
+    }
+    return true;
+  }
+  // The least max edge deviation triangulation (dynamic programming over the ring polygon),
+  // whose triangles' centroids pass; a triangle whose centroid fails is rejected and the
+  // programme run again, up to four times. False if none meets the tolerance.
+  bool best() {
+    double best[kMaxRing][kMaxRing];       // of ring[a..b]
+    std::int8_t pick[kMaxRing][kMaxRing];  // its apex
+    for (;;) {
+      for (int a = 0; a + 1 < n; ++a) best[a][a + 1] = 0;
+      for (int len = 2; len < n; ++len)
+        for (int a = 0; a + len < n; ++a) {
+          const int b = a + len;
+          best[a][b] = INFINITY, pick[a][b] = -1;
+          for (int c = a + 1; c < b; ++c) {
+            const double sub = std::max(best[a][c], best[c][b]);
+            if (!(sub < best[a][b])) continue;
+            const double cost = std::max(sub, triangle(a, c, b));
+            if (cost < best[a][b]) best[a][b] = cost, pick[a][b] = std::int8_t(c);
+          }
+        }
+      if (!(best[0][n - 1] <= rf.ctx_.tolerance_s2)) return false;
+      n_tris = 0;
+      int stack[kMaxRing][2], top = 0;
+      stack[top][0] = 0, stack[top][1] = n - 1, ++top;
+      while (top > 0) {
+        --top;
+        const int a = stack[top][0], b = stack[top][1];
+        if (b - a < 2) continue;
+        const int c = pick[a][b];
+        tris[n_tris++] = {{a, c, b}};
+        stack[top][0] = a, stack[top][1] = c, ++top;
+        stack[top][0] = c, stack[top][1] = b, ++top;
+      }
+      int failed = -1;
+      for (int t = 0; t < n_tris && failed < 0; ++t) {
+        const int a = tris[t].c[0], c = tris[t].c[1], b = tris[t].c[2];
+        centroid[t] = centroid_of(a, c, b);
+        if (centroid[t] > rf.ctx_.tolerance_s2) failed = t;
+      }
+      if (failed < 0) return true;
+      if (n_rejected == 4) return false;
+      rejected[n_rejected++] = code(tris[failed].c[0], tris[failed].c[1], tris[failed].c[2]);
+    }
+  }
+
+  const Refiner& rf;
+  const int n;
+  const std::uint32_t* const ring;
+  const Vec3 normal;                // of the ring polygon, unit
+  const double area2;               // twice its area
+  double diag[kMaxRing][kMaxRing];  // NaN: not measured yet
+  // Triangles whose centroid was found too far from its plane (rare: the programme ranks by
+  // edges alone).
+  std::uint32_t rejected[4];
+  int n_rejected = 0;
+  struct Tri {
+    int c[3];
+  };
+  Tri tris[kMaxRing];  // the triangulation
+  double centroid[kMaxRing];
+  int n_tris = 0;
+};
+
 // Removes `vertex` if it lies inside one input triangle and its ring has a triangulation whose
-// every new edge and triangle meets the tolerance (the best by max deviation, by dynamic
-// programming over the ring polygon). The ring's own edges stay as they are.
+// every new edge and triangle meets the tolerance (the fan from the nearest ring vertex, else
+// the best by max deviation). The ring's own edges stay as they are.
 bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
                             convert_detail::HugeVector<std::uint32_t>& face_at) {
   const int n = r.n;
-  const std::uint32_t origin = r.origin, wedge = r.wedge;
-  const std::uint32_t* const star = r.star;
   const std::uint32_t* const ring = r.ring;
-  const std::uint32_t* const ring_w = r.ring_w;
   const float* const spoke = r.spoke;
-  const Outer* const outer = r.outer;
   // A vertex whose every edge deviates more than kMinSpokeShare of the tolerance (about a third
   // of it: s2 grows with the square) has never been removable in the benchmark scenes: its ring's
   // diagonals are longer still. Skipping it saves the diagonals' measurements.
@@ -130,125 +237,43 @@ bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
     normal = normal + cross(pos_[ring[a]] - pv, pos_[ring[(a + 1) % n]] - pv);
   const double area2 = std::sqrt(dot(normal, normal));  // twice the ring's area
   if (!(area2 > 0)) return false;
-  normal = normal * (1 / area2);
+  RingTriangulation t(*this, r, normal * (1 / area2), area2);
+  // First the fan: it is what takes out a vertex that a split placed close to another.
+  if (!t.fan(apex) && !t.best()) return false;
+  replace_star(vertex, r, t, face_at);
+  return true;
+}
 
-  // s2 of diagonal (a, b), a < b, measured once: NaN unknown, INFINITY failing.
-  double diag[kMaxRing][kMaxRing];
-  for (auto& row : diag)
-    for (double& d : row) d = NAN;
-  auto diagonal = [&](int a, int b) {
-    if (b == a + 1 || (a == 0 && b == n - 1)) return 0.0;  // a ring edge: it stays
-    double& d = diag[a][b];
-    if (std::isnan(d)) {
-      double s2 = 0;
-      d = edge_fails(ring[a], ring[b], s2) ? INFINITY : s2;
-    }
-    return d;
-  };
-  // The triangles whose centroid was found too far from its plane (rare: the DP ranks by edges
-  // alone, and the chosen triangles' centroids are measured afterwards).
-  std::uint32_t rejected[4];
-  int n_rejected = 0;
-  auto code = [](int a, int c, int b) { return std::uint32_t(a | c << 8 | b << 16); };
-  auto triangle = [&](int a, int c, int b) {  // a < c < b, the ring's orientation
-    const Vec3 &pa = pos_[ring[a]], &pc = pos_[ring[c]], &pb = pos_[ring[b]];
-    if (!(dot(cross(pc - pa, pb - pa), normal) > kMinRemovalShare * area2)) return double(INFINITY);
-    for (int r = 0; r < n_rejected; ++r)
-      if (rejected[r] == code(a, c, b)) return double(INFINITY);
-    const double e = std::max({diagonal(a, c), diagonal(c, b), diagonal(a, b)});
-    return e > ctx_.tolerance_s2 ? double(INFINITY) : e;
-  };
-  // best[a][b]: the least max edge deviation of a triangulation of ring[a..b]; pick: its apex.
-  double best[kMaxRing][kMaxRing];
-  std::int8_t pick[kMaxRing][kMaxRing];
-  struct Tri {
-    int c[3];
-  };
-  Tri tris[kMaxRing];
-  double centroid[kMaxRing];
-  int n_tris = 0;
-  auto centroid_of = [&](int a, int b, int c) {
-    return ctx_.centroid_s2(pos_[ring[a]], pos_[ring[b]], pos_[ring[c]], p4_[ring[a]], p4_[ring[b]],
-                            p4_[ring[c]]);
-  };
-  // First the fan from the nearest ring vertex (the edge collapse onto it): n - 3 diagonals,
-  // and it is what takes out a vertex that a split placed close to another. Then the DP.
-  auto fan = [&] {
-    n_tris = 0;
-    for (int i = 1; i + 1 < n; ++i) {
-      const int b = (apex + i) % n, c = (apex + i + 1) % n;
-      const int lo = std::min({apex, b, c}), hi = std::max({apex, b, c});
-      const int mid = apex + b + c - lo - hi;
-      if (!(triangle(lo, mid, hi) <= ctx_.tolerance_s2)) return false;
-      tris[n_tris] = {{apex, b, c}};
-      centroid[n_tris] = centroid_of(apex, b, c);
-      if (centroid[n_tris] > ctx_.tolerance_s2) return false;
-      ++n_tris;
-    }
-    return true;
-  };
-  const bool fanned = fan();
-  for (; !fanned;) {
-    for (int a = 0; a + 1 < n; ++a) best[a][a + 1] = 0;
-    for (int len = 2; len < n; ++len)
-      for (int a = 0; a + len < n; ++a) {
-        const int b = a + len;
-        best[a][b] = INFINITY, pick[a][b] = -1;
-        for (int c = a + 1; c < b; ++c) {
-          const double sub = std::max(best[a][c], best[c][b]);
-          if (!(sub < best[a][b])) continue;
-          const double cost = std::max(sub, triangle(a, c, b));
-          if (cost < best[a][b]) best[a][b] = cost, pick[a][b] = std::int8_t(c);
-        }
-      }
-    if (!(best[0][n - 1] <= ctx_.tolerance_s2)) return false;
-    n_tris = 0;
-    int stack[kMaxRing][2], top = 0;
-    stack[top][0] = 0, stack[top][1] = n - 1, ++top;
-    while (top > 0) {
-      --top;
-      const int a = stack[top][0], b = stack[top][1];
-      if (b - a < 2) continue;
-      const int c = pick[a][b];
-      tris[n_tris++] = {{a, c, b}};
-      stack[top][0] = a, stack[top][1] = c, ++top;
-      stack[top][0] = c, stack[top][1] = b, ++top;
-    }
-    int failed = -1;
-    for (int t = 0; t < n_tris && failed < 0; ++t) {
-      const int a = tris[t].c[0], c = tris[t].c[1], b = tris[t].c[2];
-      centroid[t] = centroid_of(a, c, b);
-      if (centroid[t] > ctx_.tolerance_s2) failed = t;
-    }
-    if (failed < 0) break;
-    if (n_rejected == 4) return false;
-    rejected[n_rejected++] = code(tris[failed].c[0], tris[failed].c[1], tris[failed].c[2]);
-  }
-
-  // The new faces take the first n - 2 slots of the star; the last two die.
+// The triangulation's faces take the first n - 2 slots of the vertex's star; the last two die.
+void Refiner::replace_star(std::uint32_t vertex, const Ring& r, const RingTriangulation& t,
+                           convert_detail::HugeVector<std::uint32_t>& face_at) {
+  const int n = r.n;
+  const std::uint32_t* const star = r.star;
+  const std::uint32_t* const ring = r.ring;
   std::int8_t diag_face[kMaxRing][kMaxRing];  // the first new face holding diagonal (a, b)
   std::int8_t diag_slot[kMaxRing][kMaxRing];
   for (auto& row : diag_face)
     for (auto& d : row) d = -1;
-  for (int t = 0; t < n_tris; ++t) {
-    const std::uint32_t id = star[t];
+  for (int j = 0; j < t.n_tris; ++j) {
+    const auto& tri = t.tris[j];
+    const std::uint32_t id = star[j];
     Face F{};
-    F.origin = origin;
+    F.origin = r.origin;
     F.touched = 1;
     double dev = 0;
-    for (int k = 0; k < 3; ++k) F.v[k] = ring[tris[t].c[k]], F.w[k] = ring_w[tris[t].c[k]];
+    for (int k = 0; k < 3; ++k) F.v[k] = ring[tri.c[k]], F.w[k] = r.ring_w[tri.c[k]];
     for (int k = 0; k < 3; ++k) {
-      int a = tris[t].c[k], b = tris[t].c[(k + 1) % 3];
+      int a = tri.c[k], b = tri.c[(k + 1) % 3];
       if (a > b) std::swap(a, b);
       const int ring_edge = b == a + 1 ? a : (a == 0 && b == n - 1) ? n - 1 : -1;
       if (ring_edge >= 0) {
-        const Outer& o = outer[ring_edge];
+        const Outer& o = r.outer[ring_edge];
         F.nb[k] = o.nb, F.edge_state[k] = o.state, F.edge_s2[k] = o.s2;
         relink(o.nb, ring[a], ring[b], star[ring_edge], id);
       } else {
-        F.edge_state[k] = kPass, F.edge_s2[k] = float(diag[a][b]);
+        F.edge_state[k] = kPass, F.edge_s2[k] = float(t.diag[a][b]);
         if (diag_face[a][b] < 0) {
-          diag_face[a][b] = std::int8_t(t), diag_slot[a][b] = std::int8_t(k);
+          diag_face[a][b] = std::int8_t(j), diag_slot[a][b] = std::int8_t(k);
           F.nb[k] = kBoundary;  // linked when the other face comes
         } else {
           const std::uint32_t other = star[diag_face[a][b]];
@@ -258,17 +283,16 @@ bool Refiner::remove_vertex(std::uint32_t vertex, const Ring& r,
       }
       dev = std::max(dev, double(F.edge_s2[k]));
     }
-    F.dev_s2 = float(std::max(dev, centroid[t]));
+    F.dev_s2 = float(std::max(dev, t.centroid[j]));
     faces_[id] = F;
     for (const std::uint32_t v : F.v) face_at[v] = id;
   }
-  for (int t = n_tris; t < n; ++t) faces_[star[t]].dead = 1;
+  for (int j = t.n_tris; j < n; ++j) faces_[star[j]].dead = 1;
   face_at[vertex] = kBoundary;
-  new_wedges_[wedge - original_wedges_].vertex = kRemovedVertex;
+  new_wedges_[r.wedge - original_wedges_].vertex = kRemovedVertex;
   ++removed_vertices_;
   removal_ring_size_ = n;
   std::copy(ring, ring + n, removal_ring_);
-  return true;
 }
 
 // The largest s2 of the fan's spokes and triangle centroids while every one meets the

@@ -7,18 +7,6 @@
 namespace curvify::refine_detail {
 
 RefineResult Refiner::output() {
-  // Leaders' faces by origin, for the followers.
-  const std::uint32_t n_origins = face_base_.back();
-  convert_detail::HugeVector<std::uint32_t> start(n_origins + 1, 0);
-  for (std::size_t f = 0; f < faces_.size(); ++f) start[faces_[f].origin + 1] += !faces_[f].dead;
-  for (std::uint32_t i = 0; i < n_origins; ++i) start[i + 1] += start[i];
-  convert_detail::HugeVector<std::uint32_t> order(faces_.size());  // live faces by origin
-  {
-    convert_detail::HugeVector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::uint32_t f = 0; f < faces_.size(); ++f)
-      if (!faces_[f].dead) order[fill[faces_[f].origin]++] = f;
-    order.resize(start[n_origins]);
-  }
   RefineResult result;
   double max_s2 = 0;
   for (std::size_t f = 0; f < faces_.size(); ++f)
@@ -31,101 +19,121 @@ RefineResult Refiner::output() {
   result.removed_vertices = removed_vertices_;
   result.merged_vertices = merged_vertices_;
 
-  // Output faces: (origin, corner wedges); followers repeat their leader's faces with their own
-  // wedges (new ones where their corners differ) and their own orientation.
-  // Faces beyond faces_ (the followers' copies); face f >= faces_.size() is extra[f - size].
-  convert_detail::HugeVector<std::uint32_t> out_origin;
-  convert_detail::HugeVector<std::array<std::uint32_t, 3>> out_w;
-  for (const Follower& fl : followers_) {
-    std::uint32_t corner_of[3][2];  // welded vertex -> follower wedge
-    for (int k = 0; k < 3; ++k) corner_of[k][0] = wedge_vertex_[fl.w[k]], corner_of[k][1] = fl.w[k];
-    std::unordered_map<std::uint32_t, std::uint32_t> mapped;
-    auto map = [&](auto&& self, std::uint32_t w) -> std::uint32_t {
-      if (w < original_wedges_) {
-        for (const auto& c : corner_of)
-          if (c[0] == wedge_vertex_[w]) return c[1];
-        return w;
-      }
-      if (const auto it = mapped.find(w); it != mapped.end()) return it->second;
-      const NewWedge nw = new_wedges_[w - original_wedges_];
-      std::uint32_t id = w;
-      if (nw.parent_v == kInsideTriangle) {
-        // Inside the leader's triangle: a blend of the follower's own corners, unless they are
-        // the leader's.
-        bool same = true;
-        for (const std::uint32_t c : corners_of_origin(nw.parent_u))
-          same = same && self(self, c) == c;
-        if (!same) {
-          id = original_wedges_ + std::uint32_t(new_wedges_.size());
-          new_wedges_.push_back({fl.origin, kInsideTriangle, nw.vertex, 0.0f});
-          wedge_vertex_.push_back(nw.vertex);
-        }
-        mapped.emplace(w, id);
-        return id;
-      }
-      const std::uint32_t mu = self(self, nw.parent_u), mv = self(self, nw.parent_v);
-      if (mu != nw.parent_u || mv != nw.parent_v) {
+  FacesByOrigin leaders = live_faces_by_origin();
+  FollowerFaces copies;
+  for (const Follower& fl : followers_) copy_to_follower(fl, leaders, copies);
+  const FacesByOrigin grouped = group_with_followers(std::move(leaders), copies);
+  const convert_detail::HugeVector<std::uint32_t> local = write_new_vertices(result);
+  write_indices(grouped, copies, local, result);
+  return result;
+}
+
+Refiner::FacesByOrigin Refiner::live_faces_by_origin() const {
+  const std::uint32_t n_origins = face_base_.back();
+  FacesByOrigin g;
+  g.start.assign(n_origins + 1, 0);
+  for (std::size_t f = 0; f < faces_.size(); ++f) g.start[faces_[f].origin + 1] += !faces_[f].dead;
+  for (std::uint32_t i = 0; i < n_origins; ++i) g.start[i + 1] += g.start[i];
+  g.order.resize(faces_.size());
+  convert_detail::HugeVector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::uint32_t f = 0; f < faces_.size(); ++f)
+    if (!faces_[f].dead) g.order[fill[faces_[f].origin]++] = f;
+  g.order.resize(g.start[n_origins]);
+  return g;
+}
+
+// A follower repeats its leader's faces with its own wedges (new ones where its corners differ
+// from the leader's) and its own orientation.
+void Refiner::copy_to_follower(const Follower& fl, const FacesByOrigin& leaders,
+                               FollowerFaces& copies) {
+  std::uint32_t corner_of[3][2];  // welded vertex -> follower wedge
+  for (int k = 0; k < 3; ++k) corner_of[k][0] = wedge_vertex_[fl.w[k]], corner_of[k][1] = fl.w[k];
+  std::unordered_map<std::uint32_t, std::uint32_t> mapped;
+  auto map = [&](auto&& self, std::uint32_t w) -> std::uint32_t {
+    if (w < original_wedges_) {
+      for (const auto& c : corner_of)
+        if (c[0] == wedge_vertex_[w]) return c[1];
+      return w;
+    }
+    if (const auto it = mapped.find(w); it != mapped.end()) return it->second;
+    const NewWedge nw = new_wedges_[w - original_wedges_];
+    std::uint32_t id = w;
+    if (nw.parent_v == kInsideTriangle) {
+      // Inside the leader's triangle: a blend of the follower's own corners, unless they are
+      // the leader's.
+      bool same = true;
+      for (const std::uint32_t c : corners_of_origin(nw.parent_u))
+        same = same && self(self, c) == c;
+      if (!same) {
         id = original_wedges_ + std::uint32_t(new_wedges_.size());
-        new_wedges_.push_back({mu, mv, nw.vertex, nw.t});
+        new_wedges_.push_back({fl.origin, kInsideTriangle, nw.vertex, 0.0f});
         wedge_vertex_.push_back(nw.vertex);
       }
       mapped.emplace(w, id);
       return id;
-    };
-    // Same orientation as the leader's original corners, or reversed?
-    const std::size_t lp =
-        std::upper_bound(face_base_.begin(), face_base_.end(), fl.leader_origin) -
-        face_base_.begin() - 1;
-    const std::size_t lt = std::size_t(fl.leader_origin - face_base_[lp]) * 3;
-    std::uint32_t lv[3];
-    for (int k = 0; k < 3; ++k)
-      lv[k] = wedge_vertex_[wedge_base_[lp] + patches_[lp].indices[lt + k]];
-    const std::uint32_t fv0 = corner_of[0][0], fv1 = corner_of[1][0];
-    bool reversed = true;
-    for (int k = 0; k < 3; ++k)
-      if (lv[k] == fv0 && lv[(k + 1) % 3] == fv1) reversed = false;
-    for (std::uint32_t i = start[fl.leader_origin]; i < start[fl.leader_origin + 1]; ++i) {
-      const Face& x = faces_[order[i]];
-      std::array<std::uint32_t, 3> w;
-      if (!x.touched) {
-        w = {fl.w[0], fl.w[1], fl.w[2]};
-      } else {
-        for (int k = 0; k < 3; ++k) w[k] = map(map, x.w[k]);
-        if (reversed) std::swap(w[1], w[2]);
-      }
-      out_origin.push_back(fl.origin);
-      out_w.push_back(w);
     }
-  }
-  // Grouped by the face they came from (counting sort on the origin): untouched faces come out
-  // exactly as they were given, refined ones in place of their origin.
-  const std::uint32_t n_faces = std::uint32_t(faces_.size());
-  auto origin_of = [&](std::uint32_t f) {
-    return f < n_faces ? faces_[f].origin : out_origin[f - n_faces];
+    const std::uint32_t mu = self(self, nw.parent_u), mv = self(self, nw.parent_v);
+    if (mu != nw.parent_u || mv != nw.parent_v) {
+      id = original_wedges_ + std::uint32_t(new_wedges_.size());
+      new_wedges_.push_back({mu, mv, nw.vertex, nw.t});
+      wedge_vertex_.push_back(nw.vertex);
+    }
+    mapped.emplace(w, id);
+    return id;
   };
-  auto corners_of = [&](std::uint32_t f) {
-    return f < n_faces
-               ? std::array<std::uint32_t, 3>{faces_[f].w[0], faces_[f].w[1], faces_[f].w[2]}
-               : out_w[f - n_faces];
-  };
-  // Without followers the leaders' grouping is the output's.
-  convert_detail::HugeVector<std::uint32_t> out_start, out_order;
-  if (!out_origin.empty()) {
-    const std::uint32_t total = n_faces + std::uint32_t(out_origin.size());
-    out_start.assign(n_origins + 1, 0);
-    auto live = [&](std::uint32_t f) { return f >= n_faces || !faces_[f].dead; };
-    for (std::uint32_t f = 0; f < total; ++f) out_start[origin_of(f) + 1] += live(f);
-    for (std::uint32_t i = 0; i < n_origins; ++i) out_start[i + 1] += out_start[i];
-    out_order.resize(out_start[n_origins]);
-    convert_detail::HugeVector<std::uint32_t> fill(out_start.begin(), out_start.end() - 1);
-    for (std::uint32_t f = 0; f < total; ++f)
-      if (live(f)) out_order[fill[origin_of(f)]++] = f;
-  } else {
-    out_start.swap(start);
-    out_order.swap(order);
+  // Same orientation as the leader's original corners, or reversed?
+  const std::size_t lp = std::upper_bound(face_base_.begin(), face_base_.end(), fl.leader_origin) -
+                         face_base_.begin() - 1;
+  const std::size_t lt = std::size_t(fl.leader_origin - face_base_[lp]) * 3;
+  std::uint32_t lv[3];
+  for (int k = 0; k < 3; ++k) lv[k] = wedge_vertex_[wedge_base_[lp] + patches_[lp].indices[lt + k]];
+  const std::uint32_t fv0 = corner_of[0][0], fv1 = corner_of[1][0];
+  bool reversed = true;
+  for (int k = 0; k < 3; ++k)
+    if (lv[k] == fv0 && lv[(k + 1) % 3] == fv1) reversed = false;
+  for (std::uint32_t i = leaders.start[fl.leader_origin]; i < leaders.start[fl.leader_origin + 1];
+       ++i) {
+    const Face& x = faces_[leaders.order[i]];
+    std::array<std::uint32_t, 3> w;
+    if (!x.touched) {
+      w = {fl.w[0], fl.w[1], fl.w[2]};
+    } else {
+      for (int k = 0; k < 3; ++k) w[k] = map(map, x.w[k]);
+      if (reversed) std::swap(w[1], w[2]);
+    }
+    copies.origin.push_back(fl.origin);
+    copies.w.push_back(w);
   }
+}
 
-  // Per patch: local vertex ids (originals, then new wedges in creation order).
+// Grouped by the face they came from (counting sort on the origin): untouched faces come out
+// exactly as they were given, refined ones in place of their origin. Face f >= faces_.size()
+// is the followers' copy f - faces_.size(). Without followers the leaders' grouping is the
+// output's.
+Refiner::FacesByOrigin Refiner::group_with_followers(FacesByOrigin leaders,
+                                                     const FollowerFaces& copies) const {
+  if (copies.origin.empty()) return leaders;
+  const std::uint32_t n_origins = face_base_.back();
+  const std::uint32_t n_faces = std::uint32_t(faces_.size());
+  const std::uint32_t total = n_faces + std::uint32_t(copies.origin.size());
+  auto origin_of = [&](std::uint32_t f) {
+    return f < n_faces ? faces_[f].origin : copies.origin[f - n_faces];
+  };
+  auto live = [&](std::uint32_t f) { return f >= n_faces || !faces_[f].dead; };
+  FacesByOrigin g;
+  g.start.assign(n_origins + 1, 0);
+  for (std::uint32_t f = 0; f < total; ++f) g.start[origin_of(f) + 1] += live(f);
+  for (std::uint32_t i = 0; i < n_origins; ++i) g.start[i + 1] += g.start[i];
+  g.order.resize(g.start[n_origins]);
+  convert_detail::HugeVector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::uint32_t f = 0; f < total; ++f)
+    if (live(f)) g.order[fill[origin_of(f)]++] = f;
+  return g;
+}
+
+// Per patch: the new vertices' recipes and positions. Returns each new wedge's local id in its
+// patch (originals first, then new wedges in creation order).
+convert_detail::HugeVector<std::uint32_t> Refiner::write_new_vertices(RefineResult& result) const {
   result.patches.resize(patches_.size());
   convert_detail::HugeVector<std::uint32_t> wedge_patch(new_wedges_.size());
   {
@@ -171,17 +179,30 @@ RefineResult Refiner::output() {
     out.new_vertices.push_back(r);
     out.new_positions.push_back(pos_[nw.vertex]);
   }
+  return local;
+}
+
+// Per patch: the grouped faces' corners in the patch's numbering.
+void Refiner::write_indices(const FacesByOrigin& grouped, const FollowerFaces& copies,
+                            const convert_detail::HugeVector<std::uint32_t>& local,
+                            RefineResult& result) const {
+  const std::uint32_t n_faces = std::uint32_t(faces_.size());
+  auto corners_of = [&](std::uint32_t f) {
+    return f < n_faces
+               ? std::array<std::uint32_t, 3>{faces_[f].w[0], faces_[f].w[1], faces_[f].w[2]}
+               : copies.w[f - n_faces];
+  };
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     RefinedPatch& out = result.patches[p];
     const std::uint32_t base = wedge_base_[p];
-    const std::uint32_t first = out_start[face_base_[p]], last = out_start[face_base_[p + 1]];
+    const std::uint32_t first = grouped.start[face_base_[p]];
+    const std::uint32_t last = grouped.start[face_base_[p + 1]];
     out.indices.reserve(std::size_t(last - first) * 3);
     for (std::uint32_t i = first; i < last; ++i)
-      for (const std::uint32_t wedge : corners_of(out_order[i]))
+      for (const std::uint32_t wedge : corners_of(grouped.order[i]))
         out.indices.push_back(wedge < original_wedges_ ? wedge - base
                                                        : local[wedge - original_wedges_]);
   }
-  return result;
 }
 
 }  // namespace curvify::refine_detail

@@ -139,7 +139,27 @@ class Refiner {
   RefineResult run();  // adaptive.cpp
 
  private:
-  RefineResult output();  // output.cpp: the refined faces as patches of new vertices and indices
+  // output.cpp: the refined faces as patches of new vertices and indices.
+  RefineResult output();
+  // Face ids grouped by input triangle (counting sort on the origin): origin o's faces are
+  // order[start[o]] to order[start[o + 1] - 1].
+  struct FacesByOrigin {
+    convert_detail::HugeVector<std::uint32_t> start, order;
+  };
+  // The faces followers copy from their leaders (origin and corner wedges of each), numbered
+  // after faces_.
+  struct FollowerFaces {
+    convert_detail::HugeVector<std::uint32_t> origin;
+    convert_detail::HugeVector<std::array<std::uint32_t, 3>> w;
+  };
+  struct Follower;
+  FacesByOrigin live_faces_by_origin() const;
+  void copy_to_follower(const Follower& fl, const FacesByOrigin& leaders, FollowerFaces& copies);
+  FacesByOrigin group_with_followers(FacesByOrigin leaders, const FollowerFaces& copies) const;
+  convert_detail::HugeVector<std::uint32_t> write_new_vertices(RefineResult& result) const;
+  void write_indices(const FacesByOrigin& grouped, const FollowerFaces& copies,
+                     const convert_detail::HugeVector<std::uint32_t>& local,
+                     RefineResult& result) const;
 
   struct NewWedge {
     std::uint32_t parent_u, parent_v;  // wedges at the lower and higher welded endpoint, or
@@ -232,6 +252,14 @@ class Refiner {
     if (!x.queued) x.queued = 1, next_.push_back(f);
   }
   void process(std::uint32_t f);
+  // The edge process cuts: its slot in the face (-1: none fails) and rank (0 an inner edge of
+  // the input triangle, 1 one of its own edges, 2 too long).
+  struct FailingEdge {
+    int slot = -1, rank = -1;
+  };
+  FailingEdge worst_failing_edge(std::uint32_t f, const bool stuck[3], double s2[3]);
+  bool cut_failing_edge(std::uint32_t f, const FailingEdge& worst);
+  void settle(std::uint32_t f, double edges_s2);
   // Rounds visit faces that lie anywhere in the face array, and each visit reads the face's
   // neighbours and vertices: the loops fetch a face kPrefetchFace visits ahead (prefetch_face)
   // and its neighbours and vertices kPrefetchAround ahead (prefetch_around). Forced inline: as
@@ -266,6 +294,9 @@ class Refiner {
   // Both take the vertex's ring as walk_ring gave it.
   bool remove_vertex(std::uint32_t vertex, const Ring& r,
                      convert_detail::HugeVector<std::uint32_t>& face_at);
+  struct RingTriangulation;  // compact.cpp
+  void replace_star(std::uint32_t vertex, const Ring& r, const RingTriangulation& t,
+                    convert_detail::HugeVector<std::uint32_t>& face_at);
   bool collapse_edge(std::uint32_t vertex, const Ring& rv,
                      convert_detail::HugeVector<std::uint32_t>& face_at);
   // A fan from a point p over a ring polygon (a vertex `self` placed at p, its spokes to the
