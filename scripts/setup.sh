@@ -19,6 +19,9 @@ packages=(
   # libgmock-dev because GTest's CMake package in libgtest-dev names gmock's libraries);
   # chromium draws the web viewer (web/) headless in tests/web
   libgtest-dev libgmock-dev libbenchmark-dev jq chromium
+  # Slurm and munge for tests/tools/slurm_array_test.sh, which starts and stops a single-node
+  # Slurm of its own (its own slurm.conf, munge key and socket; none of the machine's)
+  slurm-wlm munge
 )
 # Node.js runs the Khronos glTF validator (npm package); keep an existing install.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)

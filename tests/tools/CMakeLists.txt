@@ -23,6 +23,12 @@ add_test(NAME pipelines_doc COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipelines_d
          $<TARGET_FILE:curvify> ${PROJECT_SOURCE_DIR})
 set_tests_properties(pipelines_doc PROPERTIES SKIP_RETURN_CODE 77)
 
+# docs/jobs/slurm-array.sh as a job array on a single-node Slurm the test starts and stops;
+# skipped without slurm-wlm and munge (scripts/setup.sh) or without root.
+add_test(NAME slurm_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_test.sh
+         $<TARGET_FILE:curvify> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # One exit-code scheme for all the tools (docs/exit-codes.md).
 add_test(NAME exit_codes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exit_codes_test.sh ${man_tools})
 
