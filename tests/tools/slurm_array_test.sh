@@ -12,6 +12,7 @@
 # and munge) or without root (slurmd starts jobs as their user); where both are there, a
 # scheduler that does not start is a failure, with its logs.
 set -uo pipefail
+export LC_ALL=C
 curvify=$(realpath "$1")
 repo=$(realpath "$2")
 job_script=$repo/docs/jobs/slurm-array.sh
@@ -37,12 +38,14 @@ chmod 755 "$work" # munged wants its socket's folders searchable by all
 # its environment, so that cleanup finds what is left even when the daemons are gone.
 marker="CURVIFY_SLURM_TEST=$work"
 munged_pid='' slurmctld_pid='' slurmd_pid='' sbatch_pid=''
+# Whether process PID is one of this cluster's (an ended one's number may have been reused).
+ours() { grep -qzxF "$marker" "/proc/$1/environ" 2>/dev/null; }
 cleanup() {
   trap '' INT TERM
   local pids=() pid p alive left
   for pid in "$munged_pid" "$slurmctld_pid" "$slurmd_pid"; do [ -z "$pid" ] || pids+=("$pid"); done
-  [ -z "$sbatch_pid" ] || kill -TERM "$sbatch_pid" 2>/dev/null
-  if [ -n "$slurmctld_pid" ] && kill -0 "$slurmctld_pid" 2>/dev/null; then
+  [ -n "$sbatch_pid" ] && ours "$sbatch_pid" && kill -TERM "$sbatch_pid"
+  if [ -n "$slurmctld_pid" ] && ours "$slurmctld_pid"; then
     # Every job of this private cluster is the test's.
     scancel --quiet --user="$(id -un)" 2>/dev/null
     for _ in $(seq 50); do
@@ -50,10 +53,10 @@ cleanup() {
       sleep 0.1
     done
   fi
-  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do ours "$pid" && kill -TERM "$pid"; done
   for _ in $(seq 50); do
     alive=0
-    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    for pid in "${pids[@]}"; do ours "$pid" && alive=1; done
     [ "$alive" -eq 0 ] && break
     sleep 0.1
   done
@@ -74,7 +77,7 @@ trap 'exit 130' INT
 trap 'exit 143' TERM
 show_logs() {
   local log
-  for log in "$work"/log/*.log "$work"/job/logs/*; do
+  for log in "$work"/log/* "$work"/job/logs/*; do
     [ -f "$log" ] || continue
     echo "--- ${log#"$work"/} (last 20 lines)"
     tail -n 20 "$log"
@@ -101,7 +104,7 @@ chmod 755 "$work/munge"
 dd if=/dev/urandom of="$work/munge/key" bs=1024 count=1 status=none
 chmod 400 "$work/munge/key"
 socket=$work/munge/socket
-host=$(hostname -s)
+host=$(hostname -s 2>/dev/null || uname -n)
 cat >"$work/slurm.conf" <<EOF
 ClusterName=curvifytest
 SlurmctldHost=$host(127.0.0.1)
@@ -143,7 +146,7 @@ export SLURM_CONF=$work/slurm.conf
 
 env "$marker" munged --foreground --key-file="$work/munge/key" --socket="$socket" \
   --pid-file="$work/munge/munged.pid" --seed-file="$work/munge/seed" \
-  --log-file="$work/log/munged.log" >>"$work/log/munged.log" 2>&1 &
+  --log-file="$work/log/munged.log" >"$work/log/munged.out" 2>&1 &
 munged_pid=$!
 for _ in $(seq 50); do
   munge -n -S "$socket" 2>/dev/null | unmunge -S "$socket" >/dev/null 2>&1 && break
@@ -152,9 +155,9 @@ for _ in $(seq 50); do
 done
 munge -n -S "$socket" | unmunge -S "$socket" >/dev/null || fail "munged does not answer on $socket"
 
-env "$marker" slurmctld -D -i >>"$work/log/slurmctld.log" 2>&1 &
+env "$marker" slurmctld -D -i >"$work/log/slurmctld.out" 2>&1 &
 slurmctld_pid=$!
-env "$marker" slurmd -D -N curvify-node >>"$work/log/slurmd.log" 2>&1 &
+env "$marker" slurmd -D -N curvify-node >"$work/log/slurmd.out" 2>&1 &
 slurmd_pid=$!
 state=
 for _ in $(seq 100); do
@@ -168,7 +171,7 @@ done
 
 # The inputs: the bundled samples, generated OBJ files in two folders, one with a space in its
 # name. 15 inputs over 4 shards: every task has some.
-cp "$repo"/samples/*.glb "$work/in/samples/"
+cp "$repo"/samples/*.glb "$work/in/samples/" || fail "no samples in $repo/samples"
 for i in 1 2 3 4 5; do
   printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >"$work/in/a/tri$i.obj"
   printf 'v 0 0 0\nv %d 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n' "$i" >"$work/in/b/pair$i.obj"
@@ -184,6 +187,7 @@ env "$marker" timeout 120 sbatch --array=1-4 --wait "$job_script" \
 sbatch_pid=$!
 wait "$sbatch_pid"
 rc=$?
+sbatch_pid=''
 job=$(sed -n 's/^Submitted batch job \([0-9]*\)$/\1/p' "$work/sbatch.out")
 [ -n "$job" ] || fail "sbatch did not submit the array: $(cat "$work/sbatch.out")"
 [ "$rc" -eq 0 ] || fail "sbatch --array=1-4 --wait exited $rc (124: not done in 120 s)"
