@@ -43,4 +43,7 @@ curvify_add_test(NAME curvify_draco_output_tests
   SOURCES draco_output_test.cpp
   LIBS curvify_inspect curvify_io nlohmann_json::nlohmann_json)
 curvify_test_paths(curvify_draco_output_tests CURVIFY_TOOL=curvify)
+if(CURVIFY_SANITIZE)
+  target_compile_definitions(curvify_draco_output_tests PRIVATE CURVIFY_TEST_SANITIZED=1)
+endif()
 add_dependencies(curvify_draco_output_tests curvify)
