@@ -1,5 +1,5 @@
-// A minimal PNG encoder (8-bit RGB, stored deflate blocks): enough for the procedural
-// textures of the samples without linking an image library into the generator.
+// PNG encoding of the samples' procedural textures (8-bit RGB), by stb_image_write (libstb-dev,
+// header only): deterministic, and no image library linked into the generator.
 #pragma once
 
 #include <cstdint>
