@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -100,6 +101,53 @@ TEST_P(InspectGeometry, MovedFallbackBreaksThePlacementRule) {
   const InspectReport report = inspect_scene(scene);
   EXPECT_FALSE(check_named(report, "placement_rule").passed);
   EXPECT_TRUE(check_named(report, "points_on_manifold").passed);
+}
+
+// The extension's objects against docs/curved_space.schema.json: what the converter writes
+// validates; a malformed node matrix, primitive frame or attribute map fails, named by place.
+TEST_P(InspectGeometry, ExtensionObjectsValidateAgainstTheSchema) {
+  const auto [g, placement] = GetParam();
+  {
+    const Scene scene = converted_lattice(g, placement);
+    const InspectCheck schema = check_named(inspect_scene(scene), "schema");
+    EXPECT_TRUE(schema.passed) << schema.worst;
+    std::size_t primitives = 0;
+    for (const auto& mesh : scene.document.meshes) primitives += mesh.primitives.size();
+    // The root, every node that has an extension object, and every primitive's attributes.
+    EXPECT_GE(schema.checked, 1 + primitives);
+  }
+  struct Breakage {
+    const char* expected_place;
+    std::function<void(Scene&)> apply;
+  };
+  const std::vector<Breakage> breakages = {
+      {"nodes[3].extensions.CURVIFY_curved_space.matrix",
+       [](Scene& s) {
+         tinygltf::Value::Object ext = s.document.nodes.at(3)
+                                           .extensions.at("CURVIFY_curved_space")
+                                           .Get<tinygltf::Value::Object>();
+         ext["matrix"] = tinygltf::Value(tinygltf::Value::Array(15, tinygltf::Value(1.0)));
+         s.document.nodes.at(3).extensions["CURVIFY_curved_space"] = tinygltf::Value(ext);
+       }},
+      {"meshes[0].primitives[0].extensions.CURVIFY_curved_space.frame",
+       [](Scene& s) {
+         tinygltf::Value::Object ext;
+         ext["frame"] = tinygltf::Value(std::string("identity"));
+         s.document.meshes.at(0).primitives.at(0).extensions["CURVIFY_curved_space"] =
+             tinygltf::Value(ext);
+       }},
+      {"meshes[1].primitives[0].attributes",
+       [](Scene& s) { s.document.meshes.at(1).primitives.at(0).attributes.erase("_POSITION4D"); }},
+  };
+  for (const Breakage& b : breakages) {
+    SCOPED_TRACE(b.expected_place);
+    Scene scene = converted_lattice(g, placement);
+    b.apply(scene);
+    const InspectCheck schema = check_named(inspect_scene(scene), "schema");
+    EXPECT_FALSE(schema.passed);
+    EXPECT_EQ(schema.failures, 1u);
+    EXPECT_EQ(schema.worst.rfind(b.expected_place, 0), 0u) << schema.worst;
+  }
 }
 
 void set_root_field(Scene& scene, const char* key, tinygltf::Value value) {

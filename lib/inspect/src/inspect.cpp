@@ -11,6 +11,7 @@
 #include <set>
 
 #include "curvify/curved_space.h"
+#include "schema.h"
 
 namespace curvify {
 namespace {
@@ -67,21 +68,26 @@ class Check {
     result_.unit = std::move(unit);
   }
   // Records one element's error against its own allowance (the base limit scaled to the
-  // element's magnitude); the report keeps the largest error with its place and allowance.
+  // element's magnitude); the report keeps the largest error with its place and allowance,
+  // among the failing elements if there are any (allowances differ: a passing element may have
+  // the larger error, and "worst at" must point at what failed).
   void record(double error, double allowance, const std::function<std::string()>& where) {
     ++result_.checked;
-    if (!(error <= allowance)) ++result_.failures;  // NaN fails
+    const bool failed = !(error <= allowance);  // NaN fails
+    result_.failures += failed;
     const double e = std::isnan(error) ? std::numeric_limits<double>::infinity() : error;
-    if (e > result_.max_error) {
+    if ((failed && !worst_failed_) || (failed == worst_failed_ && e > result_.max_error)) {
       result_.max_error = e;
       result_.limit = allowance;
       result_.worst = where();
+      worst_failed_ = failed;
     }
   }
+  // An element that fails without an error to measure (e.g. a missing matrix).
   void fail(const std::string& where) {
     ++result_.checked;
     ++result_.failures;
-    if (result_.worst.empty()) result_.worst = where;
+    if (!worst_failed_) result_.worst = where, worst_failed_ = true;
   }
   InspectCheck finish() {
     result_.passed = result_.failures == 0;
@@ -90,6 +96,7 @@ class Check {
 
  private:
   InspectCheck result_;
+  bool worst_failed_ = false;  // result_.worst is a failing element
 };
 
 std::vector<Vec3> read_vec3(const AccessorData& data) {
@@ -160,6 +167,7 @@ class Inspector {
          {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
           &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
+    report_.checks.push_back(inspect_detail::check_extension_schema(doc_));
     if (options_.reference) {
       check_closed_meshes(*options_.reference);
       report_.checks.push_back(closed_.finish());
