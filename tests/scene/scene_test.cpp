@@ -240,5 +240,17 @@ TEST(ErrorDeathTest, CheckAbortsNamingTheCondition) {
   EXPECT_DEATH(CURVIFY_CHECK(1 + 1 == 3), "CURVIFY_CHECK\\(1 \\+ 1 == 3\\) failed");
 }
 
+// Strips and fans after the glTF spec (3.7.2.1): every triangle keeps the first one's
+// orientation (a strip's odd triangles swap their last two corners).
+TEST(TriangleList, StripsAndFansFollowTheSpec) {
+  const std::vector<std::uint32_t> v = {10, 11, 12, 13, 14};
+  EXPECT_EQ(triangle_list(TINYGLTF_MODE_TRIANGLE_STRIP, v),
+            (std::vector<std::uint32_t>{10, 11, 12, 11, 13, 12, 12, 13, 14}));
+  EXPECT_EQ(triangle_list(TINYGLTF_MODE_TRIANGLE_FAN, v),
+            (std::vector<std::uint32_t>{11, 12, 10, 12, 13, 10, 13, 14, 10}));
+  EXPECT_TRUE(triangle_list(TINYGLTF_MODE_TRIANGLE_STRIP, {1, 2}).empty());
+  EXPECT_EQ(triangle_list(TINYGLTF_MODE_TRIANGLES, v), v);
+}
+
 }  // namespace
 }  // namespace curvify

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "converter.h"
+#include "curvify/curved_space.h"
 #include "port.h"
 
 namespace curvify::convert_detail {
@@ -43,21 +44,14 @@ std::vector<std::uint32_t> indices_of(const Converter& c, const tinygltf::Primit
   return idx;
 }
 
-// Triangle strips and fans as lists (readers already do this; scenes built in memory may not).
+// Triangle strips and fans as lists (readers already do this; scenes built in memory may not),
+// in the spec's order (curvify::triangle_list, as the glTF reader).
 void to_triangle_list(Converter& c, tinygltf::Primitive& p, std::size_t vertex_count,
                       const std::string& where) {
   const int mode = mode_of(p);
   if (mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) return;
   const std::vector<std::uint32_t> in = indices_of(c, p, vertex_count, where);
-  std::vector<std::uint32_t> out;
-  for (std::size_t i = 2; i < in.size(); ++i) {
-    if (mode == TINYGLTF_MODE_TRIANGLE_FAN)
-      out.insert(out.end(), {in[0], in[i - 1], in[i]});
-    else if (i % 2 == 0)
-      out.insert(out.end(), {in[i - 2], in[i - 1], in[i]});
-    else
-      out.insert(out.end(), {in[i - 1], in[i - 2], in[i]});
-  }
+  const std::vector<std::uint32_t> out = triangle_list(mode, in);
   p.indices = c.replace_accessor(p.indices, AccessorData::from_indices(out));
   p.mode = TINYGLTF_MODE_TRIANGLES;
 }
@@ -221,8 +215,8 @@ void UnitConverter::run() {
       c_.warn(where + ": no POSITION; left without curved-space data");
       continue;
     }
-    for (const char* name : {"_POSITION4D", "_NORMAL4D", "_TANGENT4D"})
-      if (p.attributes.count(name))
+    for (const std::string_view name : curved_space::kAttributes)
+      if (p.attributes.count(std::string(name)))
         c_.fail(where + ": already has " + std::string(name) + " (converted twice?)");
     const AccessorData& pd = c_.scene.accessor(pos->second);
     if (pd.components() != 3) c_.fail(where + ": POSITION is not VEC3");

@@ -479,6 +479,20 @@ std::uint32_t max_index(const AccessorData& a) {
 
 }  // namespace
 
+std::vector<std::uint32_t> triangle_list(int mode, const std::vector<std::uint32_t>& v) {
+  if (mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) return v;
+  const std::size_t n = v.size() >= 3 ? v.size() - 2 : 0;
+  std::vector<std::uint32_t> tris;
+  tris.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+      tris.insert(tris.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
+    else
+      tris.insert(tris.end(), {v[i + 1], v[i + 2], v[0]});
+  }
+  return tris;
+}
+
 void check_scene(const Scene& scene, const std::string& what) {
   const auto& m = scene.document;
   if (scene.data.size() != m.accessors.size())

@@ -344,8 +344,7 @@ void GltfReader::check_primitives(const Scene& scene) const {
     }
 }
 
-// Triangle strips and fans as lists, after the glTF 2.0 spec (3.7.2.1 "Overview"):
-// strip triangle i = (v_i, v_{i+1+i%2}, v_{i+2-i%2}), fan triangle i = (v_{i+1}, v_{i+2}, v_0).
+// Triangle strips and fans as lists (curvify::triangle_list, the spec's order).
 void GltfReader::triangulate_strips_and_fans(Scene& scene) {
   auto& m = scene.document;
   for (std::size_t mi = 0; mi < m.meshes.size(); ++mi)
@@ -360,16 +359,7 @@ void GltfReader::triangulate_strips_and_fans(Scene& scene) {
         v.resize(scene.data[std::size_t(prim.attributes.begin()->second)].count);
         for (std::size_t k = 0; k < v.size(); ++k) v[k] = std::uint32_t(k);
       }
-      std::vector<std::uint32_t> tris;
-      const std::size_t n = v.size() >= 3 ? v.size() - 2 : 0;
-      tris.reserve(3 * n);
-      for (std::size_t i = 0; i < n; ++i) {
-        if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-          tris.insert(tris.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
-        } else {
-          tris.insert(tris.end(), {v[i + 1], v[i + 2], v[0]});
-        }
-      }
+      const std::vector<std::uint32_t> tris = triangle_list(prim.mode, v);
       if (tris.empty()) {
         warn(index_name("meshes", mi) + "." + index_name("primitives", pi) +
              ": strip or fan of fewer than 3 vertices");

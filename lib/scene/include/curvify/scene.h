@@ -138,6 +138,12 @@ struct Scene {
   AccessorData& accessor(int index);
 };
 
+// The triangles of a TRIANGLE_STRIP or TRIANGLE_FAN primitive (its index values, or 0..n-1) as a
+// TRIANGLES list, after the glTF 2.0 spec (3.7.2.1): strip triangle i = (v_i, v_{i+1+i%2},
+// v_{i+2-i%2}), fan triangle i = (v_{i+1}, v_{i+2}, v_0); empty for fewer than 3 vertices.
+// Other modes are returned as they are.
+std::vector<std::uint32_t> triangle_list(int mode, const std::vector<std::uint32_t>& vertices);
+
 // Throws Error unless every index in the document is in range (nodes, meshes, accessors,
 // bufferViews, buffers, materials, textures, images, samplers, skins, cameras, lights,
 // scenes, animation samplers) and the nodes form disjoint trees (no cycle, no node with two
