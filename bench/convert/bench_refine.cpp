@@ -35,7 +35,8 @@ BENCHMARK_CAPTURE(BM_RefineFloor, compact, Refine::compact)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
 
-// The whole conversion (bake, refine, interpolate attributes, port) of a benchmark scene.
+// The whole conversion (bake, refine, interpolate attributes, port) of a benchmark scene;
+// BM_ConvertScene/NAME/T: T threads (ConvertOptions::threads).
 void BM_ConvertScene(benchmark::State& state, const std::string& name, Refine refine,
                      double tolerance) {
   std::size_t triangles = 0;
@@ -47,6 +48,7 @@ void BM_ConvertScene(benchmark::State& state, const std::string& name, Refine re
     o.radius = 10;
     o.refine = refine;
     if (refine != Refine::none) o.tolerance = tolerance;
+    o.threads = unsigned(state.range(0));
     triangles += convert_scene(s, o).triangles_out;
   }
   state.SetItemsProcessed(std::int64_t(triangles));
@@ -54,12 +56,22 @@ void BM_ConvertScene(benchmark::State& state, const std::string& name, Refine re
       benchmark::Counter(double(triangles) / double(state.iterations()));
 }
 BENCHMARK_CAPTURE(BM_ConvertScene, floor_far_adaptive, "floor_far", Refine::adaptive, 0.001)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ConvertScene, floor_far_compact, "floor_far", Refine::compact, 0.001)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ConvertScene, floors_adaptive, "floors", Refine::adaptive, 0.002)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ConvertScene, room_adaptive, "room", Refine::adaptive, 0.0005)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
+// Meshes refined in parallel: the eight far floors at tolerance 0.001, wall time.
+BENCHMARK_CAPTURE(BM_ConvertScene, floors8_adaptive, "floors8", Refine::adaptive, 0.001)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 // Porting alone: a 1000 x 1000 vertex floor (2M triangles) with --refine none.
@@ -87,10 +99,12 @@ void BM_PortLargeFloor(benchmark::State& state) {
     ConvertOptions o;
     o.radius = 10;
     o.refine = Refine::none;
+    o.threads = unsigned(state.range(0));
     vertices += convert_scene(s, o).vertices_out;
   }
   state.SetItemsProcessed(std::int64_t(vertices));
 }
-BENCHMARK(BM_PortLargeFloor)->Unit(benchmark::kMillisecond);
+// BM_PortLargeFloor/T: T threads (ConvertOptions::threads), wall time.
+BENCHMARK(BM_PortLargeFloor)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace

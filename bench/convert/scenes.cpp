@@ -4,7 +4,7 @@
 
 namespace curvify::bench {
 
-const std::vector<std::string> scene_names = {"floor_far", "floors", "room"};
+const std::vector<std::string> scene_names = {"floor_far", "floors", "room", "floors8"};
 
 Grid grid(Vec3 c, double size, int n) {
   Grid g;
@@ -90,6 +90,10 @@ Scene make_scene(const std::string& name) {
     add_grid(s, {-40, -1, 10}, 20, 4);
     add_grid(s, {0, -1, 50}, 20, 4);
     add_grid(s, {5, -1, -25}, 10, 2);
+  } else if (name == "floors8") {
+    for (const double d : {20.0, 30.0})
+      for (const Vec3 dir : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}})
+        add_grid(s, dir * d + Vec3{0, -1, 0}, 20, 8);
   } else if (name == "room") {
     add_grid(s, {0, 0, 0}, 20, 4);
     add_box(s, {10, 2, 0}, {0.1, 2, 10});

@@ -20,6 +20,8 @@ Grid grid(Vec3 c, double size, int n);
 //   floor_far:  a 40 x 40 floor (8 x 8 quads) whose centre is 30 units from the origin
 //   floors:     four such floors at 20..50 units in four directions, plus a floor at the origin
 //   room:       a 20 x 20 floor, four 4 m walls and 12 boxes of 1..2 units
+//   floors8:    eight 20 x 20 floors (8 x 8 quads, a mesh each), 20 and 30 units out along +-x, +-z
+//               (the threads benchmark: meshes refine in parallel)
 Scene make_scene(const std::string& name);
 extern const std::vector<std::string> scene_names;
 

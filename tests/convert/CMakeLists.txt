@@ -11,3 +11,8 @@ curvify_add_test(NAME curvify_convert_assets_tests
   LIBS curvify_convert_checks curvify_io)
 # The asset invariants once more over ../shared/assets where it exists (label shared_assets).
 curvify_add_shared_assets_test(NAME shared_assets_convert COMMAND curvify_convert_assets_tests TIMEOUT 2400)
+
+# The same file for every ConvertOptions::threads.
+curvify_add_test(NAME curvify_convert_threads_tests
+  SOURCES convert_threads_test.cpp
+  LIBS curvify_convert_checks curvify_io)

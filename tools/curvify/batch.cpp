@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "byte_size.h"
+#include "curvify/parallel.h"
 #include "memory.h"
 #include "stop_signals.h"
 
@@ -490,7 +491,11 @@ void stop_after_running(Batch& b, int signo) {
 
 }  // namespace
 
-int run_batch(const BatchOptions& o, std::vector<Job> jobs) {
+int run_batch(const BatchOptions& requested, std::vector<Job> jobs) {
+  const unsigned threads = std::max(1u, std::min<unsigned>(requested.jobs, unsigned(jobs.size())));
+  BatchOptions o = requested;
+  o.convert.threads =
+      requested.threads ? requested.threads : std::max(1u, resolve_threads(0) / threads);
   Batch b(o, jobs);
   StopWatcher watcher([&b](int signo) { stop_after_running(b, signo); },
                       [&b](int signo) { stop_now(b, signo); });
@@ -515,7 +520,6 @@ int run_batch(const BatchOptions& o, std::vector<Job> jobs) {
       b.console.done(failed);
     }
   };
-  const unsigned threads = std::max(1u, std::min<unsigned>(o.jobs, unsigned(jobs.size())));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();

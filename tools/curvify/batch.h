@@ -32,6 +32,9 @@ struct BatchOptions {
   ReadOptions read;
   WriteOptions write;
   unsigned jobs = 1;
+  // Threads of each file's conversion (ConvertOptions::threads); 0: the cores shared among the
+  // files converted at once, max(1, cores / min(jobs, files)), so the two do not oversubscribe.
+  unsigned threads = 0;
   unsigned shard_index = 0, shard_count = 1;  // 0-based index
   std::optional<std::filesystem::path> report;
   bool quiet = false, verbose = false;

@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
   std::size_t max_triangles = ConvertOptions{}.max_triangles;
   std::string max_memory = "4G";
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = 0;  // 0: all cores, shared among the files converted at once
   bool draco = false, quiet = false, verbose = false, external = false;
 
   app.add_option("inputs", inputs,
@@ -152,6 +153,11 @@ int main(int argc, char** argv) {
   app.add_option("-j,--jobs", jobs, "Files converted in parallel")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--threads", threads,
+                 "Threads for each file: meshes refine in parallel, large primitives port in "
+                 "pieces; the output is the same for every count [all cores, shared among "
+                 "--jobs]")
+      ->check(CLI::PositiveNumber);
   app.add_option("--inputs-from", inputs_from,
                  "Read more inputs from FILE, one a line ('-': stdin)");
   app.add_option("--shard", shard, "Convert only share K of N (K/N, 1 <= K <= N) of the inputs");
@@ -206,6 +212,7 @@ int main(int argc, char** argv) {
     o.write.draco.enabled = draco;
     if (!draco_bits.empty()) parse_draco_bits(draco_bits, o.write.draco);
     o.jobs = jobs;
+    o.threads = threads;
     if (!shard.empty()) {
       unsigned k = 0, n = 0;
       char extra = 0;

@@ -1,6 +1,7 @@
 // Heap accounting for the per-file "peak_memory" of --report: every operator new/delete of the
-// process goes through here and is counted on the calling thread, so with --jobs N each file's
-// conversion (which runs on one thread) is measured on its own.
+// process goes through here and is counted in the calling thread's account, so with --jobs N
+// each file's conversion is measured on its own. The threads of one conversion (--threads,
+// curvify/parallel.h) count in the account of the thread that started them.
 //
 // Large blocks (vertex arrays, GLB buffers) are 2 MB aligned and marked for transparent huge
 // pages: first touches then fault once per 2 MB instead of once per 4 KB, which halves the
@@ -10,13 +11,44 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "curvify/parallel.h"
+
 namespace {
 
-thread_local long long t_current = 0;
-thread_local long long t_peak = 0;
+struct Account {
+  std::atomic<long long> current{0}, peak{0};
+  void add(long long bytes) {
+    const long long now = current.fetch_add(bytes, std::memory_order_relaxed) + bytes;
+    long long seen = peak.load(std::memory_order_relaxed);
+    while (now > seen && !peak.compare_exchange_weak(seen, now, std::memory_order_relaxed)) {
+    }
+  }
+};
+
+thread_local Account t_own;
+thread_local Account* t_account = nullptr;  // t_own unless a conversion's thread adopted one
+
+Account& account() {
+  if (!t_account) t_account = &t_own;
+  return *t_account;
+}
+
+void* capture_account() {
+  return &account();
+}
+void adopt_account(void* a) {
+  t_account = static_cast<Account*>(a);
+}
+
+// Installed before main, so that every parallel_for of the process shares accounts.
+const bool g_hooks_set = [] {
+  curvify::set_thread_context_hooks({capture_account, adopt_account});
+  return true;
+}();
 
 constexpr std::size_t kHuge = std::size_t(2) << 20;
 
@@ -38,14 +70,13 @@ void* allocate(std::size_t size, std::size_t alignment, bool nothrow) {
     if (nothrow) return nullptr;
     throw std::bad_alloc();
   }
-  t_current += (long long)malloc_usable_size(p);
-  if (t_current > t_peak) t_peak = t_current;
+  account().add((long long)malloc_usable_size(p));
   return p;
 }
 
 void release(void* p) noexcept {
   if (!p) return;
-  t_current -= (long long)malloc_usable_size(p);
+  account().current.fetch_sub((long long)malloc_usable_size(p), std::memory_order_relaxed);
   std::free(p);
 }
 
@@ -54,13 +85,14 @@ void release(void* p) noexcept {
 namespace curvify::tool {
 
 void reset_thread_peak() {
-  t_peak = t_current;
+  account().peak.store(account().current.load());
 }
 std::size_t thread_peak_since_reset(long long baseline) {
-  return t_peak > baseline ? std::size_t(t_peak - baseline) : 0;
+  const long long peak = account().peak.load();
+  return peak > baseline ? std::size_t(peak - baseline) : 0;
 }
 long long thread_current() {
-  return t_current;
+  return account().current.load();
 }
 
 }  // namespace curvify::tool

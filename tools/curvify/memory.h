@@ -1,4 +1,5 @@
-// Heap accounting per thread (memory.cpp replaces the global operator new/delete).
+// Heap accounting per thread (memory.cpp replaces the global operator new/delete); the threads
+// of one conversion count in the account of the thread that started them.
 #pragma once
 
 #include <cstddef>

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "convert_internal.h"
+#include "curvify/parallel.h"
 
 namespace curvify::convert_detail {
 
@@ -188,14 +189,34 @@ void interpolate_skin(std::vector<AccessorData*>& joints, std::vector<AccessorDa
 
 VertexData interpolate_vertices(const VertexSource& in, std::span<const std::uint32_t> kept,
                                 std::span<const VertexRecipe> recipes,
-                                std::span<const Vec3> new_positions) {
+                                std::span<const Vec3> new_positions, unsigned threads) {
+  // The arrays first, then each attribute's interpolation as a task of its own (they write
+  // disjoint arrays; skin sets together), on up to `threads` threads.
   VertexData out;
+  std::vector<std::pair<const AccessorData*, AccessorData*>> arrays;
+  for (const auto& a : in.attributes) out.attributes.push_back({a.name, {}});
+  for (const auto& target : in.targets) {
+    auto& t = out.targets.emplace_back();
+    for (const auto& a : target) t.push_back({a.name, {}});
+  }
+  for (std::size_t i = 0; i < in.attributes.size(); ++i)
+    arrays.push_back({in.attributes[i].data, &out.attributes[i].data});
+  for (std::size_t t = 0; t < in.targets.size(); ++t)
+    for (std::size_t i = 0; i < in.targets[t].size(); ++i)
+      arrays.push_back({in.targets[t][i].data, &out.targets[t][i].data});
+  parallel_for(threads, arrays.size(), [&](std::size_t i) {
+    *arrays[i].second = start_output(*arrays[i].first, kept, recipes.size());
+  });
+
   const std::size_t first_new = kept.size();
-  for (const auto& a : in.attributes) {
-    out.attributes.push_back({a.name, start_output(*a.data, kept, recipes.size())});
+  std::vector<std::function<void()>> tasks;
+  for (std::size_t i = 0; i < in.attributes.size(); ++i) {
+    const auto& a = in.attributes[i];
     if (starts_with(a.name, "JOINTS_") || starts_with(a.name, "WEIGHTS_")) continue;
-    interpolate(out.attributes.back().data, first_new, recipes, kind_of(a.name, *a.data, false),
-                new_positions);
+    tasks.push_back([&, i] {
+      interpolate(out.attributes[i].data, first_new, recipes, kind_of(a.name, *a.data, false),
+                  new_positions);
+    });
   }
   // Skin influences: sets that have both JOINTS_s and WEIGHTS_s (VEC4).
   std::vector<AccessorData*> joints, weights;
@@ -205,20 +226,20 @@ VertexData interpolate_vertices(const VertexSource& in, std::span<const std::uin
     if (!j || !w) break;
     joints.push_back(j), weights.push_back(w);
   }
-  if (!joints.empty()) interpolate_skin(joints, weights, first_new, recipes);
+  if (!joints.empty())
+    tasks.push_back([&] { interpolate_skin(joints, weights, first_new, recipes); });
   // Unpaired JOINTS/WEIGHTS sets (invalid glTF, but keep them defined): nearest parent.
   for (auto& a : out.attributes)
     if ((starts_with(a.name, "JOINTS_") || starts_with(a.name, "WEIGHTS_")) &&
         std::find(joints.begin(), joints.end(), &a.data) == joints.end() &&
         std::find(weights.begin(), weights.end(), &a.data) == weights.end())
-      interpolate(a.data, first_new, recipes, Kind::nearest, new_positions);
-  for (const auto& target : in.targets) {
-    auto& t = out.targets.emplace_back();
-    for (const auto& a : target) {
-      t.push_back({a.name, start_output(*a.data, kept, recipes.size())});
-      interpolate(t.back().data, first_new, recipes, Kind::linear, new_positions);
-    }
-  }
+      tasks.push_back(
+          [&] { interpolate(a.data, first_new, recipes, Kind::nearest, new_positions); });
+  for (auto& target : out.targets)
+    for (auto& a : target)
+      tasks.push_back(
+          [&] { interpolate(a.data, first_new, recipes, Kind::linear, new_positions); });
+  parallel_for(threads, tasks.size(), [&](std::size_t i) { tasks[i](); });
   return out;
 }
 

@@ -108,6 +108,10 @@ inline Vec4 read_vec4(const AccessorData& d, std::size_t i) {
   return {d.get(i, 0), d.get(i, 1), d.get(i, 2), d.get(i, 3)};
 }
 
+// The first element of a FLOAT accessor with a value that is not finite (-1 when none or not
+// FLOAT), looked for on up to `threads` threads.
+std::ptrdiff_t first_non_finite(const AccessorData& d, unsigned threads = 1);
+
 // An empty FLOAT accessor of `count` elements of `type`, ready to be written through float_data.
 inline AccessorData float_accessor(int type, std::size_t count) {
   AccessorData d;
@@ -260,9 +264,10 @@ struct VertexSource {
 // kept[i]; vertex kept.size() + k follows recipes[k] (parents are output indices). Positions of
 // new vertices come from `new_positions` (POSITION must agree with the refinement bit for bit);
 // normals and tangents are renormalized, JOINTS_n/WEIGHTS_n merged into the largest influences,
-// integer attributes take the nearest parent, everything else is linear.
+// integer attributes take the nearest parent, everything else is linear. Attributes
+// interpolate in parallel on up to `threads` threads (the same data for every count).
 VertexData interpolate_vertices(const VertexSource& in, std::span<const std::uint32_t> kept,
                                 std::span<const VertexRecipe> recipes,
-                                std::span<const Vec3> new_positions);
+                                std::span<const Vec3> new_positions, unsigned threads = 1);
 
 }  // namespace curvify::convert_detail

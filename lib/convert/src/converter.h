@@ -80,6 +80,25 @@ struct Converter {
   int replace_accessor(int old, AccessorData data, const std::string& name = {});
 };
 
+// Every accessor reference we know of, for counting and for renumbering.
+template <typename F>
+void for_each_accessor_reference(tinygltf::Model& doc, F&& f) {
+  for (auto& mesh : doc.meshes)
+    for (auto& p : mesh.primitives) {
+      for (auto& [name, acc] : p.attributes) f(acc);
+      for (auto& t : p.targets)
+        for (auto& [name, acc] : t) f(acc);
+      if (p.indices >= 0) f(p.indices);
+    }
+  for (auto& skin : doc.skins)
+    if (skin.inverseBindMatrices >= 0) f(skin.inverseBindMatrices);
+  for (auto& a : doc.animations)
+    for (auto& s : a.samplers) {
+      if (s.input >= 0) f(s.input);
+      if (s.output >= 0) f(s.output);
+    }
+}
+
 // Stages.
 void expand_instancing(Converter& c);
 void compute_transforms(Converter& c);

@@ -4,12 +4,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <map>
+#include <memory>
 #include <numeric>
+#include <set>
 #include <string>
 #include <tuple>
 
 #include "converter.h"
+#include "curvify/parallel.h"
 #include "port.h"
 
 namespace curvify::convert_detail {
@@ -43,6 +47,38 @@ std::vector<std::uint32_t> indices_of(const Converter& c, const tinygltf::Primit
   return idx;
 }
 
+// The first element of an index accessor that is not below vertex_count (-1 when none), read
+// in place (indices_of copies).
+std::ptrdiff_t first_out_of_range(const AccessorData& d, std::size_t vertex_count,
+                                  unsigned threads) {
+  auto scan = [&](auto type) -> std::ptrdiff_t {
+    using T = decltype(type);
+    const unsigned char* bytes = d.bytes.data();
+    return parallel_reduce(
+        threads, d.count, std::size_t(1) << 16, std::ptrdiff_t(-1),
+        [&](std::ptrdiff_t& found, std::size_t i) {
+          T v;
+          std::memcpy(&v, bytes + i * sizeof(T), sizeof(T));
+          if (found < 0 && std::size_t(v) >= vertex_count) found = std::ptrdiff_t(i);
+        },
+        [](std::ptrdiff_t& a, std::ptrdiff_t b) {
+          if (a < 0) a = b;
+        });
+  };
+  if (d.type == TINYGLTF_TYPE_SCALAR) switch (d.component_type) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return scan(std::uint32_t{});
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return scan(std::uint16_t{});
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return scan(std::uint8_t{});
+    }
+  const std::vector<std::uint32_t> idx = d.to_indices();
+  for (std::size_t i = 0; i < idx.size(); ++i)
+    if (idx[i] >= vertex_count) return std::ptrdiff_t(i);
+  return -1;
+}
+
 // Triangle strips and fans as lists (readers already do this; scenes built in memory may not).
 void to_triangle_list(Converter& c, tinygltf::Primitive& p, std::size_t vertex_count,
                       const std::string& where) {
@@ -74,17 +110,33 @@ class UnitConverter {
         for (double& v : row) v = -v;
   }
 
-  void run();
+  // The three phases of convert_meshes: prepare (bake, repair, gather what refines; changes the
+  // scene), refine (refinement and attribute interpolation; reads the scene only, so units run
+  // in parallel), finish (the results into the scene, lines, certification, porting). A phase
+  // that fails keeps its error for finish, which throws it in unit order.
+  void prepare();
+  void refine(std::size_t max_triangles);
+  void finish();
+  std::size_t triangles_in() const { return triangles_in_; }
 
  private:
+  // A triangle primitive to refine: its vertices that triangles use, and indices into them.
+  struct Input {
+    std::size_t prim;
+    std::vector<std::uint32_t> kept, indices;
+    std::vector<Vec3> positions;
+  };
+  void prepare_primitives();
+  void gather_triangles();
   int bake(int acc, Role role, int base, const std::string& where);
   void repair_directions(tinygltf::Primitive& p, const std::string& where);
-  void refine_triangles_of_unit();
+  void apply_refinement();
   void refine_lines_of(std::size_t prim);
   void certify(std::size_t prim);
-  void rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
-               std::span<const VertexRecipe> recipes, std::span<const Vec3> new_positions,
-               std::vector<std::uint32_t> indices);
+  VertexData interpolate(std::size_t prim, std::span<const std::uint32_t> kept,
+                         std::span<const VertexRecipe> recipes,
+                         std::span<const Vec3> new_positions) const;
+  void store(std::size_t prim, VertexData out, std::vector<std::uint32_t> indices);
   std::size_t vertex_count(const tinygltf::Primitive& p) const {
     return c_.scene.accessor(p.attributes.at("POSITION")).count;
   }
@@ -95,6 +147,20 @@ class UnitConverter {
   Mat3 normal_map_;
   std::map<std::tuple<int, Role, int>, int> baked_;
   std::vector<char> active_;  // primitives with POSITION
+  std::size_t triangles_in_ = 0;
+  std::vector<Input> inputs_;
+  RefineResult result_;
+  std::vector<VertexData> interpolated_;  // per input with new vertices
+  std::exception_ptr error_;
+  // Warnings of prepare, given out by finish (in the order of a unit converted alone).
+  bool holding_ = false;
+  std::vector<std::string> held_;
+  void warn(const std::string& what) {
+    if (holding_)
+      held_.push_back(what);
+    else
+      c_.warn(what);
+  }
 };
 
 int UnitConverter::bake(int acc, Role role, int base, const std::string& where) {
@@ -201,8 +267,8 @@ void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string&
       if (n == 4) out[i * n + 3] = in.get(i, 3) < 0 ? -1.f : 1.f;
     }
     if (!zero.empty())
-      c_.warn(where + ": " + std::to_string(zero.size()) + " zero-length " + name +
-              " vectors replaced (by face normals where faces use them)");
+      warn(where + ": " + std::to_string(zero.size()) + " zero-length " + name +
+           " vectors replaced (by face normals where faces use them)");
     const std::string acc_name = c_.doc.accessors[it->second].name;
     it->second = c_.replace_accessor(
         it->second,
@@ -210,7 +276,7 @@ void UnitConverter::repair_directions(tinygltf::Primitive& p, const std::string&
   }
 }
 
-void UnitConverter::run() {
+void UnitConverter::prepare_primitives() {
   tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
   active_.assign(mesh.primitives.size(), 0);
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
@@ -218,7 +284,7 @@ void UnitConverter::run() {
     const std::string where = prim_name(u_.mesh, pi);
     const auto pos = p.attributes.find("POSITION");
     if (pos == p.attributes.end()) {
-      c_.warn(where + ": no POSITION; left without curved-space data");
+      warn(where + ": no POSITION; left without curved-space data");
       continue;
     }
     for (const char* name : {"_POSITION4D", "_NORMAL4D", "_TANGENT4D"})
@@ -226,11 +292,8 @@ void UnitConverter::run() {
         c_.fail(where + ": already has " + std::string(name) + " (converted twice?)");
     const AccessorData& pd = c_.scene.accessor(pos->second);
     if (pd.components() != 3) c_.fail(where + ": POSITION is not VEC3");
-    for (std::size_t i = 0; i < pd.count; ++i) {
-      const Vec3 q = read_vec3(pd, i);
-      if (!std::isfinite(q.x + q.y + q.z))
-        c_.fail(where + ": POSITION " + std::to_string(i) + " is not finite");
-    }
+    if (const std::ptrdiff_t i = first_non_finite(pd, c_.options.threads); i >= 0)
+      c_.fail(where + ": POSITION " + std::to_string(i) + " is not finite");
     active_[pi] = 1;
     to_triangle_list(c_, p, pd.count, where);
     const auto original = p.attributes;
@@ -253,10 +316,27 @@ void UnitConverter::run() {
   }
   if (!mesh.primitives.empty() && std::any_of(mesh.primitives.begin(), mesh.primitives.end(),
                                               [](const auto& p) { return !p.targets.empty(); }))
-    c_.warn("meshes[" + std::to_string(u_.mesh) +
-            "]: morph targets apply to the Euclidean fallback only; the base pose is ported");
+    warn("meshes[" + std::to_string(u_.mesh) +
+         "]: morph targets apply to the Euclidean fallback only; the base pose is ported");
+}
 
-  refine_triangles_of_unit();
+void UnitConverter::prepare() {
+  holding_ = true;
+  try {
+    prepare_primitives();
+    gather_triangles();
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+}
+
+void UnitConverter::finish() {
+  holding_ = false;
+  for (const std::string& w : held_) c_.warn(w);
+  held_.clear();
+  if (error_) std::rethrow_exception(error_);
+  apply_refinement();
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     const int mode = mode_of(mesh.primitives[pi]);
     if (active_[pi] && (mode == TINYGLTF_MODE_LINE || mode == TINYGLTF_MODE_LINE_LOOP ||
@@ -286,20 +366,34 @@ void UnitConverter::certify(std::size_t prim) {
   const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
   const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
   const DeviationContext ctx(c_.g, c_.radius);
+  const unsigned threads = c_.options.threads;
+  constexpr std::size_t kPiece = 4096;
   std::vector<Point4> ported(pos.count);
   std::vector<Vec3> x(pos.count);
-  for (std::size_t i = 0; i < pos.count; ++i) x[i] = read_vec3(pos, i), ported[i] = ctx.port(x[i]);
-  double worst = 0;
-  std::size_t worst_element = 0;
+  parallel_ranges(threads, pos.count, kPiece, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) x[i] = read_vec3(pos, i), ported[i] = ctx.port(x[i]);
+  });
+  // The worst element, the first one of equal worst deviations (pieces combine in order).
+  using Worst = std::pair<double, std::size_t>;
+  auto keep_worse = [](Worst& w, const Worst& piece) {
+    if (piece.first > w.first) w = piece;
+  };
+  Worst worst_found{0.0, 0};
+  if (triangles) {
+    worst_found = parallel_reduce(
+        threads, idx.size() / 3, kPiece, Worst{0.0, 0},
+        [&](Worst& w, std::size_t t) {
+          const std::uint32_t a = idx[3 * t], b = idx[3 * t + 1], c = idx[3 * t + 2];
+          keep_worse(w, {ctx.triangle_s2(x[a], x[b], x[c], ported[a], ported[b], ported[c]), t});
+        },
+        keep_worse);
+  }
+  double worst = worst_found.first;
+  std::size_t worst_element = worst_found.second;
   auto record = [&](double s2, std::size_t element) {
     if (s2 > worst) worst = s2, worst_element = element;
   };
-  if (triangles) {
-    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
-      const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
-      record(ctx.triangle_s2(x[a], x[b], x[c], ported[a], ported[b], ported[c]), t / 3);
-    }
-  } else {
+  if (!triangles) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> segments;
     const std::size_t step = mode == TINYGLTF_MODE_LINE ? 2 : 1;
     for (std::size_t i = 0; i + 1 < idx.size(); i += step) segments.push_back({idx[i], idx[i + 1]});
@@ -322,11 +416,10 @@ void UnitConverter::certify(std::size_t prim) {
             "or the radius");
 }
 
-void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
-                            std::span<const VertexRecipe> recipes,
-                            std::span<const Vec3> new_positions,
-                            std::vector<std::uint32_t> indices) {
-  tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
+VertexData UnitConverter::interpolate(std::size_t prim, std::span<const std::uint32_t> kept,
+                                      std::span<const VertexRecipe> recipes,
+                                      std::span<const Vec3> new_positions) const {
+  const tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
   VertexSource in;
   for (const auto& [name, acc] : p.attributes)
     in.attributes.push_back({name, &c_.scene.accessor(acc)});
@@ -334,8 +427,11 @@ void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kep
     auto& t = in.targets.emplace_back();
     for (const auto& [name, acc] : target) t.push_back({name, &c_.scene.accessor(acc)});
   }
-  VertexData out = interpolate_vertices(in, kept, recipes, new_positions);
-  in = {};
+  return interpolate_vertices(in, kept, recipes, new_positions, c_.options.threads);
+}
+
+void UnitConverter::store(std::size_t prim, VertexData out, std::vector<std::uint32_t> indices) {
+  tinygltf::Primitive& p = c_.doc.meshes[u_.mesh].primitives[prim];
   std::size_t k = 0;
   for (auto& [name, acc] : p.attributes) {
     const std::string acc_name = c_.doc.accessors[acc].name;
@@ -349,28 +445,34 @@ void UnitConverter::rebuild(std::size_t prim, std::span<const std::uint32_t> kep
   p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(indices));
 }
 
-void UnitConverter::refine_triangles_of_unit() {
+void UnitConverter::gather_triangles() {
   tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
-  struct Input {
-    std::size_t prim;
-    std::vector<std::uint32_t> kept, indices;
-    std::vector<Vec3> positions;
-  };
-  std::vector<Input> inputs;
-  std::size_t triangles_in = 0;
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     tinygltf::Primitive& p = mesh.primitives[pi];
     if (!active_[pi] || mode_of(p) != TINYGLTF_MODE_TRIANGLES) continue;
     const std::string where = prim_name(u_.mesh, pi);
     const std::size_t count = vertex_count(p);
+    const bool refine =
+        c_.refine != Refine::none && (c_.g != Geometry::euclidean || std::isfinite(c_.max_edge));
+    if (!refine && !flip_) {
+      // Indices kept as they are: checked in place.
+      const std::size_t n = p.indices >= 0 ? c_.scene.accessor(p.indices).count : count;
+      if (p.indices >= 0) {
+        const AccessorData& d = c_.scene.accessor(p.indices);
+        if (const std::ptrdiff_t i = first_out_of_range(d, count, c_.options.threads); i >= 0)
+          c_.fail(where + ": index " + std::to_string(std::uint64_t(d.get(std::size_t(i), 0))) +
+                  " is out of range (" + std::to_string(count) + " vertices)");
+      }
+      if (n % 3 != 0) c_.fail(where + ": " + std::to_string(n) + " indices, not a multiple of 3");
+      triangles_in_ += n / 3;
+      continue;
+    }
     std::vector<std::uint32_t> idx = indices_of(c_, p, count, where);
     if (idx.size() % 3 != 0)
       c_.fail(where + ": " + std::to_string(idx.size()) + " indices, not a multiple of 3");
     if (flip_)
       for (std::size_t t = 0; t < idx.size(); t += 3) std::swap(idx[t + 1], idx[t + 2]);
-    triangles_in += idx.size() / 3;
-    const bool refine =
-        c_.refine != Refine::none && (c_.g != Geometry::euclidean || std::isfinite(c_.max_edge));
+    triangles_in_ += idx.size() / 3;
     if (!refine) {
       if (flip_) p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(idx));
       continue;
@@ -386,52 +488,81 @@ void UnitConverter::refine_triangles_of_unit() {
     const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
     in.positions.reserve(in.kept.size());
     for (const std::uint32_t v : in.kept) in.positions.push_back(canonical_zero(read_vec3(pos, v)));
-    inputs.push_back(std::move(in));
+    inputs_.push_back(std::move(in));
   }
-  c_.pending_triangles -= triangles_in;
-  if (inputs.empty()) {
-    c_.committed_triangles += triangles_in;
+}
+
+// max_triangles: the cap as if every other unit kept its input count (so that it does not
+// depend on which units finished first); apply_refinement checks the total in unit order.
+void UnitConverter::refine(std::size_t max_triangles) {
+  if (error_ || inputs_.empty()) return;
+  try {
+    std::vector<Patch> patches;
+    for (const Input& in : inputs_) patches.push_back({in.positions, in.indices});
+    RefineParams params;
+    params.geometry = c_.g;
+    params.radius = c_.radius;
+    params.tolerance = c_.tolerance;
+    params.max_edge = c_.max_edge;
+    params.max_triangles = max_triangles;
+    try {
+      result_ = refine_triangles(patches, params, c_.refine);
+    } catch (const Error& e) {
+      throw Error(e.kind(), {c_.file, "meshes[" + std::to_string(u_.mesh) + "]"}, e.what(),
+                  e.limit());
+    }
+    interpolated_.resize(inputs_.size());
+    for (std::size_t k = 0; k < inputs_.size(); ++k) {
+      const RefinedPatch& rp = result_.patches[k];
+      if (!rp.new_vertices.empty())
+        interpolated_[k] =
+            interpolate(inputs_[k].prim, inputs_[k].kept, rp.new_vertices, rp.new_positions);
+    }
+  } catch (...) {
+    error_ = std::current_exception();
+  }
+}
+
+void UnitConverter::apply_refinement() {
+  c_.pending_triangles -= triangles_in_;
+  if (inputs_.empty()) {
+    c_.committed_triangles += triangles_in_;
     return;
   }
-  std::vector<Patch> patches;
-  for (const Input& in : inputs) patches.push_back({in.positions, in.indices});
-  RefineParams params;
-  params.geometry = c_.g;
-  params.radius = c_.radius;
-  params.tolerance = c_.tolerance;
-  params.max_edge = c_.max_edge;
+  RefineResult& r = result_;
+  std::size_t triangles_out = 0;
+  for (const RefinedPatch& rp : r.patches) triangles_out += rp.indices.size() / 3;
   const std::size_t reserved = c_.committed_triangles + c_.pending_triangles;
-  params.max_triangles =
+  const std::size_t cap =
       c_.options.max_triangles > reserved ? c_.options.max_triangles - reserved : 0;
-  RefineResult r;
-  try {
-    r = refine_triangles(patches, params, c_.refine);
-  } catch (const Error& e) {
-    throw Error(e.kind(), {c_.file, "meshes[" + std::to_string(u_.mesh) + "]"}, e.what(),
-                e.limit());
-  }
+  if (triangles_out > cap)
+    throw Error(ErrorKind::budget, {c_.file, "meshes[" + std::to_string(u_.mesh) + "]"},
+                "refinement needs more than " + std::to_string(cap) + " triangles",
+                Limit::triangles);
   if (r.nonmanifold_edges || r.degenerate_faces || r.duplicate_faces)
     c_.warn("meshes[" + std::to_string(u_.mesh) + "]: " + std::to_string(r.nonmanifold_edges) +
             " non-manifold edges, " + std::to_string(r.degenerate_faces) + " degenerate and " +
             std::to_string(r.duplicate_faces) +
             " duplicate (or reversed) triangles; all refined conformingly, none dropped");
-  patches.clear();
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
+  for (std::size_t k = 0; k < inputs_.size(); ++k) {
     RefinedPatch& rp = r.patches[k];
     c_.committed_triangles += rp.indices.size() / 3;
     if (rp.new_vertices.empty()) {
-      tinygltf::Primitive& p = mesh.primitives[inputs[k].prim];
+      tinygltf::Primitive& p = mesh.primitives[inputs_[k].prim];
       if (flip_) {
         std::vector<std::uint32_t> idx(rp.indices.size());
-        for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = inputs[k].kept[inputs[k].indices[i]];
+        for (std::size_t i = 0; i < idx.size(); ++i)
+          idx[i] = inputs_[k].kept[inputs_[k].indices[i]];
         p.indices = c_.replace_accessor(p.indices, AccessorData::from_indices(idx));
       }
       continue;
     }
-    rebuild(inputs[k].prim, inputs[k].kept, rp.new_vertices, rp.new_positions,
-            std::move(rp.indices));
+    store(inputs_[k].prim, std::move(interpolated_[k]), std::move(rp.indices));
     rp = {};
   }
+  inputs_ = {};
+  interpolated_ = {};
 }
 
 void UnitConverter::refine_lines_of(std::size_t prim) {
@@ -462,16 +593,81 @@ void UnitConverter::refine_lines_of(std::size_t prim) {
     throw Error(e.kind(), {c_.file, where}, e.what(), e.limit());
   }
   if (r.new_vertices.empty()) return;
-  rebuild(prim, kept, r.new_vertices, r.new_positions, std::move(r.indices));
+  store(prim, interpolate(prim, kept, r.new_vertices, r.new_positions), std::move(r.indices));
+}
+
+}  // namespace
+
+namespace {
+
+// The accessors that units added, in the order of a run that finishes each unit before it
+// prepares the next: the prepare phase of every unit comes first in convert_meshes, so its
+// additions are moved behind those of the units before it (the same file for every thread
+// count, and the same as when each unit ran alone).
+struct AddedRange {
+  std::size_t unit, begin, end;
+};
+
+void order_accessors_by_unit(Converter& c, std::size_t first, std::vector<AddedRange> ranges) {
+  std::stable_sort(ranges.begin(), ranges.end(),
+                   [](const AddedRange& a, const AddedRange& b) { return a.unit < b.unit; });
+  const std::size_t total = c.doc.accessors.size();
+  std::vector<int> remap(total);
+  for (std::size_t i = 0; i < total; ++i) remap[i] = int(i);
+  std::size_t next = first;
+  bool moved = false;
+  for (const AddedRange& r : ranges)
+    for (std::size_t i = r.begin; i < r.end; ++i) moved |= next != i, remap[i] = int(next++);
+  if (!moved) return;
+  std::vector<tinygltf::Accessor> accessors(total - first);
+  std::vector<AccessorData> data(total - first);
+  for (std::size_t i = first; i < total; ++i) {
+    accessors[remap[i] - first] = std::move(c.doc.accessors[i]);
+    data[remap[i] - first] = std::move(c.scene.data[i]);
+  }
+  for (std::size_t i = first; i < total; ++i) {
+    c.doc.accessors[i] = std::move(accessors[i - first]);
+    c.scene.data[i] = std::move(data[i - first]);
+  }
+  auto map = [&](int acc) { return acc >= 0 && std::size_t(acc) < total ? remap[acc] : acc; };
+  for_each_accessor_reference(c.doc, [&](int& acc) { acc = map(acc); });
+  std::set<int> replaced;
+  for (const int acc : c.replaced) replaced.insert(map(acc));
+  c.replaced = std::move(replaced);
+  for (auto& [key, ported] : c.ported) {
+    ported.position4d = map(ported.position4d);
+    ported.normal4d = map(ported.normal4d);
+    ported.tangent4d = map(ported.tangent4d);
+  }
+  std::set<std::pair<int, int>> measured;
+  for (const auto& [acc, node] : c.measured) measured.insert({map(acc), node});
+  c.measured = std::move(measured);
 }
 
 }  // namespace
 
 void convert_meshes(Converter& c) {
-  for (const MeshUnit& u : c.units) {
-    UnitConverter uc(c, u);
-    uc.run();
+  const std::size_t first = c.doc.accessors.size();
+  std::vector<AddedRange> added;
+  std::vector<std::unique_ptr<UnitConverter>> units;
+  for (std::size_t k = 0; k < c.units.size(); ++k) {
+    const std::size_t begin = c.doc.accessors.size();
+    units.push_back(std::make_unique<UnitConverter>(c, c.units[k]));
+    units.back()->prepare();
+    added.push_back({k, begin, c.doc.accessors.size()});
   }
+  // Each unit's cap as if the others kept their input counts; finish checks the sum in order.
+  const std::size_t reserved = c.committed_triangles + c.pending_triangles;
+  parallel_for(c.options.threads, units.size(), [&](std::size_t k) {
+    const std::size_t others = reserved - units[k]->triangles_in();
+    units[k]->refine(c.options.max_triangles > others ? c.options.max_triangles - others : 0);
+  });
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    const std::size_t begin = c.doc.accessors.size();
+    units[k]->finish();
+    added.push_back({k, begin, c.doc.accessors.size()});
+  }
+  order_accessors_by_unit(c, first, std::move(added));
 }
 
 }  // namespace curvify::convert_detail

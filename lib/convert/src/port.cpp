@@ -6,7 +6,26 @@
 #include <map>
 #include <string>
 
+#include "curvify/parallel.h"
+
 namespace curvify::convert_detail {
+
+std::ptrdiff_t first_non_finite(const AccessorData& d, unsigned threads) {
+  if (d.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) return -1;
+  const std::size_t k = std::size_t(d.components());
+  const float* f = reinterpret_cast<const float*>(d.bytes.data());
+  auto first = [](std::ptrdiff_t& a, std::ptrdiff_t b) {
+    if (a < 0) a = b;
+  };
+  return parallel_reduce(
+      threads, d.count, std::size_t(1) << 16, std::ptrdiff_t(-1),
+      [&](std::ptrdiff_t& found, std::size_t i) {
+        if (found >= 0) return;
+        for (std::size_t c = 0; c < k; ++c)
+          if (!std::isfinite(f[i * k + c])) found = std::ptrdiff_t(i);
+      },
+      first);
+}
 
 namespace {
 
@@ -27,35 +46,28 @@ std::string number(double v) {
   return buf;
 }
 
-// The first element of a float accessor with a value that is not finite (-1 when none).
-std::ptrdiff_t first_non_finite(const AccessorData& d) {
-  if (d.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) return -1;
-  const int n = d.components();
-  for (std::size_t i = 0; i < d.count; ++i)
-    for (int k = 0; k < n; ++k)
-      if (!std::isfinite(d.get(i, k))) return std::ptrdiff_t(i);
-  return -1;
-}
-
 // The reader refuses non-finite input, but baking node scales into float data (meshes.cpp)
 // and the exponential map (cosh of a large distance) can overflow float or double for finite
 // huge inputs. Such a file stops here, naming the primitive, instead of being written with
 // infinities that no reader takes back.
 void require_finite_source(const Converter& c, const tinygltf::Primitive& p,
                            const std::string& where) {
-  auto check = [&](const std::map<std::string, int>& attributes, const std::string& what) {
-    for (const auto& [name, acc] : attributes) {
-      if (acc < 0) continue;
-      const std::ptrdiff_t i = first_non_finite(c.scene.accessor(acc));
-      if (i >= 0)
-        c.fail(where + ": " + what + name + " " + std::to_string(i) +
-               " exceeds float's range once the node transforms are baked in (coordinates "
-               "too large to port)");
-    }
-  };
-  check(p.attributes, "");
+  // Every accessor checked as a task of its own; the first failure in attribute order is told.
+  std::vector<std::pair<std::string, int>> checks;
+  for (const auto& [name, acc] : p.attributes) checks.push_back({name, acc});
   for (std::size_t t = 0; t < p.targets.size(); ++t)
-    check(p.targets[t], "morph target " + std::to_string(t) + " ");
+    for (const auto& [name, acc] : p.targets[t])
+      checks.push_back({"morph target " + std::to_string(t) + " " + name, acc});
+  std::vector<std::ptrdiff_t> first(checks.size(), -1);
+  parallel_for(c.options.threads, checks.size(), [&](std::size_t k) {
+    if (checks[k].second >= 0)
+      first[k] = first_non_finite(c.scene.accessor(checks[k].second), c.options.threads);
+  });
+  for (std::size_t k = 0; k < checks.size(); ++k)
+    if (first[k] >= 0)
+      c.fail(where + ": " + checks[k].first + " " + std::to_string(first[k]) +
+             " exceeds float's range once the node transforms are baked in (coordinates "
+             "too large to port)");
 }
 
 Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::string& where) {
@@ -68,12 +80,19 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   if (T && (T->count != n || T->components() != 4))
     c.fail(where + ": TANGENT does not match POSITION");
 
-  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 p = read_vec3(P, i);
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
+  using Box = std::pair<Vec3, Vec3>;
+  auto grow = [](Box& b, const Vec3& lo, const Vec3& hi) {
+    b.first = {std::min(b.first.x, lo.x), std::min(b.first.y, lo.y), std::min(b.first.z, lo.z)};
+    b.second = {std::max(b.second.x, hi.x), std::max(b.second.y, hi.y), std::max(b.second.z, hi.z)};
+  };
+  const auto [lo, hi] = parallel_reduce(
+      c.options.threads, n, kChunk,
+      Box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}},
+      [&](Box& b, std::size_t i) {
+        const Vec3 p = read_vec3(P, i);
+        grow(b, p, p);
+      },
+      [&](Box& b, const Box& piece) { grow(b, piece.first, piece.second); });
   Converter::Ported out;
   const Isometry* frame_inverse = nullptr;
   Isometry inv;
@@ -88,15 +107,22 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
     }
   }
   // Written in place into the accessors' bytes: no temporary copies of a million vertices.
-  AccessorData p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
-  AccessorData n4 = N ? float_accessor(TINYGLTF_TYPE_VEC4, n) : AccessorData{};
-  AccessorData t4 = T ? float_accessor(TINYGLTF_TYPE_VEC4, n) : AccessorData{};
-  std::vector<Vec3> xs(kChunk), dirs(kChunk);
-  std::vector<Vec4> pts(kChunk), vecs(kChunk);
+  // The three arrays are allocated (and zeroed, their pages faulted in) as tasks of their own.
+  AccessorData p4, n4, t4;
+  parallel_for(c.options.threads, 3, [&](std::size_t k) {
+    if (k == 0) p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+    if (k == 1 && N) n4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+    if (k == 2 && T) t4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+  });
   const double inv_r = 1.0 / c.radius;
-  double w_max = -INFINITY, w_min = INFINITY;  // how far the stored points reach
-  for (std::size_t start = 0; start < n; start += kChunk) {
-    const std::size_t m = std::min(kChunk, n - start);
+  // Pieces of kChunk vertices on c.options.threads threads; each writes its own range of the
+  // outputs and its own extremes of w (how far the stored points reach).
+  const std::size_t pieces = (n + kChunk - 1) / kChunk;
+  std::vector<double> piece_w_max(pieces, -INFINITY), piece_w_min(pieces, INFINITY);
+  parallel_ranges(c.options.threads, n, kChunk, [&](std::size_t start, std::size_t end) {
+    thread_local std::vector<Vec3> xs(kChunk), dirs(kChunk);
+    thread_local std::vector<Vec4> pts(kChunk), vecs(kChunk);
+    const std::size_t m = end - start;
     for (std::size_t i = 0; i < m; ++i) xs[i] = read_vec3(P, start + i) * inv_r;
     const std::span<const Vec3> x(xs.data(), m);
     if (N) {
@@ -113,11 +139,16 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
       port_points_and_tangents(c.g, x, std::span(dirs.data(), m), pts, vecs);
       store(frame_inverse, std::span(vecs.data(), m), float_data(t4) + start * 4);
     }
+    double w_max = -INFINITY, w_min = INFINITY;
     for (std::size_t i = 0; i < m; ++i) {
       const double w = stored[i * 4 + 3];
       w_max = std::max(w_max, w), w_min = std::min(w_min, w);
     }
-  }
+    piece_w_max[start / kChunk] = w_max, piece_w_min[start / kChunk] = w_min;
+  });
+  double w_max = -INFINITY, w_min = INFINITY;
+  for (std::size_t k = 0; k < pieces; ++k)
+    w_max = std::max(w_max, piece_w_max[k]), w_min = std::min(w_min, piece_w_min[k]);
   // The distance of the farthest stored point from the origin: acosh(w) (H), acos(w) (S),
   // and for flat space the extent of the stored coordinates.
   double local_max = 0;
@@ -161,7 +192,7 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   const std::pair<const char*, const AccessorData*> ported[] = {
       {"_POSITION4D", &p4}, {"_NORMAL4D", &n4}, {"_TANGENT4D", &t4}};
   for (const auto& [name, data] : ported)
-    if (const std::ptrdiff_t i = first_non_finite(*data); i >= 0)
+    if (const std::ptrdiff_t i = first_non_finite(*data, c.options.threads); i >= 0)
       c.fail(where + ": coordinates too large to port (|x| up to " +
              number(std::max(length(lo), length(hi))) + ", radius " + number(c.radius) +
              "): " + name + " " + std::to_string(i) + " is not finite in float");
@@ -206,17 +237,34 @@ void port_primitive(Converter& c, const MeshUnit& u, int prim) {
     Isometry q = node >= 0 ? c.curved_world[node] : Isometry{};
     if (ported.frame) q = q * *ported.frame;
     double reach = 0;
+    const unsigned threads = c.options.threads;
+    auto larger = [](double& a, double b) { a = std::max(a, b); };
+    auto smaller = [](double& a, double b) { a = std::min(a, b); };
     if (c.g == Geometry::euclidean) {
-      for (std::size_t i = 0; i < p4.count; ++i)
-        reach = std::max(reach, length((q.m * read_vec4(p4, i)).xyz()));
+      reach = parallel_reduce(
+          threads, p4.count, kChunk, 0.0,
+          [&](double& r, std::size_t i) {
+            r = std::max(r, length((q.m * read_vec4(p4, i)).xyz()));
+          },
+          larger);
     } else {
       const double r0 = q.m(3, 0), r1 = q.m(3, 1), r2 = q.m(3, 2), r3 = q.m(3, 3);
-      double w_max = -INFINITY, w_min = INFINITY;
-      for (std::size_t i = 0; i < p4.count; ++i) {
+      auto w_of = [&](std::size_t i) {
         const Vec4 v = read_vec4(p4, i);
-        const double w = r0 * v.x + r1 * v.y + r2 * v.z + r3 * v.w;
-        w_max = std::max(w_max, w), w_min = std::min(w_min, w);
-      }
+        return r0 * v.x + r1 * v.y + r2 * v.z + r3 * v.w;
+      };
+      const double w_max =
+          c.g != Geometry::hyperbolic
+              ? -INFINITY
+              : parallel_reduce(
+                    threads, p4.count, kChunk, -double(INFINITY),
+                    [&](double& w, std::size_t i) { w = std::max(w, w_of(i)); }, larger);
+      const double w_min =
+          c.g == Geometry::hyperbolic
+              ? INFINITY
+              : parallel_reduce(
+                    threads, p4.count, kChunk, double(INFINITY),
+                    [&](double& w, std::size_t i) { w = std::min(w, w_of(i)); }, smaller);
       if (p4.count > 0)
         reach = c.g == Geometry::hyperbolic ? std::acosh(std::max(1.0, w_max))
                                             : std::acos(std::clamp(w_min, -1.0, 1.0));

@@ -69,6 +69,11 @@ struct ConvertOptions {
   // farthest vertex from the origin (R when the scene has no extent), kept below 0.9 times
   // the injective radius in elliptic (pi/2 R) and spherical (pi R) space.
   double directional_light_distance = 0;
+  // Threads of this conversion (curvify/parallel.h): 1 runs on the calling thread, 0 uses every
+  // core. Meshes refine in parallel, and large primitives port and interpolate in pieces; the
+  // output is the same for every count. A refinement that fails a triangle cap may hold up to
+  // `threads` meshes' refinements at once before it stops.
+  unsigned threads = 1;
   WarningSink warn;  // may be empty
 };
 
