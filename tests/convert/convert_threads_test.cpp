@@ -81,8 +81,7 @@ void expect_same_for_every_thread_count(Scene (*make)(), const ConvertOptions& o
 TEST(ConvertThreads, ManyMeshesWriteTheSameBytesForEveryThreadCount) {
   for (const Refine mode : {Refine::adaptive, Refine::compact, Refine::uniform, Refine::none})
     for (const Placement placement : {Placement::object, Placement::world}) {
-      SCOPED_TRACE(std::string(refine_name(mode)) + ", " +
-                   std::string(placement_name(placement)));
+      SCOPED_TRACE(std::string(refine_name(mode)) + ", " + std::string(placement_name(placement)));
       ConvertOptions o;
       o.radius = 4;
       o.refine = mode;

@@ -51,30 +51,63 @@ std::string lower(std::string s) {
   return s;
 }
 
+// Per component, NaN skipped (a comparison with NaN is false); a column of NaN only gives no
+// bounds. One pass with the bounds in registers: this runs over every vertex array written.
+template <typename T, std::size_t N>
+void min_max_columns(const std::uint8_t* p, std::size_t count, T* lo, T* hi) {
+  for (std::size_t i = 0; i < count; ++i)
+    for (std::size_t c = 0; c < N; ++c) {
+      T v;
+      std::memcpy(&v, p + (i * N + c) * sizeof(T), sizeof(T));
+      if (v < lo[c]) lo[c] = v;
+      if (v > hi[c]) hi[c] = v;
+    }
+}
+
 template <typename T>
 void min_max_of(const AccessorData& d, std::vector<double>& mn, std::vector<double>& mx) {
   const std::size_t n = std::size_t(d.components());
-  std::vector<T> lo(n), hi(n);
-  std::vector<bool> seen(n, false);
-  const std::uint8_t* p = d.bytes.data();
-  for (std::size_t i = 0; i < d.count; ++i)
-    for (std::size_t c = 0; c < n; ++c) {
-      T v;
-      std::memcpy(&v, p + (i * n + c) * sizeof(T), sizeof(T));
-      if constexpr (std::is_floating_point_v<T>)
-        if (std::isnan(v)) continue;
-      if (!seen[c]) {
-        lo[c] = hi[c] = v;
-        seen[c] = true;
-      } else {
-        lo[c] = std::min(lo[c], v);
-        hi[c] = std::max(hi[c], v);
-      }
-    }
   mn.clear();
   mx.clear();
-  if (std::find(seen.begin(), seen.end(), false) != seen.end()) return;  // all-NaN column
+  if (n == 0 || n > 16 || d.count == 0) return;
+  T lo[16], hi[16];
   for (std::size_t c = 0; c < n; ++c) {
+    if constexpr (std::is_floating_point_v<T>)
+      lo[c] = std::numeric_limits<T>::infinity(), hi[c] = -std::numeric_limits<T>::infinity();
+    else
+      lo[c] = std::numeric_limits<T>::max(), hi[c] = std::numeric_limits<T>::lowest();
+  }
+  const std::uint8_t* p = d.bytes.data();
+  switch (n) {
+    case 1:
+      min_max_columns<T, 1>(p, d.count, lo, hi);
+      break;
+    case 2:
+      min_max_columns<T, 2>(p, d.count, lo, hi);
+      break;
+    case 3:
+      min_max_columns<T, 3>(p, d.count, lo, hi);
+      break;
+    case 4:
+      min_max_columns<T, 4>(p, d.count, lo, hi);
+      break;
+    default:
+      for (std::size_t i = 0; i < d.count; ++i)
+        for (std::size_t c = 0; c < n; ++c) {
+          T v;
+          std::memcpy(&v, p + (i * n + c) * sizeof(T), sizeof(T));
+          if (v < lo[c]) lo[c] = v;
+          if (v > hi[c]) hi[c] = v;
+        }
+  }
+  for (std::size_t c = 0; c < n; ++c) {
+    // +-infinity values are bounds too: a column is empty only when nothing compared.
+    const bool seen = lo[c] <= hi[c];
+    if (!seen) {
+      mn.clear();
+      mx.clear();
+      return;  // all-NaN column
+    }
     mn.push_back(double(lo[c]));
     mx.push_back(double(hi[c]));
   }

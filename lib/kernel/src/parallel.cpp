@@ -70,9 +70,8 @@ void parallel_ranges(unsigned threads, std::size_t n, std::size_t grain,
                      const std::function<void(std::size_t, std::size_t)>& body) {
   grain = std::max<std::size_t>(grain, 1);
   const std::size_t pieces = (n + grain - 1) / grain;
-  parallel_for(threads, pieces, [&](std::size_t k) {
-    body(k * grain, std::min(n, (k + 1) * grain));
-  });
+  parallel_for(threads, pieces,
+               [&](std::size_t k) { body(k * grain, std::min(n, (k + 1) * grain)); });
 }
 
 }  // namespace curvify
