@@ -53,12 +53,14 @@ std::string lower(std::string s) {
 
 // Per component, NaN skipped (a comparison with NaN is false); a column of NaN only gives no
 // bounds. One pass with the bounds in registers: this runs over every vertex array written.
+// N > 0: N components known at compile time; N = 0: `n` of them.
 template <typename T, std::size_t N>
-void min_max_columns(const std::uint8_t* p, std::size_t count, T* lo, T* hi) {
+void min_max_columns(const std::uint8_t* p, std::size_t count, std::size_t n, T* lo, T* hi) {
+  const std::size_t k = N > 0 ? N : n;
   for (std::size_t i = 0; i < count; ++i)
-    for (std::size_t c = 0; c < N; ++c) {
+    for (std::size_t c = 0; c < k; ++c) {
       T v;
-      std::memcpy(&v, p + (i * N + c) * sizeof(T), sizeof(T));
+      std::memcpy(&v, p + (i * k + c) * sizeof(T), sizeof(T));
       if (v < lo[c]) lo[c] = v;
       if (v > hi[c]) hi[c] = v;
     }
@@ -80,25 +82,19 @@ void min_max_of(const AccessorData& d, std::vector<double>& mn, std::vector<doub
   const std::uint8_t* p = d.bytes.data();
   switch (n) {
     case 1:
-      min_max_columns<T, 1>(p, d.count, lo, hi);
+      min_max_columns<T, 1>(p, d.count, n, lo, hi);
       break;
     case 2:
-      min_max_columns<T, 2>(p, d.count, lo, hi);
+      min_max_columns<T, 2>(p, d.count, n, lo, hi);
       break;
     case 3:
-      min_max_columns<T, 3>(p, d.count, lo, hi);
+      min_max_columns<T, 3>(p, d.count, n, lo, hi);
       break;
     case 4:
-      min_max_columns<T, 4>(p, d.count, lo, hi);
+      min_max_columns<T, 4>(p, d.count, n, lo, hi);
       break;
     default:
-      for (std::size_t i = 0; i < d.count; ++i)
-        for (std::size_t c = 0; c < n; ++c) {
-          T v;
-          std::memcpy(&v, p + (i * n + c) * sizeof(T), sizeof(T));
-          if (v < lo[c]) lo[c] = v;
-          if (v > hi[c]) hi[c] = v;
-        }
+      min_max_columns<T, 0>(p, d.count, n, lo, hi);
   }
   for (std::size_t c = 0; c < n; ++c) {
     // +-infinity values are bounds too: a column is empty only when nothing compared.
