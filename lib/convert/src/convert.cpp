@@ -7,6 +7,7 @@
 #include <string>
 
 #include "converter.h"
+#include "curvify/parallel.h"
 
 namespace curvify {
 
@@ -160,6 +161,30 @@ double farthest_curved(Converter& c, double r, double closed_form_max) {
   return best;
 }
 
+Vec3 min3(const Vec3& a, const Vec3& b) {
+  return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
+}
+Vec3 max3(const Vec3& a, const Vec3& b) {
+  return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+}
+
+// What fit_radius gathers over the vertices: the world box, the farthest world point, and the
+// farthest baked point of units whose nodes sit at the origin.
+struct Extent {
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  double farthest = 0, closed_form = 0;
+  void add(const Vec3& x, double closed_form_length) {
+    lo = min3(lo, x), hi = max3(hi, x);
+    farthest = std::max(farthest, length(x));
+    closed_form = std::max(closed_form, closed_form_length);
+  }
+  void merge(const Extent& e) {
+    lo = min3(lo, e.lo), hi = max3(hi, e.hi);
+    farthest = std::max(farthest, e.farthest);
+    closed_form = std::max(closed_form, e.closed_form);
+  }
+};
+
 }  // namespace
 
 void fit_radius(Converter& c) {
@@ -178,16 +203,17 @@ void fit_radius(Converter& c) {
       for (const int acc : accessors) {
         const AccessorData& d = c.scene.accessor(acc);
         if (d.components() != 3) continue;
-        for (std::size_t i = 0; i < d.count; ++i) {
-          const Vec3 p = read_vec3(d, i);
-          const Vec3 x = w.apply(p);
-          c.box_min = {std::min(c.box_min.x, x.x), std::min(c.box_min.y, x.y),
-                       std::min(c.box_min.z, x.z)};
-          c.box_max = {std::max(c.box_max.x, x.x), std::max(c.box_max.y, x.y),
-                       std::max(c.box_max.z, x.z)};
-          c.farthest = std::max(c.farthest, length(x));
-          if (at_origin) closed_form_max = std::max(closed_form_max, length(u.bake.apply(p)));
-        }
+        // Bounds and maxima only (the same for any order): in pieces on the conversion's threads.
+        const Extent e = parallel_reduce(
+            c.options.threads, d.count, std::size_t(1) << 14, Extent{},
+            [&](Extent& e, std::size_t i) {
+              const Vec3 p = read_vec3(d, i);
+              e.add(w.apply(p), at_origin ? length(u.bake.apply(p)) : 0.0);
+            },
+            [](Extent& e, const Extent& piece) { e.merge(piece); });
+        c.box_min = min3(c.box_min, e.lo), c.box_max = max3(c.box_max, e.hi);
+        c.farthest = std::max(c.farthest, e.farthest);
+        closed_form_max = std::max(closed_form_max, e.closed_form);
       }
     }
   }
