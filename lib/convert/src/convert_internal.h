@@ -108,6 +108,12 @@ inline Vec4 read_vec4(const AccessorData& d, std::size_t i) {
   return {d.get(i, 0), d.get(i, 1), d.get(i, 2), d.get(i, 3)};
 }
 
+// The threads for a step over `elements` values: 1 below a size where starting threads would
+// cost more than they save (a thread start is some 10 to 50 microseconds).
+inline unsigned threads_for(unsigned threads, std::size_t elements) {
+  return elements >= (std::size_t(1) << 14) ? threads : 1;
+}
+
 // The first element of a FLOAT accessor with a value that is not finite (-1 when none or not
 // FLOAT), looked for on up to `threads` threads.
 std::ptrdiff_t first_non_finite(const AccessorData& d, unsigned threads = 1);

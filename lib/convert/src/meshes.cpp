@@ -427,7 +427,8 @@ VertexData UnitConverter::interpolate(std::size_t prim, std::span<const std::uin
     auto& t = in.targets.emplace_back();
     for (const auto& [name, acc] : target) t.push_back({name, &c_.scene.accessor(acc)});
   }
-  return interpolate_vertices(in, kept, recipes, new_positions, c_.options.threads);
+  return interpolate_vertices(in, kept, recipes, new_positions,
+                              threads_for(c_.options.threads, kept.size() + recipes.size()));
 }
 
 void UnitConverter::store(std::size_t prim, VertexData out, std::vector<std::uint32_t> indices) {

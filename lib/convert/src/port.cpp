@@ -59,7 +59,8 @@ void require_finite_source(const Converter& c, const tinygltf::Primitive& p,
     for (const auto& [name, acc] : p.targets[t])
       checks.push_back({"morph target " + std::to_string(t) + " " + name, acc});
   std::vector<std::ptrdiff_t> first(checks.size(), -1);
-  parallel_for(c.options.threads, checks.size(), [&](std::size_t k) {
+  const std::size_t vertices = c.scene.accessor(p.attributes.at("POSITION")).count;
+  parallel_for(threads_for(c.options.threads, vertices), checks.size(), [&](std::size_t k) {
     if (checks[k].second >= 0)
       first[k] = first_non_finite(c.scene.accessor(checks[k].second), c.options.threads);
   });
@@ -109,7 +110,7 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   // Written in place into the accessors' bytes: no temporary copies of a million vertices.
   // The three arrays are allocated (and zeroed, their pages faulted in) as tasks of their own.
   AccessorData p4, n4, t4;
-  parallel_for(c.options.threads, 3, [&](std::size_t k) {
+  parallel_for(threads_for(c.options.threads, n), 3, [&](std::size_t k) {
     if (k == 0) p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
     if (k == 1 && N) n4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
     if (k == 2 && T) t4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
