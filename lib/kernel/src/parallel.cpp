@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -56,11 +57,16 @@ void parallel_for(unsigned threads, std::size_t count,
   void* context = g_hooks.capture ? g_hooks.capture() : nullptr;
   std::vector<std::thread> pool;
   pool.reserve(workers - 1);
-  for (std::size_t t = 1; t < workers; ++t)
-    pool.emplace_back([&] {
-      if (g_hooks.adopt) g_hooks.adopt(context);
-      work();
-    });
+  try {
+    for (std::size_t t = 1; t < workers; ++t)
+      pool.emplace_back([&] {
+        if (g_hooks.adopt) g_hooks.adopt(context);
+        work();
+      });
+  } catch (const std::system_error&) {
+    // No more threads to be had (a process or user limit): the ones started, and this one, do
+    // all the tasks.
+  }
   work();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
