@@ -119,8 +119,7 @@ InspectCheck check_extension_schema(const tinygltf::Model& document) {
   for (std::size_t m = 0; m < document.meshes.size(); ++m)
     for (std::size_t p = 0; p < document.meshes[m].primitives.size(); ++p) {
       const tinygltf::Primitive& prim = document.meshes[m].primitives[p];
-      const std::string at =
-          "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
+      const std::string at = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
       if (const tinygltf::Value* v = extension_of(prim.extensions))
         check.validate("primitive", to_json(*v), at + "." + ext);
       nlohmann::json attributes = nlohmann::json::object();
