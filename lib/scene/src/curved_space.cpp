@@ -143,6 +143,44 @@ void set_primitive_frame(tinygltf::Primitive& primitive, const std::optional<Mat
     primitive.extensions.erase(std::string(kExtension));
 }
 
+std::optional<std::vector<Mat4>> skin_inverse_bind_matrices(const tinygltf::Skin& skin,
+                                                            const std::string& what) {
+  const tinygltf::Value* object = find(skin.extensions);
+  if (!object) return std::nullopt;
+  const std::string at = what + ".extensions." + std::string(kExtension);
+  if (!object->IsObject()) throw Error(at + ": not an object");
+  if (!object->Has("inverseBindMatrices")) return std::nullopt;
+  const tinygltf::Value& list = object->Get("inverseBindMatrices");
+  if (!list.IsArray() || list.ArrayLen() != skin.joints.size())
+    throw Error(at + ".inverseBindMatrices: not an array of " + std::to_string(skin.joints.size()) +
+                " matrices (one per joint)");
+  std::vector<Mat4> out;
+  out.reserve(list.ArrayLen());
+  for (std::size_t j = 0; j < list.ArrayLen(); ++j) {
+    const std::optional<Mat4> m = matrix_from_value(list.Get(int(j)));
+    if (!m) throw Error(at + ".inverseBindMatrices[" + std::to_string(j) + "]: not 16 numbers");
+    out.push_back(*m);
+  }
+  return out;
+}
+
+void set_skin_inverse_bind_matrices(tinygltf::Skin& skin, std::span<const Mat4> matrices) {
+  tinygltf::Value::Array list;
+  list.reserve(matrices.size());
+  for (const Mat4& m : matrices) list.push_back(matrix_value(m));
+  tinygltf::Value::Object object;
+  object["inverseBindMatrices"] = tinygltf::Value(std::move(list));
+  skin.extensions[std::string(kExtension)] = tinygltf::Value(std::move(object));
+}
+
+std::optional<Vec4> morph_position_delta(Geometry g, const Vec4& p0, const Vec4& pk) {
+  if (g == Geometry::euclidean) return pk - p0;
+  const double L = curvature_sign(g);
+  const double s = L * metric_dot(g, p0, pk);
+  if (!(s > 0) || !std::isfinite(s)) return std::nullopt;
+  return pk / s - p0;
+}
+
 void remove(tinygltf::Model& document) {
   const std::string name(kExtension);
   document.extensions.erase(name);
@@ -152,9 +190,12 @@ void remove(tinygltf::Model& document) {
   for (tinygltf::Mesh& mesh : document.meshes)
     for (tinygltf::Primitive& primitive : mesh.primitives) {
       primitive.extensions.erase(name);
-      for (const std::string_view attribute : kAttributes)
+      for (const std::string_view attribute : kAttributes) {
         primitive.attributes.erase(std::string(attribute));
+        for (auto& target : primitive.targets) target.erase(std::string(attribute));
+      }
     }
+  for (tinygltf::Skin& skin : document.skins) skin.extensions.erase(name);
 }
 
 }  // namespace curved_space

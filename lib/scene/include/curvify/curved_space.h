@@ -5,8 +5,10 @@
 
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "curvify/kernel.h"
 #include "curvify/scene.h"
@@ -27,12 +29,19 @@ namespace curved_space {
 
 // The extension's name, as written in extensionsUsed and in every extension object.
 inline constexpr std::string_view kExtension = "CURVIFY_curved_space";
-// The version of docs/format.md this code writes and the newest it reads (the root's "version";
-// a file without it is version 1, whose normals and tangents were parallel-transported).
-inline constexpr int kVersion = 2;
+// The newest version of docs/format.md this code reads and writes (the root's "version"; a file
+// without it is version 1, whose normals and tangents were parallel-transported). Version 3
+// adds curved skins and 4D morph targets (sections 4 and 8).
+inline constexpr int kVersion = 3;
+// The version a writer states for a file with neither curved skins nor 4D morph targets: such a
+// file means the same under versions 2 and 3, so readers of version 2 keep reading it.
+inline constexpr int kStaticVersion = 2;
 // The primitive attributes that carry the 4D data (section 4).
 inline constexpr std::array<std::string_view, 3> kAttributes = {"_POSITION4D", "_NORMAL4D",
                                                                 "_TANGENT4D"};
+
+// The primitive attributes that carry each morph target's 4D deltas (section 4, version 3).
+inline constexpr std::array<std::string_view, 3> kTargetAttributes = kAttributes;
 
 // The root object (docs/format.md, section 2).
 struct Root {
@@ -69,8 +78,22 @@ std::optional<Mat4> primitive_frame(const tinygltf::Primitive& primitive);
 // Sets the frame, or removes the primitive's extension object for nullopt.
 void set_primitive_frame(tinygltf::Primitive& primitive, const std::optional<Mat4>& frame);
 
+// A skin's curved inverse bind matrices B_j (section 8, version 3), one isometry per joint;
+// nullopt when the skin has none. Throws Error, prefixed with `what` (e.g. "f.glb: skins[2]"),
+// when they are malformed: not an array of 16-number arrays, one per joint.
+std::optional<std::vector<Mat4>> skin_inverse_bind_matrices(const tinygltf::Skin& skin,
+                                                            const std::string& what);
+void set_skin_inverse_bind_matrices(tinygltf::Skin& skin, std::span<const Mat4> matrices);
+
+// The 4D morph delta of a target point pk at the base point p0 (section 4, version 3):
+// pk / (L <p0, pk>) - p0, tangent at p0, with project_to_geometry(p0 + delta) = pk; Euclidean
+// pk - p0. nullopt where L <p0, pk> is not positive (elliptic and spherical: pk a quarter turn
+// or more away, where no delta at p0 reaches it).
+std::optional<Vec4> morph_position_delta(Geometry g, const Vec4& p0, const Vec4& pk);
+
 // Turns a curved document into its Euclidean fallback (section 5): removes every extension
-// object, the extension from extensionsUsed and extensionsRequired, and the kAttributes. The
+// object, the extension from extensionsUsed and extensionsRequired, and the kAttributes (of
+// primitives and of their morph targets). The
 // accessors those attributes named stay (unreferenced), so accessor indices keep their meaning.
 void remove(tinygltf::Model& document);
 
