@@ -17,6 +17,7 @@ add_library(curvify_convert
   src/refine_support.cpp
   src/attributes.cpp
   src/port.cpp
+  src/morphs.cpp
   src/extras.cpp
   src/linear.cpp)
 add_library(curvify::convert ALIAS curvify_convert)

@@ -1,4 +1,4 @@
-add_library(curvify_scene src/scene.cpp src/curved_space.cpp)
+add_library(curvify_scene src/scene.cpp src/curved_space.cpp src/curved_pose.cpp)
 add_library(curvify::scene ALIAS curvify_scene)
 target_include_directories(curvify_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -335,6 +335,114 @@ void fail(CheckResult& r, std::map<std::string, int>& counts, const std::string&
   if (++counts[kind] <= 3) r.failures.push_back(kind + ": " + what);
 }
 
+// Morph targets (docs/format.md, section 4.1) of vertex i: the 4D position delta is tangent at
+// p4 and p4 + delta projects onto the port of the fallback's target position; normal deltas give
+// the mapped target normal.
+void check_morph_targets(CheckResult& r, std::map<std::string, int>& counts, Geometry g, double R,
+                         const tinygltf::Primitive& p, const Scene& s, const Mat4& W,
+                         const Mat4& W_normal, const Mat4& CF, std::size_t i,
+                         const std::string& where) {
+  const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
+  const Vec4 p4 = read4(s.accessor(p.attributes.at("_POSITION4D")), i);
+  const double scale = std::max(1.0, max_abs(p4));
+  for (std::size_t k = 0; k < p.targets.size(); ++k) {
+    const auto& t = p.targets[k];
+    const std::string at = where + " target " + std::to_string(k) + " vertex " + std::to_string(i);
+    const bool moves = t.count("POSITION") || t.count("NORMAL");
+    if (moves && !t.count("_POSITION4D") && t.count("POSITION"))
+      fail(r, counts, "morph", at + ": no _POSITION4D delta");
+    Vec3 xk = read3(P, i);
+    if (t.count("POSITION")) xk = xk + read3(s.accessor(t.at("POSITION")), i);
+    xk = (W * Vec4{xk.x, xk.y, xk.z, 1}).xyz();
+    Vec4 pk = p4;
+    if (t.count("_POSITION4D")) {
+      const Vec4 d = read4(s.accessor(t.at("_POSITION4D")), i);
+      const double tangent =
+          (g == Geometry::euclidean ? std::abs(d.w) : std::abs(metric_dot(g, p4, d))) /
+          (scale * std::max(1.0, max_abs(d)));
+      r.max_invariant_error = std::max(r.max_invariant_error, tangent);
+      if (tangent > 2e-6) fail(r, counts, "morph", at + ": delta not tangent");
+      pk = p4 + d;
+      const Point4 got = project_to_geometry(g, CF * pk);
+      const double err = distance(g, got, exp_map(g, xk / R)) / (scale * scale);
+      r.max_rule_error = std::max(r.max_rule_error, err);
+      if (err > 4e-7)
+        fail(r, counts, "morph",
+             at + ": p4 + delta != port of the target by " + std::to_string(err));
+    }
+    if (t.count("_NORMAL4D") && p.attributes.count("NORMAL")) {
+      Vec3 e = read3(s.accessor(p.attributes.at("NORMAL")), i);
+      if (t.count("NORMAL")) e = e + read3(s.accessor(t.at("NORMAL")), i);
+      if (length(e) < 1e-6) continue;
+      e = normalize((W_normal * Vec4{e.x, e.y, e.z, 0}).xyz());
+      const Vec4 n = read4(s.accessor(p.attributes.at("_NORMAL4D")), i) +
+                     read4(s.accessor(t.at("_NORMAL4D")), i);
+      const Point4 q = project_to_geometry(g, CF * pk);
+      const Tangent4 have = normalized(g, project_to_tangent(g, q, CF * n));
+      const Vec4 expect = surface_normal(g, xk / R, e).v;
+      const double err = max_abs(have.v - expect) / std::max(1.0, max_abs(expect));
+      if (err > 4e-5)
+        fail(r, counts, "morph",
+             at + ": normal is not the mapped target normal by " + std::to_string(err));
+    }
+  }
+}
+
+// Curved skins (docs/format.md, section 8.1): every B_j an isometry; where the fallback's rest
+// pose is its bind pose (W_j IBM_j = W_N), C_j B_j = C_N (the bind pose is the static port);
+// Euclidean: B_j = IBM_j (glTF skinning).
+void check_skins(CheckResult& r, std::map<std::string, int>& counts, const Scene& s, Geometry g,
+                 double R, const std::vector<Mat4>& curved, const std::vector<Mat4>& euclid) {
+  const auto& doc = s.document;
+  auto error = [](const Mat4& a, const Mat4& b) {
+    double big = 1, err = 0;
+    for (int k = 0; k < 16; ++k)
+      big = std::max(big, std::abs(b.m[k])), err = std::max(err, std::abs(a.m[k] - b.m[k]));
+    return err / big;
+  };
+  auto close = [&](const Mat4& a, const Mat4& b, double rel) { return error(a, b) <= rel; };
+  for (std::size_t ni = 0; ni < doc.nodes.size(); ++ni) {
+    const int si = doc.nodes[ni].skin;
+    if (si < 0 || doc.nodes[ni].mesh < 0) continue;
+    const tinygltf::Skin& skin = doc.skins[si];
+    const std::string where = "skins[" + std::to_string(si) + "]";
+    std::optional<std::vector<Mat4>> B;
+    try {
+      B = curved_space::skin_inverse_bind_matrices(skin, where);
+    } catch (const Error& e) {
+      fail(r, counts, "skin", e.what());
+      continue;
+    }
+    if (!B) {
+      fail(r, counts, "skin", where + " has no curved inverse bind matrices");
+      continue;
+    }
+    bool rest_is_bind = true;
+    std::vector<Mat4> ibm(skin.joints.size(), Mat4::identity());
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      if (skin.inverseBindMatrices >= 0)
+        for (int k = 0; k < 16; ++k) ibm[j].m[k] = s.accessor(skin.inverseBindMatrices).get(j, k);
+      // The inverse bind matrices are float: the rest pose is the bind pose to float precision.
+      rest_is_bind &= close(euclid[skin.joints[j]] * ibm[j], euclid[ni], 1e-5);
+    }
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      const Mat4& b = (*B)[j];
+      double big = 1;
+      for (double v : b.m) big = std::max(big, std::abs(v));
+      if (check_isometry(g, Isometry{b}) > 1e-9 * big * big)
+        fail(r, counts, "skin", where + " B_" + std::to_string(j) + " is not an isometry");
+      if (rest_is_bind && !close(curved[skin.joints[j]] * b, curved[ni], 1e-5))
+        fail(r, counts, "skin",
+             where + " joint " + std::to_string(j) + ": C_j B_j != C_N in the bind pose by " +
+                 std::to_string(error(curved[skin.joints[j]] * b, curved[ni])));
+      Mat4 ibm_curved = ibm[j];  // in curved units: translation / R
+      for (int row = 0; row < 3; ++row) ibm_curved(row, 3) /= R;
+      if (g == Geometry::euclidean && !close(b, ibm_curved, 1e-5))
+        fail(r, counts, "skin", where + " B_" + std::to_string(j) + " != the fallback's IBM");
+    }
+  }
+}
+
 }  // namespace
 
 double drawn_deviation(Geometry g, double radius, const Vec3& a, const Vec3& b, const Vec3& c,
@@ -556,6 +664,7 @@ CheckResult check_converted(const Scene& s, double tolerance) {
           fail(r, counts, "rule",
                where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
                    std::to_string(err));
+        check_morph_targets(r, counts, g, R, p, s, W, W_normal, CF, i, where);
         // Normals and tangents: unit, tangent at p, and the fallback's mapped by the
         // differential of the exponential map (kernel surface_normal / surface_tangent, which
         // the kernel tests check against finite differences).
@@ -636,6 +745,7 @@ CheckResult check_converted(const Scene& s, double tolerance) {
       }
     }
   }
+  check_skins(r, counts, s, g, R, curved, euclid);
   return r;
 }
 

@@ -626,9 +626,9 @@ TEST(ConvertExact, JointsAndWeightsAreMergedAtNewVertices) {
     EXPECT_NEAR(sum, 1, 1e-6);
     EXPECT_TRUE(has4);
   }
-  bool warned = false;
-  for (const auto& w : warnings) warned |= w.find("skins[0]") != std::string::npos;
-  EXPECT_TRUE(warned);
+  // The skin is curved (docs/format.md, section 8.1), without a warning.
+  EXPECT_TRUE(curved_space::skin_inverse_bind_matrices(s.document.skins[0], "skins[0]"));
+  for (const auto& w : warnings) EXPECT_EQ(w.find("skins[0]"), std::string::npos) << w;
 }
 
 TEST(ConvertExact, MaxTrianglesStopsWithAClearError) {

@@ -141,7 +141,7 @@ TEST(Inspect, TransportedNormalsAreVersionOne) {
     Scene scene = converted_lattice(g, Placement::object);
     const auto& root = scene.document.extensions.at("CURVIFY_curved_space");
     const double R = root.Get("radius").GetNumberAsDouble();
-    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(curved_space::kVersion));
+    EXPECT_EQ(root.Get("version").GetNumberAsDouble(), double(curved_space::kStaticVersion));
     std::set<int> done;
     for (const auto& mesh : scene.document.meshes)
       for (const auto& prim : mesh.primitives) {

@@ -108,6 +108,17 @@ void write_root_extension(Converter& c) {
   root.radius = c.radius;
   root.placement = c.placement;
   if (c.tolerance > 0) root.tolerance = c.tolerance;
+  // Version 3 only where its additions are used (docs/format.md): otherwise the file means the
+  // same under version 2, and readers of version 2 keep reading it.
+  root.version = curved_space::kStaticVersion;
+  const std::string name(curved_space::kExtension);
+  for (const tinygltf::Skin& skin : c.doc.skins)
+    if (skin.extensions.count(name)) root.version = curved_space::kVersion;
+  for (const tinygltf::Mesh& mesh : c.doc.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives)
+      for (const auto& target : p.targets)
+        if (target.count("_POSITION4D") || target.count("_NORMAL4D") || target.count("_TANGENT4D"))
+          root.version = curved_space::kVersion;
   curved_space::write_root(c.doc, root);
 }
 

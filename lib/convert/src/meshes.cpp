@@ -251,11 +251,6 @@ void UnitConverter::run() {
       }
     repair_directions(p, where);
   }
-  if (!mesh.primitives.empty() && std::any_of(mesh.primitives.begin(), mesh.primitives.end(),
-                                              [](const auto& p) { return !p.targets.empty(); }))
-    c_.warn("meshes[" + std::to_string(u_.mesh) +
-            "]: morph targets apply to the Euclidean fallback only; the base pose is ported");
-
   refine_triangles_of_unit();
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     const int mode = mode_of(mesh.primitives[pi]);
@@ -267,7 +262,7 @@ void UnitConverter::run() {
     for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
       if (active_[pi]) certify(pi);
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
-    if (active_[pi]) port_primitive(c_, u_, int(pi));
+    if (active_[pi]) port_primitive(c_, u_, int(pi)), port_morph_targets(c_, u_, int(pi));
 }
 
 // The tolerance the file states is certified on what is written: every triangle and segment of

@@ -10,5 +10,8 @@
 namespace curvify::convert_detail {
 
 void port_primitive(Converter& c, const MeshUnit& u, int prim);
+// The 4D deltas of the primitive's morph targets (morphs.cpp, docs/format.md section 4.1); after
+// port_primitive.
+void port_morph_targets(Converter& c, const MeshUnit& u, int prim);
 
 }  // namespace curvify::convert_detail

@@ -11,32 +11,13 @@
 #include <set>
 
 #include "curvify/curved_space.h"
+#include "inspect_internal.h"
 
 namespace curvify {
 namespace {
 
-// The Euclidean local matrix of a node (glTF: matrix, else T * R * S).
-Mat4 euclidean_local(const tinygltf::Node& node) {
-  Mat4 m = Mat4::identity();
-  if (node.matrix.size() == 16) {
-    std::copy(node.matrix.begin(), node.matrix.end(), m.m.begin());
-    return m;
-  }
-  Quat r;
-  if (node.rotation.size() == 4)
-    r = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
-  const Mat4 rot = rotation(r).m;
-  Vec3 s{1, 1, 1};
-  if (node.scale.size() == 3) s = {node.scale[0], node.scale[1], node.scale[2]};
-  for (int c = 0; c < 3; ++c)
-    for (int row = 0; row < 3; ++row) m(row, c) = rot(row, c) * (c == 0 ? s.x : c == 1 ? s.y : s.z);
-  if (node.translation.size() == 3) {
-    m(0, 3) = node.translation[0];
-    m(1, 3) = node.translation[1];
-    m(2, 3) = node.translation[2];
-  }
-  return m;
-}
+using inspect_detail::Check;
+using inspect_detail::euclidean_local;
 
 Vec3 transform_point(const Mat4& m, const Vec3& p) {
   const Vec4 r = m * Vec4{p.x, p.y, p.z, 1.0};
@@ -56,41 +37,6 @@ double max_abs_entry(const Mat4& m) {
 Vec4 sub(const Vec4& a, const Vec4& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w};
 }
-
-// Accumulates one check over many elements.
-class Check {
- public:
-  Check(std::string name, std::string description, double limit, std::string unit) {
-    result_.name = std::move(name);
-    result_.description = std::move(description);
-    result_.limit = limit;
-    result_.unit = std::move(unit);
-  }
-  // Records one element's error against its own allowance (the base limit scaled to the
-  // element's magnitude); the report keeps the largest error with its place and allowance.
-  void record(double error, double allowance, const std::function<std::string()>& where) {
-    ++result_.checked;
-    if (!(error <= allowance)) ++result_.failures;  // NaN fails
-    const double e = std::isnan(error) ? std::numeric_limits<double>::infinity() : error;
-    if (e > result_.max_error) {
-      result_.max_error = e;
-      result_.limit = allowance;
-      result_.worst = where();
-    }
-  }
-  void fail(const std::string& where) {
-    ++result_.checked;
-    ++result_.failures;
-    if (result_.worst.empty()) result_.worst = where;
-  }
-  InspectCheck finish() {
-    result_.passed = result_.failures == 0;
-    return result_;
-  }
-
- private:
-  InspectCheck result_;
-};
 
 std::vector<Vec3> read_vec3(const AccessorData& data) {
   std::vector<Vec3> out(data.count);
@@ -622,6 +568,8 @@ InspectReport inspect_scene(const Scene& scene, const InspectOptions& options) {
                    {"lights", doc.lights.size()},
                    {"skins", doc.skins.size()}};
   Inspector(scene, options, report).run();
+  for (InspectCheck& c : inspect_detail::inspect_animated(scene, *root, options.float_tolerance))
+    report.checks.push_back(std::move(c));
   return report;
 }
 

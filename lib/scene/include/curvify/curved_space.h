@@ -91,6 +91,25 @@ void set_skin_inverse_bind_matrices(tinygltf::Skin& skin, std::span<const Mat4> 
 // or more away, where no delta at p0 reaches it).
 std::optional<Vec4> morph_position_delta(Geometry g, const Vec4& p0, const Vec4& pk);
 
+// Posing (docs/format.md, sections 3, 5, 4.1 and 8.1) at `time` seconds, glTF's sampling rules
+// (linear with slerp for rotations, step, cubic spline; clamped to each sampler's keys).
+// The local isometry of every node: for nodes that translation or rotation channels move,
+// T(exp(t / R)) Rot(r) of their sampled values; otherwise the stored matrix, or for a node
+// without one (warned) the object rule of its fallback translation and rotation. Scale
+// channels are ignored (warned).
+std::vector<Mat4> posed_local_matrices(const Scene& scene, const Root& root, double time,
+                                       const WarningSink& warn = {});
+// The curved world matrix of every node: world = parent * local.
+std::vector<Mat4> posed_world_matrices(const Scene& scene, const Root& root, double time,
+                                       const WarningSink& warn = {});
+// The morph weights of a node at `time`: its weights channel, else node.weights, else the
+// mesh's weights (empty when it has none).
+std::vector<double> morph_weights(const Scene& scene, int node, double time);
+// The skin matrix S = sum_k weights[k] C_j B_j, j = joints[k], from the joints' curved world
+// matrices and curved inverse bind matrices (indexed by joint); section 8.1.
+Mat4 skin_matrix(std::span<const Mat4> joint_worlds, std::span<const Mat4> inverse_binds,
+                 std::span<const int> joints, std::span<const double> weights);
+
 // Turns a curved document into its Euclidean fallback (section 5): removes every extension
 // object, the extension from extensionsUsed and extensionsRequired, and the kAttributes (of
 // primitives and of their morph targets). The
