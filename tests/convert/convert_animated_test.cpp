@@ -109,7 +109,8 @@ TEST(ConvertAnimated, TwoJointsBendingNinetyDegreesInHyperbolicSpaceMoveRigidly)
     Mat4 frame = Mat4::identity();
     if (auto f = curved_space::primitive_frame(prim)) frame = *f;
     const AccessorData& p4 = s.accessor(prim.attributes.at("_POSITION4D"));
-    const int mesh_node = placement == Placement::world ? int(s.document.nodes.size()) - 1 : a.mesh_node;
+    const int mesh_node =
+        placement == Placement::world ? int(s.document.nodes.size()) - 1 : a.mesh_node;
     ASSERT_EQ(s.document.nodes[mesh_node].mesh, 0);
     const Mat4 cn = curved_matrix(s, mesh_node);
     for (std::size_t i = 0; i < rest.size(); ++i)
@@ -168,8 +169,8 @@ TEST(ConvertAnimated, EuclideanSkinsAreGltfSkinning) {
 // Every morph target at weight 1 is the port of the fallback's target (check_converted's morph
 // check), in three geometries and both placements, refined; deltas tangent at the base point.
 TEST(ConvertAnimated, MorphTargetsAtWeightOneAreThePortOfTheTarget) {
-  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical,
-                           Geometry::euclidean})
+  for (const Geometry g :
+       {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical, Geometry::euclidean})
     for (const Placement placement : {Placement::object, Placement::world}) {
       Scene s = morphing_scene();
       ConvertOptions o;
@@ -200,9 +201,10 @@ TEST(ConvertAnimated, FilesWithoutSkinsOrMorphsStateVersionTwo) {
   ConvertOptions o;
   o.radius = 10;
   convert_scene(s, o);
-  EXPECT_EQ(
-      s.document.extensions.at(std::string(curved_space::kExtension)).Get("version").GetNumberAsInt(),
-      curved_space::kStaticVersion);
+  EXPECT_EQ(s.document.extensions.at(std::string(curved_space::kExtension))
+                .Get("version")
+                .GetNumberAsInt(),
+            curved_space::kStaticVersion);
 }
 
 }  // namespace

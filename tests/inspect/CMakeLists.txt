@@ -1,5 +1,5 @@
 find_package(nlohmann_json REQUIRED)
-curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp connectivity_test.cpp
+curvify_add_test(NAME inspect_tests SOURCES inspect_test.cpp connectivity_test.cpp animated_test.cpp
                  LIBS curvify_inspect curvify_convert_checks curvify_io curvify_samples nlohmann_json::nlohmann_json)
 curvify_test_paths(inspect_tests CURVIFY_INSPECT_BIN=curvify-inspect)
 add_dependencies(inspect_tests curvify-inspect)

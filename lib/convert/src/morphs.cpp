@@ -70,10 +70,8 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
   const std::vector<Vec3> tangents =
       has_tangent ? vec3s(c.scene.accessor(p.attributes.at("TANGENT"))) : std::vector<Vec3>{};
   const Ported4 p0 = port_all(c, base, nullptr, false, frame_inverse);
-  const Ported4 n0 =
-      has_normal ? port_all(c, base, &normals, false, frame_inverse) : Ported4{};
-  const Ported4 t0 =
-      has_tangent ? port_all(c, base, &tangents, true, frame_inverse) : Ported4{};
+  const Ported4 n0 = has_normal ? port_all(c, base, &normals, false, frame_inverse) : Ported4{};
+  const Ported4 t0 = has_tangent ? port_all(c, base, &tangents, true, frame_inverse) : Ported4{};
   for (std::size_t k = 0; k < p.targets.size(); ++k) {
     auto& target = p.targets[k];
     const int dp = find(target, "POSITION"), dn = find(target, "NORMAL"),
@@ -108,8 +106,8 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
     if (dp >= 0) {
       const Ported4 pk = port_all(c, xk, nullptr, false, frame_inverse);
       for (std::size_t i = 0; i < n; ++i) {
-        const std::optional<Vec4> d = curved_space::morph_position_delta(c.g, p0.points[i],
-                                                                         pk.points[i]);
+        const std::optional<Vec4> d =
+            curved_space::morph_position_delta(c.g, p0.points[i], pk.points[i]);
         if (!d)
           c.fail(at + ": vertex " + std::to_string(i) +
                  " moves a quarter turn or more around the space; no 4D morph delta reaches it "

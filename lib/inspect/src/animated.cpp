@@ -55,7 +55,8 @@ Worlds rest_worlds(const tinygltf::Model& doc) {
   std::vector<int> parent(n, -1);
   for (std::size_t i = 0; i < n; ++i)
     for (const int c : doc.nodes[i].children)
-      if (c >= 0 && std::size_t(c) < n && parent[std::size_t(c)] < 0) parent[std::size_t(c)] = int(i);
+      if (c >= 0 && std::size_t(c) < n && parent[std::size_t(c)] < 0)
+        parent[std::size_t(c)] = int(i);
   Worlds w{std::vector<Mat4>(n), std::vector<Mat4>(n)};
   std::vector<char> done(n, 0);
   for (std::size_t start = 0; start < n; ++start) {
@@ -88,7 +89,8 @@ std::vector<double> keyframe_times(const Scene& scene) {
   t.erase(std::unique(t.begin(), t.end()), t.end());
   if (t.size() <= kMaxFrames) return t;
   std::vector<double> picked;
-  for (std::size_t k = 0; k < kMaxFrames; ++k) picked.push_back(t[k * (t.size() - 1) / (kMaxFrames - 1)]);
+  for (std::size_t k = 0; k < kMaxFrames; ++k)
+    picked.push_back(t[k * (t.size() - 1) / (kMaxFrames - 1)]);
   return picked;
 }
 
@@ -102,8 +104,7 @@ Influences influences(const Scene& s, const tinygltf::Primitive& p, std::size_t 
   for (int set = 0;; ++set) {
     const AccessorData* j = find(s, p.attributes, "JOINTS_" + std::to_string(set));
     const AccessorData* w = find(s, p.attributes, "WEIGHTS_" + std::to_string(set));
-    if (!j || !w || j->components() != 4 || w->components() != 4 || i >= j->count ||
-        i >= w->count)
+    if (!j || !w || j->components() != 4 || w->components() != 4 || i >= j->count || i >= w->count)
       break;
     for (int c = 0; c < 4; ++c)
       out.joints.push_back(int(j->get(i, c))), out.weights.push_back(w->get(i, c));
@@ -167,7 +168,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
       } catch (const Error& e) {
         isometries.fail(e.what());
       }
-      if (!B && root.version >= 3) isometries.fail(skin_where + ": no curved inverse bind matrices");
+      if (!B && root.version >= 3)
+        isometries.fail(skin_where + ": no curved inverse bind matrices");
       if (B && skins_done.insert(node.skin).second)
         for (std::size_t j = 0; j < B->size(); ++j) {
           double big = 1;
@@ -177,9 +179,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
         }
       if (B) {
         rest_is_bind = true;
-        const AccessorData* ibm = skin->inverseBindMatrices >= 0
-                                      ? &scene.accessor(skin->inverseBindMatrices)
-                                      : nullptr;
+        const AccessorData* ibm =
+            skin->inverseBindMatrices >= 0 ? &scene.accessor(skin->inverseBindMatrices) : nullptr;
         for (std::size_t j = 0; j < skin->joints.size(); ++j) {
           Mat4 m = Mat4::identity();
           if (ibm && j < ibm->count)
@@ -188,7 +189,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
           if (jn < 0 || std::size_t(jn) >= doc.nodes.size()) rest_is_bind = false;
           // The inverse bind matrices are float: the rest pose is the bind pose to float's
           // precision.
-          else rest_is_bind &= relative_error(rest.euclid[std::size_t(jn)] * m, W) < 1e-5;
+          else
+            rest_is_bind &= relative_error(rest.euclid[std::size_t(jn)] * m, W) < 1e-5;
         }
       }
     }
@@ -198,8 +200,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
       const AccessorData* P = find(scene, p.attributes, "POSITION");
       if (!P4 || !P || P4->count != P->count || P4->components() != 4) continue;
       const Mat4 F = curved_space::primitive_frame(p).value_or(Mat4::identity());
-      const std::string where = "mesh " + std::to_string(node.mesh) + ", primitive " +
-                                std::to_string(pi);
+      const std::string where =
+          "mesh " + std::to_string(node.mesh) + ", primitive " + std::to_string(pi);
       const std::size_t n = P4->count;
       // Morph targets (object placement: once a mesh, the rule is local).
       const Mat4 CF = object ? F : C * F;
@@ -266,8 +268,9 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
         const double m = std::max(1.0, max_abs(C * fp));
         if (rest_is_bind) {
           const Mat4 S = curved_space::skin_matrix(joint_rest, *B, inf.joints, inf.weights);
-          bind.record(R * distance(g, project_to_geometry(g, S * fp), project_to_geometry(g, C * fp)),
-                      R * tol * m * m, [&] { return where + ", vertex " + std::to_string(i); });
+          bind.record(
+              R * distance(g, project_to_geometry(g, S * fp), project_to_geometry(g, C * fp)),
+              R * tol * m * m, [&] { return where + ", vertex " + std::to_string(i); });
         }
         for (std::size_t k = 0; k < inf.joints.size(); ++k)
           if (inf.weights[k] >= 1 - 1e-6 && inf.joints[k] >= 0 &&
@@ -281,11 +284,13 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
         for (std::size_t a = 0; a + 1 < vs.size(); ++a) {
           const Vec4 fa = F * vec4_at(*P4, vs[a]), fb = F * vec4_at(*P4, vs[a + 1]);
           const Mat4 M0 = joint_rest[j] * (*B)[j];
-          const double d0 = distance(g, project_to_geometry(g, M0 * fa), project_to_geometry(g, M0 * fb));
+          const double d0 =
+              distance(g, project_to_geometry(g, M0 * fa), project_to_geometry(g, M0 * fb));
           const double m = std::max({1.0, max_abs(C * fa), max_abs(C * fb)});
           for (std::size_t f = 0; f < frames.size(); ++f) {
             const Mat4 Mt = frames[f][std::size_t(jn)] * (*B)[j];
-            const double dt = distance(g, project_to_geometry(g, Mt * fa), project_to_geometry(g, Mt * fb));
+            const double dt =
+                distance(g, project_to_geometry(g, Mt * fa), project_to_geometry(g, Mt * fb));
             rigid.record(R * std::abs(dt - d0), R * (1e-5 * d0 + tol * m * m), [&] {
               return where + ", joint " + std::to_string(j) + ", vertices " +
                      std::to_string(vs[a]) + "-" + std::to_string(vs[a + 1]) + ", frame " +

@@ -31,8 +31,8 @@ std::vector<double> sample_values(const Scene& scene, const tinygltf::AnimationS
     std::vector<double> v(static_cast<std::size_t>(components));
     const std::size_t e = key * stride + part;
     for (int c = 0; c < components; ++c)
-      v[std::size_t(c)] = grouped ? output.get(e * std::size_t(components) + std::size_t(c), 0)
-                                  : output.get(e, c);
+      v[std::size_t(c)] =
+          grouped ? output.get(e * std::size_t(components) + std::size_t(c), 0) : output.get(e, c);
     return v;
   };
   const std::size_t mid = cubic ? 1 : 0;
@@ -206,8 +206,8 @@ std::vector<double> morph_weights(const Scene& scene, int node, double time) {
       if (ch.target_node != node || ch.target_path != "weights" || ch.sampler < 0 ||
           ch.sampler >= int(a.samplers.size()) || w.empty())
         continue;
-      const std::vector<double> v = sample_values(
-          scene, a.samplers[std::size_t(ch.sampler)], time, int(w.size()), false);
+      const std::vector<double> v =
+          sample_values(scene, a.samplers[std::size_t(ch.sampler)], time, int(w.size()), false);
       for (std::size_t t = 0; t < w.size(); ++t) w[t] = v[t];
     }
   return w;
