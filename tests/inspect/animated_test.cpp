@@ -13,20 +13,18 @@
 namespace curvify {
 namespace {
 
-const InspectCheck& named(const InspectReport& r, const std::string& name) {
+InspectCheck named(const InspectReport& r, const std::string& name) {
   for (const InspectCheck& c : r.checks)
     if (c.name == name) return c;
-  static const InspectCheck none{"missing"};
   ADD_FAILURE() << "no check " << name;
-  return none;
+  return InspectCheck();
 }
 
+// A feature scene converted with the curved distance of its farthest vertex fitted to 1.
 Scene converted(const std::string& feature, Geometry g, Placement placement) {
   Scene s = samples::make_feature_scene(feature);
   ConvertOptions o;
-  o.geometry = g;
-  o.placement = placement;
-  o.fit_distance = 1.0;
+  o.geometry = g, o.placement = placement, o.fit_distance = 1.0;
   convert_scene(s, o);
   return s;
 }
@@ -36,12 +34,14 @@ TEST(InspectAnimated, FeatureScenesPassInThreeGeometries) {
     for (const Placement placement : {Placement::object, Placement::world}) {
       SCOPED_TRACE(std::string(geometry_name(g)) + " " + std::string(placement_name(placement)));
       const InspectReport skinned = inspect_scene(converted("skinned", g, placement));
-      for (const InspectCheck& c : skinned.checks) EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
+      for (const InspectCheck& c : skinned.checks)
+        EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
       EXPECT_GT(named(skinned, "skin_isometries").checked, 0u);
       EXPECT_GT(named(skinned, "skin_bind_pose").checked, 0u);
       EXPECT_GT(named(skinned, "skin_rigid_parts").checked, 0u);
       const InspectReport morphed = inspect_scene(converted("morphed", g, placement));
-      for (const InspectCheck& c : morphed.checks) EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
+      for (const InspectCheck& c : morphed.checks)
+        EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
       EXPECT_GT(named(morphed, "morph_deltas_tangent").checked, 0u);
       EXPECT_GT(named(morphed, "morph_targets_exact").checked, 0u);
     }
@@ -66,7 +66,8 @@ TEST(InspectAnimated, BrokenInverseBindMatricesFail) {
   EXPECT_FALSE(named(inspect_scene(s), "skin_isometries").passed);
   // An isometry, but the wrong one: the bind pose moves.
   std::vector<Mat4> moved = b;
-  for (Mat4& m : moved) m = translation(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0.1, 0, 0})).m * m;
+  for (Mat4& m : moved)
+    m = translation(Geometry::hyperbolic, exp_map(Geometry::hyperbolic, {0.1, 0, 0})).m * m;
   curved_space::set_skin_inverse_bind_matrices(s.document.skins[0], moved);
   const InspectReport r = inspect_scene(s);
   EXPECT_TRUE(named(r, "skin_isometries").passed);
@@ -79,7 +80,8 @@ TEST(InspectAnimated, BrokenMorphDeltasFail) {
   ASSERT_TRUE(target.count("_POSITION4D"));
   AccessorData& d = s.accessor(target.at("_POSITION4D"));
   // Radial: neither tangent nor exact.
-  const AccessorData& p4 = s.accessor(s.document.meshes[0].primitives[0].attributes.at("_POSITION4D"));
+  const AccessorData& p4 =
+      s.accessor(s.document.meshes[0].primitives[0].attributes.at("_POSITION4D"));
   for (int c = 0; c < 4; ++c) d.set(0, c, d.get(0, c) + 0.01 * p4.get(0, c));
   const InspectReport r = inspect_scene(s);
   EXPECT_FALSE(named(r, "morph_deltas_tangent").passed);
@@ -88,7 +90,8 @@ TEST(InspectAnimated, BrokenMorphDeltasFail) {
   auto& target_t = t.document.meshes[0].primitives[0].targets[0];
   AccessorData& dt = t.accessor(target_t.at("_POSITION4D"));
   std::size_t moving = 0;
-  while (moving < dt.count && dt.get(moving, 0) == 0 && dt.get(moving, 1) == 0 && dt.get(moving, 2) == 0)
+  while (moving < dt.count && dt.get(moving, 0) == 0 && dt.get(moving, 1) == 0 &&
+         dt.get(moving, 2) == 0)
     ++moving;
   ASSERT_LT(moving, dt.count);
   for (int c = 0; c < 4; ++c) dt.set(moving, c, dt.get(moving, c) * 1.5);
