@@ -354,6 +354,44 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
           g.has_tangents = true;
         }
       }
+      g.vertex_count = GLsizei(positions.count);
+      // Skins and morph targets in curved space (docs/format.md, sections 4.1 and 8.1).
+      if (prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0")) {
+        const AccessorData& j = scene.accessor(prim.attributes.at("JOINTS_0"));
+        const AccessorData& w = scene.accessor(prim.attributes.at("WEIGHTS_0"));
+        if (j.components() == 4 && w.components() == 4 && j.count == positions.count &&
+            w.count == positions.count) {
+          upload(kJoints0, floats(j, 4), 4);
+          upload(kWeights0, floats(w, 4), 4);
+          g.skinned = true;
+        }
+      }
+      std::vector<float> deltas;
+      for (const auto& target : prim.targets) {
+        const auto d4 = target.find("_POSITION4D");
+        if (d4 == target.end() || scene.accessor(d4->second).count != positions.count) break;
+        const std::vector<float> d = floats(scene.accessor(d4->second), 4);
+        deltas.insert(deltas.end(), d.begin(), d.end());
+        const auto n4 = target.find("_NORMAL4D");
+        if (n4 != target.end() && scene.accessor(n4->second).count == positions.count) {
+          const std::vector<float> n = floats(scene.accessor(n4->second), 4);
+          deltas.insert(deltas.end(), n.begin(), n.end());
+        } else {
+          deltas.resize(deltas.size() + positions.count * 4, 0.f);
+        }
+        ++g.morph_targets;
+      }
+      if (g.morph_targets > 0) {
+        glGenBuffers(1, &g.morph_buffer);
+        glBindBuffer(GL_TEXTURE_BUFFER, g.morph_buffer);
+        glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(deltas.size() * sizeof(float)), deltas.data(),
+                     GL_STATIC_DRAW);
+        glGenTextures(1, &g.morph_texture);
+        glBindTexture(GL_TEXTURE_BUFFER, g.morph_texture);
+        glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, g.morph_buffer);
+        glBindTexture(GL_TEXTURE_BUFFER, 0);
+        glBindBuffer(GL_TEXTURE_BUFFER, 0);
+      }
       optional_attribute("TEXCOORD_0", kTexcoord0, 2);
       optional_attribute("TEXCOORD_1", kTexcoord1, 2);
       g.has_colors = optional_attribute("COLOR_0", kColor0, 4);
@@ -395,6 +433,8 @@ GpuScene::~GpuScene() {
   for (auto& [key, p] : primitives_) {
     glDeleteBuffers(GLsizei(p.buffers.size()), p.buffers.data());
     glDeleteVertexArrays(1, &p.vertex_array);
+    if (p.morph_texture) glDeleteTextures(1, &p.morph_texture);
+    if (p.morph_buffer) glDeleteBuffers(1, &p.morph_buffer);
   }
   for (const auto& [key, t] : textures_)
     if (t) glDeleteTextures(1, &t);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "curvify/curved_space.h"
@@ -38,6 +39,31 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
   // Local isometries at `time`: animated nodes by the object rule, others their stored matrix.
   const std::vector<Mat4> locals = curved_space::posed_local_matrices(scene, *root, time, warning);
   auto local_isometry = [&](int index) { return Isometry{locals[std::size_t(index)]}; };
+  std::vector<Mat4> worlds;  // every node's, for skinned draws (their joints)
+  // K_j = (C_N F)^-1 C_j(t) B_j F of a skinned node's draw with frame F (stored = C_N F).
+  auto joint_motions = [&](const tinygltf::Node& node, const Isometry& stored,
+                           const Isometry& frame) {
+    std::vector<Mat4> k;
+    if (node.skin < 0 || std::size_t(node.skin) >= doc.skins.size()) return k;
+    const tinygltf::Skin& skin = doc.skins[std::size_t(node.skin)];
+    std::optional<std::vector<Mat4>> b;
+    try {
+      b = curved_space::skin_inverse_bind_matrices(skin,
+                                                   "skins[" + std::to_string(node.skin) + "]");
+    } catch (const Error& e) {
+      warning(std::string(e.what()) + "; drawn in its stored pose");
+    }
+    if (!b) return k;
+    if (worlds.empty()) worlds = curved_space::posed_world_matrices(scene, *root, time);
+    const Mat4 stored_inverse = inverse(g, stored).m;
+    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+      const int jn = skin.joints[j];
+      const Mat4 joint =
+          jn >= 0 && std::size_t(jn) < worlds.size() ? worlds[std::size_t(jn)] : Mat4::identity();
+      k.push_back(stored_inverse * joint * (*b)[j] * frame.m);
+    }
+    return k;
+  };
 
   int scene_index = doc.defaultScene >= 0 ? doc.defaultScene : 0;
   std::vector<int> roots;
@@ -77,7 +103,12 @@ PosedScene pose_scene(const Scene& scene, double time, const WarningSink& warn) 
         }
         Isometry frame;
         if (const std::optional<Mat4> m = curved_space::primitive_frame(prim)) frame = Isometry{*m};
-        posed.draws.push_back({item.node, node.mesh, int(p), world * frame});
+        Draw draw{item.node, node.mesh, int(p), world * frame, {}, {}};
+        draw.joints = joint_motions(node, draw.world_from_stored, frame);
+        bool morphs = false;
+        for (const auto& target : prim.targets) morphs |= target.count("_POSITION4D") > 0;
+        if (morphs) draw.morph_weights = curved_space::morph_weights(scene, item.node, time);
+        posed.draws.push_back(std::move(draw));
       }
     }
     if (node.camera >= 0 && node.camera < int(doc.cameras.size())) {

@@ -260,6 +260,28 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
     glUniformMatrix4fv(s.clip, 1, GL_FALSE, clip.data());
     glUniform1f(s.anti, float(pass.anti));
+    // Skins and morphs (docs/format.md, sections 4.1 and 8.1), in the stored frame.
+    const bool skinned = prim.skinned && !d.joints.empty();
+    glUniform1i(s.skinned, skinned);
+    if (skinned) {
+      const std::size_t joints = std::min<std::size_t>(d.joints.size(), kMaxJoints);
+      std::vector<float> motion(joints * 16);
+      for (std::size_t j = 0; j < joints; ++j)
+        for (int e = 0; e < 16; ++e)
+          motion[j * 16 + std::size_t(e)] = float(d.joints[j].m[std::size_t(e)]);
+      glUniformMatrix4fv(s.joint_motion, GLsizei(joints), GL_FALSE, motion.data());
+    }
+    const int morphs =
+        std::min({prim.morph_targets, int(d.morph_weights.size()), kMaxMorphTargets});
+    glUniform1i(s.morph_count, morphs);
+    if (morphs > 0) {
+      std::vector<float> w(static_cast<std::size_t>(morphs));
+      for (int k = 0; k < morphs; ++k) w[std::size_t(k)] = float(d.morph_weights[std::size_t(k)]);
+      glUniform1fv(s.morph_weight, morphs, w.data());
+      glUniform1i(s.morph_vertices, prim.vertex_count);
+      glActiveTexture(GLenum(GL_TEXTURE0 + kMorphUnit));
+      glBindTexture(GL_TEXTURE_BUFFER, prim.morph_texture);
+    }
     // The eye and the lights in the stored frame, where the fragment shader works.
     const Isometry stored_from_camera = inverse(g, Isometry{camera_from_stored});
     const Vec4 eye = (stored_from_camera * origin()).v;
@@ -313,6 +335,8 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glVertexAttrib4f(kColor0, 1, 1, 1, 1);
     glVertexAttrib4f(kTangent4, 0, 0, 0, 0);
     glVertexAttrib1f(kHandedness, 1);
+    glVertexAttrib4f(kJoints0, 0, 0, 0, 0);
+    glVertexAttrib4f(kWeights0, 0, 0, 0, 0);
     glBindVertexArray(prim.vertex_array);
     if (prim.indexed)
       glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);

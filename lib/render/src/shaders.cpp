@@ -33,6 +33,18 @@ layout(location = 3) in vec2 texcoord1;
 layout(location = 4) in vec4 color0;
 layout(location = 5) in vec4 tangent4;    // _TANGENT4D
 layout(location = 6) in float handedness;  // TANGENT.w
+layout(location = 7) in vec4 joints0;      // JOINTS_0
+layout(location = 8) in vec4 weights0;     // WEIGHTS_0
+
+// Skins and morph targets (docs/format.md, sections 4.1 and 8.1), in the stored frame: the
+// morphed point p4 + sum w_k delta_k, blended by the joints' motions K_j, projected back once.
+uniform float curvature;
+uniform bool skinned;
+uniform mat4 joint_motion[128];
+uniform int morph_count;
+uniform int morph_vertices;
+uniform float morph_weight[64];
+uniform samplerBuffer morph_deltas;  // per target: position deltas, then normal deltas
 
 // In the primitive's stored frame, as drawn (times anti): shading happens there.
 out vec4 v_position;
@@ -43,15 +55,40 @@ out vec2 v_uv0;
 out vec2 v_uv1;
 out vec4 v_color;
 
+float vdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
+
 void main() {
-  v_position = anti * position4;
-  v_normal = anti * normal4;  // -p's tangent space carries -n: the same surface side
-  v_tangent = anti * tangent4;
+  vec4 p = position4, n = normal4, t = tangent4;
+  if (morph_count > 0 || skinned) {
+    for (int k = 0; k < morph_count; ++k) {
+      if (morph_weight[k] == 0.0) continue;
+      int at = 2 * k * morph_vertices + gl_VertexID;
+      p += morph_weight[k] * texelFetch(morph_deltas, at);
+      n += morph_weight[k] * texelFetch(morph_deltas, at + morph_vertices);
+    }
+    if (skinned) {
+      mat4 s = weights0.x * joint_motion[int(joints0.x)] + weights0.y * joint_motion[int(joints0.y)] +
+               weights0.z * joint_motion[int(joints0.z)] + weights0.w * joint_motion[int(joints0.w)];
+      p = s * p;
+      n = s * n;
+      t = s * t;
+    }
+    // Eq. 36: back onto the geometry, normals and tangents into its tangent space, unit.
+    p = curvature == 0.0 ? p / p.w : p * inversesqrt(abs(vdot(p, p)));
+    n = curvature == 0.0 ? vec4(n.xyz, 0.0) : n - curvature * vdot(p, n) * p;
+    t = curvature == 0.0 ? vec4(t.xyz, 0.0) : t - curvature * vdot(p, t) * p;
+    float nn = vdot(n, n), tt = vdot(t, t);
+    n = nn > 0.0 ? n * inversesqrt(nn) : n;
+    t = tt > 0.0 ? t * inversesqrt(tt) : t;
+  }
+  v_position = anti * p;
+  v_normal = anti * n;  // -p's tangent space carries -n: the same surface side
+  v_tangent = anti * t;
   v_handedness = handedness;
   v_uv0 = texcoord0;
   v_uv1 = texcoord1;
   v_color = color0;
-  gl_Position = clip * position4;
+  gl_Position = clip * p;
 }
 )";
 
@@ -352,6 +389,12 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   s.model_view = at("model_view");
   s.clip = at("clip");
   s.anti = at("anti");
+  s.skinned = at("skinned");
+  s.joint_motion = at("joint_motion");
+  s.morph_count = at("morph_count");
+  s.morph_vertices = at("morph_vertices");
+  s.morph_weight = at("morph_weight");
+  s.morph_deltas = at("morph_deltas");
   s.eye = at("eye");
   s.curvature = at("curvature");
   s.path_offset = at("path_offset");
@@ -388,6 +431,7 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   glUseProgram(s.program);
   const GLint units[kTextureSlots] = {0, 1, 2, 3, 4};  // slot i samples texture unit i
   glUniform1iv(s.maps, kTextureSlots, units);
+  glUniform1i(s.morph_deltas, kMorphUnit);
   glUseProgram(0);
   return s;
 }

@@ -8,6 +8,10 @@
 namespace curvify {
 
 constexpr int kMaxLights = 8;
+// Skinned and morphed draws (docs/format.md, sections 4.1 and 8.1): the joints a skin may have and
+// the morph targets blended, per draw; the texture unit of the morph deltas.
+constexpr int kMaxJoints = 128;
+constexpr int kMaxMorphTargets = 64;
 
 // A material's textures, in the order of the shader's `maps` array; slot i uses texture unit i.
 enum TextureSlot : int {
@@ -33,6 +37,10 @@ struct CurvedShader {
   GLint clip = -1;        // P * anti * V * C * F, composed in double on the CPU, sent as float
   GLint model_view = -1;  // anti * V * C * F (normals shading: stored frame -> camera)
   GLint anti = -1;        // +1, or -1 for the antipodal / far copy (the drawn representative)
+  // Skins and morphs: the joints' motions K_j in the stored frame (float mat4[kMaxJoints]), the
+  // target count, the vertex count (the buffer's stride), weights, and the delta buffer's unit.
+  GLint skinned = -1, joint_motion = -1;
+  GLint morph_count = -1, morph_vertices = -1, morph_weight = -1, morph_deltas = -1;
   // Geometry and pass.
   GLint curvature = -1;    // L: +1 elliptic and spherical, -1 hyperbolic, 0 Euclidean
   GLint elliptic = -1;     // antipodes identified
@@ -70,6 +78,10 @@ enum Attribute : GLuint {
   kColor0 = 4,
   kTangent4 = 5,    // _TANGENT4D
   kHandedness = 6,  // TANGENT.w
+  kJoints0 = 7,     // JOINTS_0, as float
+  kWeights0 = 8,    // WEIGHTS_0
 };
+// The texture unit of the morph deltas (after the material's slots).
+constexpr int kMorphUnit = 5;
 
 }  // namespace curvify

@@ -44,6 +44,12 @@ struct Draw {
   int mesh = -1;
   int primitive = -1;
   Isometry world_from_stored;
+  // A skinned draw (docs/format.md, section 8.1): per joint of the skin, the joint's motion in
+  // the stored frame, K_j = (C_N F)^-1 C_j(t) B_j F (identity in the bind pose), which the vertex
+  // shader blends by JOINTS_0 / WEIGHTS_0; empty when the draw is not skinned in curved space.
+  std::vector<Mat4> joints;
+  // Morph weights at the pose's time (section 4.1); empty when the mesh has no 4D targets.
+  std::vector<double> morph_weights;
 };
 
 // A KHR_lights_punctual point or spot light placed by its node's curved isometry.
