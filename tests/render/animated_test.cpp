@@ -63,7 +63,8 @@ TEST(RenderAnimated, CharactersMoveAndTheBindPoseIsTheStaticImage) {
       // joints at rest; against the same file drawn statically.
       Scene bind = scene;
       bind.document.animations.clear();
-      for (auto& mesh : bind.document.meshes) std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
+      for (auto& mesh : bind.document.meshes)
+        std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
       for (auto& node : bind.document.nodes) node.weights.clear();
       Scene still = bind;
       for (auto& skin : still.document.skins) skin.extensions.clear();

@@ -45,7 +45,7 @@ Geometry geometry(const std::string& name, const char* option) {
 
 std::vector<std::string> parse_key_script(const std::string& script) {
   static const std::set<std::string> known = {"w", "a", "s", "d", "q", "e",   "1", "2",
-                                              "3", "4", "+", "-", "p", "esc", "."};
+                                              "3", "4", "+", "-", "p", "esc", ".", "space"};
   std::vector<std::string> frames;
   std::stringstream items(script);
   std::string item;
@@ -62,7 +62,8 @@ std::vector<std::string> parse_key_script(const std::string& script) {
     }
     for (char& c : key) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (!known.count(key))
-      throw Failure{kUsage, "--keys: unknown key '" + key + "' (w a s d q e 1-4 + - p esc .)"};
+      throw Failure{kUsage,
+                    "--keys: unknown key '" + key + "' (w a s d q e 1-4 + - p esc space .)"};
     frames.insert(frames.end(), std::size_t(repeat), key == "." ? std::string() : key);
   }
   return frames;
@@ -126,12 +127,12 @@ Options parse_options(int argc, char** argv) {
   app.add_option("--time", o.time, "Pose glTF animations at T seconds")->capture_default_str();
   app.add_flag("--window", o.window,
                "Open a window: WASD/QE fly, drag to look, 1-4 geometry, +/- radius, "
-               "P screenshot (to -o), Esc quits");
+               "P screenshot (to -o), space pauses animations (they play from --time), Esc quits");
   app.add_option("--exit-after", o.exit_after, "With --window: close after N frames");
   std::string keys;
   app.add_option("--keys", keys,
                  "With --window: scripted key presses, one a frame, e.g. 'w*10,2,p': "
-                 "w a s d q e (held for the frame), 1-4, +, -, p, esc, '.' (no key); "
+                 "w a s d q e (held for the frame), 1-4, +, -, p, esc, space, '.' (no key); "
                  "KEY*N repeats it N frames; moves then use a fixed 1/30 s step");
   app.add_flag("-q,--quiet", o.quiet, "No warnings and no informational lines");
   try {

@@ -37,6 +37,8 @@ struct State {
   double mouse_x = 0, mouse_y = 0;
   int screenshots = 0;
   bool measure_exposure = true;  // auto exposure: measured on the first frame and after a switch
+  double time = 0;               // the animations' time, seconds (from --time)
+  bool playing = true;           // space pauses and resumes
 };
 
 // A --keys name as a GLFW key; GLFW_KEY_UNKNOWN for "" (a frame without a key).
@@ -46,6 +48,7 @@ int glfw_key(const std::string& name) {
   if (name == "+") return GLFW_KEY_EQUAL;
   if (name == "-") return GLFW_KEY_MINUS;
   if (name == "esc") return GLFW_KEY_ESCAPE;
+  if (name == "space") return GLFW_KEY_SPACE;
   return GLFW_KEY_UNKNOWN;
 }
 
@@ -73,7 +76,7 @@ void switch_geometry(State& st, const Options& o, Geometry g, double R, const Wa
     return;
   }
   st.renderer = std::make_unique<Renderer>(st.scene, warn);
-  st.posed = pose_scene(st.scene, o.time, warn);
+  st.posed = pose_scene(st.scene, st.time, warn);
   st.bounds = scene_bounds(st.scene, st.posed);
   const double yfov = st.view.yfov;
   st.view = look_at_view(st.posed, eye_src, ahead_src, Vec3{0, 1, 0}, yfov, st.bounds);
@@ -128,6 +131,7 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
     st.source = scene;
     st.scene = std::move(scene);
     st.renderer = std::make_unique<Renderer>(st.scene, warn);
+    st.time = o.time;
     st.posed = pose_scene(st.scene, o.time, warn);
     st.bounds = scene_bounds(st.scene, st.posed);
     st.view = choose_view(o, st.scene, st.posed, st.bounds);
@@ -210,6 +214,12 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
       if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT))
         switch_geometry(st, o, st.geometry, st.radius / 1.25, warn);
       if (pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
+      // Animations play (nodes, skins, morph weights); space pauses them.
+      if (pressed(GLFW_KEY_SPACE)) st.playing = !st.playing;
+      if (st.playing && !st.scene.document.animations.empty()) {
+        st.time += dt;
+        st.posed = pose_scene(st.scene, st.time, {});
+      }
 
       int fw = 0, fh = 0;
       glfwGetFramebufferSize(window, &fw, &fh);
