@@ -182,11 +182,24 @@ TEST(ConvertAnimated, MorphTargetsAtWeightOneAreThePortOfTheTarget) {
       const CheckResult check = check_converted(s, 0.01);
       for (const auto& f : check.failures) ADD_FAILURE() << geometry_name(g) << ": " << f;
       std::size_t with_deltas = 0;
+      double worst_pose = 0;  // the tolerance holds at every target at weight 1 (section 6)
       for (const auto& p : s.document.meshes[0].primitives) {
         ASSERT_EQ(p.targets.size(), std::size_t(kMorphTargets));
-        for (const auto& t : p.targets)
+        const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
+        const std::vector<std::uint32_t> idx = s.accessor(p.indices).to_indices();
+        for (const auto& t : p.targets) {
           with_deltas += t.count("_POSITION4D") && t.count("_NORMAL4D");
+          const AccessorData& d = s.accessor(t.at("POSITION"));
+          auto x = [&](std::uint32_t v) {
+            return Vec3{P.get(v, 0) + d.get(v, 0), P.get(v, 1) + d.get(v, 1),
+                        P.get(v, 2) + d.get(v, 2)};
+          };
+          for (std::size_t k = 0; k + 2 < idx.size(); k += 3)
+            worst_pose = std::max(
+                worst_pose, triangle_deviation(g, 6, x(idx[k]), x(idx[k + 1]), x(idx[k + 2])) * 6);
+        }
       }
+      EXPECT_LE(worst_pose, 0.01 * (1 + 1e-6)) << geometry_name(g);
       EXPECT_EQ(with_deltas, std::size_t(3 * kMorphTargets));
       EXPECT_EQ(s.document.extensions.at(std::string(curved_space::kExtension))
                     .Get("version")

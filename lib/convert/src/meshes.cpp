@@ -80,6 +80,18 @@ class UnitConverter {
   int bake(int acc, Role role, int base, const std::string& where);
   void repair_directions(tinygltf::Primitive& p, const std::string& where);
   void refine_triangles_of_unit();
+  void refine_morph_targets_of_unit();
+  // The refiner's limits for this conversion, with `reserved` triangles counted elsewhere.
+  RefineParams refine_params(std::size_t reserved) const {
+    RefineParams params;
+    params.geometry = c_.g;
+    params.radius = c_.radius;
+    params.tolerance = c_.tolerance;
+    params.max_edge = c_.max_edge;
+    params.max_triangles =
+        c_.options.max_triangles > reserved ? c_.options.max_triangles - reserved : 0;
+    return params;
+  }
   void refine_lines_of(std::size_t prim);
   void certify(std::size_t prim);
   void rebuild(std::size_t prim, std::span<const std::uint32_t> kept,
@@ -252,6 +264,7 @@ void UnitConverter::run() {
     repair_directions(p, where);
   }
   refine_triangles_of_unit();
+  refine_morph_targets_of_unit();
   for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
     const int mode = mode_of(mesh.primitives[pi]);
     if (active_[pi] && (mode == TINYGLTF_MODE_LINE || mode == TINYGLTF_MODE_LINE_LOOP ||
@@ -390,14 +403,7 @@ void UnitConverter::refine_triangles_of_unit() {
   }
   std::vector<Patch> patches;
   for (const Input& in : inputs) patches.push_back({in.positions, in.indices});
-  RefineParams params;
-  params.geometry = c_.g;
-  params.radius = c_.radius;
-  params.tolerance = c_.tolerance;
-  params.max_edge = c_.max_edge;
-  const std::size_t reserved = c_.committed_triangles + c_.pending_triangles;
-  params.max_triangles =
-      c_.options.max_triangles > reserved ? c_.options.max_triangles - reserved : 0;
+  const RefineParams params = refine_params(c_.committed_triangles + c_.pending_triangles);
   RefineResult r;
   try {
     r = refine_triangles(patches, params, c_.refine);
@@ -426,6 +432,82 @@ void UnitConverter::refine_triangles_of_unit() {
     rebuild(inputs[k].prim, inputs[k].kept, rp.new_vertices, rp.new_positions,
             std::move(rp.indices));
     rp = {};
+  }
+}
+
+// The tolerance at every morph target at weight 1 (docs/format.md, section 6): after the base
+// pose, each target's pose (POSITION + the target's POSITION delta) is refined in turn, all
+// triangle primitives of the unit together (shared edges split alike). A split vertex takes the
+// midpoint of its parents in both poses, as the refiner's recipe blends them, so the base pose
+// stays on its ideal surface and only gains splits.
+void UnitConverter::refine_morph_targets_of_unit() {
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
+  if (c_.refine == Refine::none || c_.g == Geometry::euclidean || !(c_.tolerance > 0)) return;
+  std::size_t targets = 0;
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi)
+    if (active_[pi] && mode_of(mesh.primitives[pi]) == TINYGLTF_MODE_TRIANGLES)
+      targets = std::max(targets, mesh.primitives[pi].targets.size());
+  for (std::size_t k = 0; k < targets; ++k) {
+    struct Input {
+      std::size_t prim;
+      std::vector<std::uint32_t> kept, indices;
+      std::vector<Vec3> base, posed;
+    };
+    std::vector<Input> inputs;
+    std::size_t triangles_before = 0;
+    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+      tinygltf::Primitive& p = mesh.primitives[pi];
+      if (!active_[pi] || mode_of(p) != TINYGLTF_MODE_TRIANGLES || k >= p.targets.size() ||
+          !p.targets[k].count("POSITION"))
+        continue;
+      const std::string where = prim_name(u_.mesh, pi);
+      const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+      const AccessorData& delta = c_.scene.accessor(p.targets[k].at("POSITION"));
+      if (delta.count != pos.count) continue;  // port_morph_targets names the mismatch
+      Input in;
+      in.prim = pi;
+      const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
+      std::vector<std::uint32_t> remap(pos.count, UINT32_MAX);
+      for (const std::uint32_t i : idx) remap[i] = 0;
+      for (std::uint32_t i = 0; i < pos.count; ++i)
+        if (remap[i] == 0) remap[i] = std::uint32_t(in.kept.size()), in.kept.push_back(i);
+      for (const std::uint32_t i : idx) in.indices.push_back(remap[i]);
+      for (const std::uint32_t v : in.kept) {
+        in.base.push_back(read_vec3(pos, v));
+        in.posed.push_back(canonical_zero(read_vec3(pos, v) + read_vec3(delta, v)));
+      }
+      triangles_before += idx.size() / 3;
+      inputs.push_back(std::move(in));
+    }
+    if (inputs.empty()) continue;
+    std::vector<Patch> patches;
+    for (const Input& in : inputs) patches.push_back({in.posed, in.indices});
+    const RefineParams params =
+        refine_params(c_.committed_triangles + c_.pending_triangles - triangles_before);
+    RefineResult r;
+    try {
+      r = refine_triangles(patches, params, c_.refine);
+    } catch (const Error& e) {
+      throw Error(
+          e.kind(),
+          {c_.file, "meshes[" + std::to_string(u_.mesh) + "] morph target " + std::to_string(k)},
+          e.what(), e.limit());
+    }
+    for (std::size_t j = 0; j < inputs.size(); ++j) {
+      RefinedPatch& rp = r.patches[j];
+      c_.committed_triangles += rp.indices.size() / 3;
+      c_.committed_triangles -= inputs[j].indices.size() / 3;
+      if (rp.new_vertices.empty()) continue;
+      // The base positions of the new vertices, by the same recipes.
+      std::vector<Vec3> base = inputs[j].base;
+      for (const VertexRecipe& v : rp.new_vertices)
+        base.push_back(
+            blend_position(base[v.parent[0]], base[v.parent[1]], base[v.parent[2]], v.w1, v.w2));
+      const std::span<const Vec3> new_base(base.data() + inputs[j].base.size(),
+                                           rp.new_vertices.size());
+      rebuild(inputs[j].prim, inputs[j].kept, rp.new_vertices, new_base, std::move(rp.indices));
+      rp = {};
+    }
   }
 }
 

@@ -143,6 +143,12 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
               "each morph target at weight 1 is the port of the fallback's target position and "
               "normal",
               tol * R, "source units");
+  // The declared tolerance at every morph target at weight 1: each triangle of the target pose,
+  // measured like the base pose (the drawn target is the port of the target within float).
+  Check poses("morph_tolerance",
+              "every triangle of every morph target at weight 1 deviates at most the declared "
+              "tolerance (the worst pose is named)",
+              root.tolerance.value_or(0), "source units");
   const Worlds rest = rest_worlds(doc);
   std::vector<std::vector<Mat4>> frames;
   for (const double t : keyframe_times(scene))
@@ -221,6 +227,27 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
             continue;
           }
           if (!d4 || d4->count != n || (dP && dP->count != n)) continue;
+          if (root.tolerance && dP && (p.mode == TINYGLTF_MODE_TRIANGLES || p.mode < 0)) {
+            std::vector<std::uint32_t> idx;
+            if (p.indices >= 0) {
+              idx = scene.accessor(p.indices).to_indices();
+            } else {
+              idx.resize(n);
+              for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
+            }
+            auto target_x = [&](std::uint32_t v) {
+              const Vec3 x = vec3_at(*P, v) + vec3_at(*dP, v);
+              return object ? x : (W * Vec4{x.x, x.y, x.z, 1}).xyz();
+            };
+            for (std::size_t tri = 0; tri + 2 < idx.size(); tri += 3) {
+              if (idx[tri] >= n || idx[tri + 1] >= n || idx[tri + 2] >= n) continue;
+              const double dev =
+                  R * triangle_deviation(g, R, target_x(idx[tri]), target_x(idx[tri + 1]),
+                                         target_x(idx[tri + 2]));
+              poses.record(dev, *root.tolerance * (1 + 1e-6),
+                           [&] { return at + ", triangle " + std::to_string(tri / 3); });
+            }
+          }
           for (std::size_t i = 0; i < n; ++i) {
             const Vec4 p4 = vec4_at(*P4, i), d = vec4_at(*d4, i);
             const double m = std::max(1.0, max_abs(p4));
@@ -301,7 +328,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
       }
     }
   }
-  return {isometries.finish(), bind.finish(), rigid.finish(), tangent.finish(), exact.finish()};
+  return {isometries.finish(), bind.finish(),  rigid.finish(),
+          tangent.finish(),    exact.finish(), poses.finish()};
 }
 
 }  // namespace curvify::inspect_detail

@@ -72,8 +72,8 @@ class Check {
 
 // The checks of docs/format.md sections 4.1 and 8.1 (curved skins and 4D morph targets), for a
 // file that has skins or morph targets (none otherwise): skin_isometries, skin_bind_pose,
-// skin_rigid_parts, morph_deltas_tangent, morph_targets_exact. `float_tolerance` as in
-// InspectOptions.
+// skin_rigid_parts, morph_deltas_tangent, morph_targets_exact, morph_tolerance. `float_tolerance`
+// as in InspectOptions.
 std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_space::Root& root,
                                            double float_tolerance);
 
