@@ -12,6 +12,7 @@
 
 #include "curvify/curved_space.h"
 #include "inspect_internal.h"
+#include "schema.h"
 
 namespace curvify {
 namespace {
@@ -106,6 +107,7 @@ class Inspector {
          {&attributes_, &isometries_, &node_rule_, &frames_, &manifold_, &normals_, &tangents_,
           &placement_, &normal_rule_, &tangent_rule_, &normal_direction_, &tolerance_})
       report_.checks.push_back(c->finish());
+    report_.checks.push_back(inspect_detail::check_extension_schema(doc_));
     if (options_.reference) {
       check_closed_meshes(*options_.reference);
       report_.checks.push_back(closed_.finish());

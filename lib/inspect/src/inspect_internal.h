@@ -45,21 +45,26 @@ class Check {
     result_.unit = std::move(unit);
   }
   // Records one element's error against its own allowance (the base limit scaled to the
-  // element's magnitude); the report keeps the largest error with its place and allowance.
+  // element's magnitude); the report keeps the largest error with its place and allowance,
+  // among the failing elements if there are any (allowances differ: a passing element may have
+  // the larger error, and "worst at" must point at what failed).
   void record(double error, double allowance, const std::function<std::string()>& where) {
     ++result_.checked;
-    if (!(error <= allowance)) ++result_.failures;  // NaN fails
+    const bool failed = !(error <= allowance);  // NaN fails
+    result_.failures += failed;
     const double e = std::isnan(error) ? std::numeric_limits<double>::infinity() : error;
-    if (e > result_.max_error) {
+    if ((failed && !worst_failed_) || (failed == worst_failed_ && e > result_.max_error)) {
       result_.max_error = e;
       result_.limit = allowance;
       result_.worst = where();
+      worst_failed_ = failed;
     }
   }
+  // An element that fails without an error to measure (e.g. a missing matrix).
   void fail(const std::string& where) {
     ++result_.checked;
     ++result_.failures;
-    if (result_.worst.empty()) result_.worst = where;
+    if (!worst_failed_) result_.worst = where, worst_failed_ = true;
   }
   InspectCheck finish() {
     result_.passed = result_.failures == 0;
@@ -68,6 +73,7 @@ class Check {
 
  private:
   InspectCheck result_;
+  bool worst_failed_ = false;  // result_.worst is a failing element
 };
 
 // The checks of docs/format.md sections 4.1 and 8.1 (curved skins and 4D morph targets), for a
