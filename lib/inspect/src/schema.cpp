@@ -126,7 +126,15 @@ InspectCheck check_extension_schema(const tinygltf::Model& document) {
       nlohmann::json attributes = nlohmann::json::object();
       for (const auto& [name, accessor] : prim.attributes) attributes[name] = accessor;
       check.validate("attributes", attributes, at + ".attributes");
+      for (std::size_t k = 0; k < prim.targets.size(); ++k) {  // version 3: 4D morph deltas
+        nlohmann::json target = nlohmann::json::object();
+        for (const auto& [name, accessor] : prim.targets[k]) target[name] = accessor;
+        check.validate("targetAttributes", target, at + ".targets[" + std::to_string(k) + "]");
+      }
     }
+  for (std::size_t s = 0; s < document.skins.size(); ++s)  // version 3: curved skins
+    if (const tinygltf::Value* v = extension_of(document.skins[s].extensions))
+      check.validate("skin", to_json(*v), "skins[" + std::to_string(s) + "]." + ext);
   return check.finish();
 }
 
