@@ -8,7 +8,10 @@ add_library(curvify_io
   src/gltf/container.cpp
   src/gltf/json_checks.cpp
   src/gltf/document.cpp
-  src/gltf_writer.cpp
+  src/gltf/write_gltf.cpp
+  src/gltf/write_layout.cpp
+  src/gltf/write_draco.cpp
+  src/gltf/write_json.cpp
   src/accessor_layout.cpp
   src/draco_codec.cpp
   src/draco_header.cpp
