@@ -4,7 +4,7 @@
 # scripts/fuzz.sh builds and runs them; docs/reliability.md explains how.
 find_package(nlohmann_json REQUIRED)
 
-set(CURVIFY_FUZZERS gltf glb obj mtl draco convert)
+set(CURVIFY_FUZZERS gltf glb obj mtl draco meshopt convert)
 foreach(name ${CURVIFY_FUZZERS})
   add_executable(curvify_fuzz_${name} ${name}_fuzzer.cpp)
   target_link_libraries(curvify_fuzz_${name} PRIVATE curvify::io nlohmann_json::nlohmann_json curvify_warnings)

@@ -164,4 +164,15 @@ inline void check_round_trip(const Scene& scene, const std::string& name,
   }
 }
 
+// fuzz/meshopt_fuzzer.cpp: a .glb of one indexed triangle primitive whose POSITION and index
+// views are EXT_meshopt_compression views of the given data (the uncompressed views in a
+// fallback buffer without data); `selector` picks the layout as the fuzzer's first byte does.
+// tests/reliability/hostile_meshopt_test.cpp builds its files with it too.
+struct MeshoptInput {
+  unsigned selector = 0;
+  std::size_t vertices = 0, triangles = 0;  // as declared (0 counts as 1)
+  std::vector<std::uint8_t> vertex_data, index_data;
+};
+std::vector<std::uint8_t> meshopt_glb(const MeshoptInput& in);
+
 }  // namespace curvify::fuzz

@@ -53,6 +53,7 @@ targets=(
   "obj     65536 obj"
   "mtl     16384 mtl"
   "draco   65536 -"
+  "meshopt 65536 -"
   "convert 16384 gltf"
 )
 

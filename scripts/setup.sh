@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev clang-format
   # geometry and glTF
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libtinygltf-dev libdraco-dev
-  nlohmann-json3-dev libstb-dev
+  nlohmann-json3-dev libstb-dev libmeshoptimizer-dev
   # images (OpenImageIO's CMake config needs OpenCV core)
   libopenimageio-dev libopencv-core-dev openimageio-tools
   # headless and windowed OpenGL

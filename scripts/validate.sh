@@ -16,18 +16,7 @@ if [ $# -eq 0 ]; then
   echo "usage: scripts/validate.sh FILE_OR_FOLDER..." >&2
   exit 2
 fi
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
-  echo "validate.sh: node and npm are needed (scripts/setup.sh installs them); validation skipped" >&2
-  exit 77
-fi
-if [ ! -f "$cache/node_modules/gltf-validator/package.json" ]; then
-  mkdir -p "$cache"
-  echo "validate.sh: installing gltf-validator@$version into $cache" >&2
-  # One install at a time in the cache (the benchmark installs there too).
-  if ! flock "$cache/.lock" npm install --prefix "$cache" --no-audit --no-fund --loglevel=error \
-         "gltf-validator@$version" >&2; then
-    echo "validate.sh: could not install gltf-validator (offline?); validation skipped" >&2
-    exit 77
-  fi
-fi
+# shellcheck source=npm-package.sh
+source "$repo/scripts/npm-package.sh"
+npm_package validate.sh gltf-validator "$version" "validation skipped"
 CURVIFY_NPM_CACHE="$cache" exec node "$repo/scripts/validate.mjs" "$@"

@@ -1,5 +1,6 @@
 find_package(CGAL REQUIRED)
 find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(curvify_io
@@ -8,6 +9,7 @@ add_library(curvify_io
   src/gltf/container.cpp
   src/gltf/json_checks.cpp
   src/gltf/document.cpp
+  src/gltf/meshopt_views.cpp
   src/gltf/write_gltf.cpp
   src/gltf/write_layout.cpp
   src/gltf/write_draco.cpp
@@ -33,4 +35,4 @@ target_include_directories(curvify_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 # line through curvify_tinygltf (lib/third_party/CMakeLists.txt), which puts it after ours;
 # its headers are in /usr/include.
 target_link_libraries(curvify_io PUBLIC curvify_scene PRIVATE CGAL::CGAL
-                      nlohmann_json::nlohmann_json curvify_warnings)
+                      meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json curvify_warnings)

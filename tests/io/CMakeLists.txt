@@ -43,3 +43,20 @@ endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/obj_tests.cmake")
   include(obj_tests.cmake)
 endif()
+
+# EXT_meshopt_compression on what gltfpack makes of the bundled data: the fixture makes the
+# files (tests/io/make_meshopt_inputs.sh; 77 = skipped without node/npm or offline), then the
+# tests read and convert them.
+add_executable(curvify_meshopt_tests meshopt_inputs_test.cpp)
+target_link_libraries(curvify_meshopt_tests PRIVATE curvify::io curvify::convert GTest::gtest_main
+                      curvify_warnings)
+set(CURVIFY_MESHOPT_INPUTS "${CMAKE_CURRENT_BINARY_DIR}/meshopt-inputs")
+add_test(NAME curvify_make_meshopt_inputs
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/make_meshopt_inputs.sh" "${CURVIFY_MESHOPT_INPUTS}")
+set_tests_properties(curvify_make_meshopt_inputs PROPERTIES FIXTURES_SETUP meshopt_inputs
+                     SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME curvify_meshopt_inputs
+         COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_if_present.sh" "${CURVIFY_MESHOPT_INPUTS}"
+                 $<TARGET_FILE:curvify_meshopt_tests>)
+set_tests_properties(curvify_meshopt_inputs PROPERTIES FIXTURES_REQUIRED meshopt_inputs
+                     SKIP_RETURN_CODE 77 ENVIRONMENT "CURVIFY_MESHOPT_INPUTS=${CURVIFY_MESHOPT_INPUTS}")

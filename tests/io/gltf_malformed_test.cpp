@@ -309,10 +309,16 @@ TEST_F(Malformed, GarbageDraco) {
                   "KHR_draco_mesh_compression: bufferView is missing or out of range");
 }
 
-TEST_F(Malformed, UnsupportedRequiredExtension) {
+// EXT_meshopt_compression was refused when required until the reader decoded it
+// (meshopt_views.cpp; tests/reliability/hostile_meshopt_test.cpp): now a file that requires it
+// reads, and the written document no longer names it.
+TEST_F(Malformed, RequiredMeshoptCompressionIsDecodedNotRefused) {
   json j = make_triangle();
-  j["extensionsRequired"] = {"EXT_meshopt_compression"};
-  EXPECT_CONTAINS(error_for(j), "extensionsRequired: EXT_meshopt_compression is not supported");
+  j["extensionsUsed"] = j["extensionsRequired"] = {"EXT_meshopt_compression"};
+  write_text(dir_ / "required.gltf", j.dump());
+  const Scene s = read_scene(dir_ / "required.gltf");
+  EXPECT_TRUE(s.document.extensionsRequired.empty());
+  EXPECT_TRUE(s.document.extensionsUsed.empty());
 }
 
 // Every prefix and many corrupted copies of a real GLB: each reads or fails with an Error.

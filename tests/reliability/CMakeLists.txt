@@ -1,6 +1,7 @@
 # Reliability: hostile and broken inputs, resource limits, every fuzzing finding as a
 # regression test (docs/reliability.md), and fault tests of the curvify command line.
 find_package(nlohmann_json REQUIRED)
+find_package(meshoptimizer REQUIRED)
 
 # The fuzzers' harnesses are compiled in (CURVIFY_FUZZ_IN_TESTS): findings_test.cpp runs every
 # committed input of inputs/<target>/ and fuzz/corpus/<target>/ through them, in every build.
@@ -9,12 +10,15 @@ curvify_add_test(NAME curvify_reliability_tests
   SOURCES
     hostile_gltf_test.cpp
     draco_header_test.cpp
+    hostile_meshopt_test.cpp
     hostile_obj_test.cpp
     hostile_convert_test.cpp
     findings_test.cpp
     ${fuzz_dir}/gltf_fuzzer.cpp ${fuzz_dir}/glb_fuzzer.cpp ${fuzz_dir}/obj_fuzzer.cpp
-    ${fuzz_dir}/mtl_fuzzer.cpp ${fuzz_dir}/draco_fuzzer.cpp ${fuzz_dir}/convert_fuzzer.cpp
-  LIBS curvify::io curvify::convert curvify::inspect nlohmann_json::nlohmann_json)
+    ${fuzz_dir}/mtl_fuzzer.cpp ${fuzz_dir}/draco_fuzzer.cpp ${fuzz_dir}/meshopt_fuzzer.cpp
+    ${fuzz_dir}/convert_fuzzer.cpp
+  LIBS curvify::io curvify::convert curvify::inspect nlohmann_json::nlohmann_json
+       meshoptimizer::meshoptimizer)
 target_compile_definitions(curvify_reliability_tests PRIVATE CURVIFY_FUZZ_IN_TESTS)
 target_include_directories(curvify_reliability_tests PRIVATE ${fuzz_dir} ${PROJECT_SOURCE_DIR}/lib/io/src
                                                      ${PROJECT_SOURCE_DIR}/tests/io)

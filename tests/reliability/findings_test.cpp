@@ -16,6 +16,7 @@ int glb_one(const std::uint8_t*, std::size_t);
 int obj_one(const std::uint8_t*, std::size_t);
 int mtl_one(const std::uint8_t*, std::size_t);
 int draco_one(const std::uint8_t*, std::size_t);
+int meshopt_one(const std::uint8_t*, std::size_t);
 int convert_one(const std::uint8_t*, std::size_t);
 }  // namespace curvify::fuzz
 
@@ -28,8 +29,9 @@ struct Target {
 };
 
 const Target kTargets[] = {
-    {"gltf", fuzz::gltf_one}, {"glb", fuzz::glb_one},     {"obj", fuzz::obj_one},
-    {"mtl", fuzz::mtl_one},   {"draco", fuzz::draco_one}, {"convert", fuzz::convert_one},
+    {"gltf", fuzz::gltf_one},       {"glb", fuzz::glb_one},     {"obj", fuzz::obj_one},
+    {"mtl", fuzz::mtl_one},         {"draco", fuzz::draco_one}, {"meshopt", fuzz::meshopt_one},
+    {"convert", fuzz::convert_one},
 };
 
 std::vector<fs::path> inputs_of(const std::string& target) {

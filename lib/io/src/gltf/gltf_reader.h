@@ -7,9 +7,9 @@
 //  1. the GLB container is checked (chunk lengths against the file size);
 //  2. the JSON is parsed with nlohmann and the parts that lead to reads are checked: integer
 //     fields, buffer sizes, buffer views against their buffers, URIs against the asset's
-//     folder. Every external file and data: URI is loaded by us, and the JSON handed to
-//     tinygltf names them by tokens that our file-system callbacks serve, so tinygltf
-//     itself never touches the file system;
+//     folder; meshopt-compressed buffer views are decoded into buffers of their own. Every external
+//     file and data: URI is loaded by us, and the JSON handed to tinygltf names them by tokens that
+//     our file-system callbacks serve, so tinygltf itself never touches the file system;
 //  3. tinygltf builds the document (all of glTF's object kinds, extensions, extras);
 //  4. every reference is checked (check_document), then every accessor against its buffer
 //     view, before any data is copied; then accessors are decoded into packed arrays,
@@ -102,6 +102,13 @@ class GltfReader {
   void prepare_buffers(json& root);
   void prepare_images(json& root);
   void detach_unviewed_indices(json& root);
+  // EXT_/KHR_meshopt_compression (meshopt_views.cpp).
+  bool is_meshopt_fallback(const json& buffer) const;
+  void decode_meshopt_views(json& root);
+  std::vector<std::uint8_t> decode_meshopt_view(const json& view, const json& ext,
+                                                const std::string& where);
+  void check_meshopt_filter(const std::string& filter, const std::string& mode,
+                            std::uint64_t stride, const std::string& where) const;
 
   // 3. tinygltf builds the document and 4. checks and decoding on it (document.cpp).
   void load_document(const json& root, tinygltf::Model& model);
@@ -134,7 +141,8 @@ class GltfReader {
   bool has_bin_ = false;
   std::uint64_t bin_offset_ = 0;
   std::uint64_t bin_length_ = 0;
-  std::set<std::size_t> draco_accessors_;  // filled from Draco data, not from buffer views
+  std::set<std::size_t> fallback_buffers_;  // meshopt fallback buffers: never read
+  std::set<std::size_t> draco_accessors_;   // filled from Draco data, not from buffer views
   std::vector<std::pair<std::size_t, std::size_t>> draco_primitives_;
 };
 

@@ -23,10 +23,6 @@ void GltfReader::check_version(const json& root) const {
     fail("asset", "missing or without a version string (not a glTF 2.0 file?)");
   const std::string version = root["asset"]["version"];
   if (version.rfind("2.", 0) != 0) fail("asset.version", "'" + version + "' is not glTF 2.x");
-  if (root.contains("extensionsRequired") && root["extensionsRequired"].is_array())
-    for (const auto& name : root["extensionsRequired"])
-      if (name == "EXT_meshopt_compression" || name == "KHR_meshopt_compression")
-        fail("extensionsRequired", name.get<std::string>() + " is not supported");
 }
 
 // The integer-valued properties that index arrays or size reads: they must be non-negative
@@ -232,7 +228,9 @@ void GltfReader::prepare_buffers(json& root) {
                                   std::to_string(options_.max_bytes));
     lengths.push_back(length);
     std::span<const std::uint8_t> bytes;
-    if (!b.contains("uri")) {
+    if (is_meshopt_fallback(b)) {
+      fallback_buffers_.insert(i);  // not read: its views are decoded (meshopt_views.cpp)
+    } else if (!b.contains("uri")) {
       if (!glb_ || i != 0) fail(where, "has no uri (only the first buffer of a .glb may lack one)");
       if (!has_bin_) fail(where, "refers to the GLB's BIN chunk, but the file has none");
       if (length > bin_length_)
@@ -269,7 +267,7 @@ void GltfReader::prepare_buffers(json& root) {
         bytes = bytes.first(std::size_t(length));
       }
     }
-    if (b.contains("uri")) charge_external(length, where);
+    if (b.contains("uri") && !fallback_buffers_.count(i)) charge_external(length, where);
     buffers_.push_back(bytes);
   }
   if (!root.contains("bufferViews")) return;

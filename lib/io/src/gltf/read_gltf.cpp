@@ -22,6 +22,7 @@ Scene GltfReader::read() {
   check_version(root);
   check_integers(root);
   prepare_buffers(root);
+  decode_meshopt_views(root);
   prepare_images(root);
   detach_unviewed_indices(root);
 
@@ -66,6 +67,8 @@ Scene GltfReader::read() {
   }
   for (auto* list : {&m.extensionsUsed, &m.extensionsRequired}) {
     remove_extension(*list, "KHR_draco_mesh_compression");
+    remove_extension(*list, "EXT_meshopt_compression");
+    remove_extension(*list, "KHR_meshopt_compression");
     remove_extension(*list, "KHR_mesh_quantization");
   }
   dequantize(scene);
