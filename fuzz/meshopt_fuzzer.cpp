@@ -25,12 +25,10 @@ struct Layout {
 };
 
 const Layout kLayouts[] = {
-    {12, "NONE", 5126, false},          // float
-    {8, "NONE", 5123, false},           // KHR_mesh_quantization, integer (gltfpack's default)
-    {8, "OCTAHEDRAL", 5122, true},      // the filters on a VEC3 of 4 shorts a vertex
-    {8, "QUATERNION", 5122, true},
-    {12, "EXPONENTIAL", 5126, false},
-    {4, "OCTAHEDRAL", 5120, true},
+    {12, "NONE", 5126, false},      // float
+    {8, "NONE", 5123, false},       // KHR_mesh_quantization, integer (gltfpack's default)
+    {8, "OCTAHEDRAL", 5122, true},  // the filters on a VEC3 of 4 shorts a vertex
+    {8, "QUATERNION", 5122, true}, {12, "EXPONENTIAL", 5126, false}, {4, "OCTAHEDRAL", 5120, true},
 };
 const char* const kIndexModes[] = {"TRIANGLES", "INDICES"};
 
@@ -103,7 +101,8 @@ std::vector<std::uint8_t> meshopt_glb(const MeshoptInput& in) {
         {{"byteLength", (vertex_bytes + 3) / 4 * 4 + index_bytes},
          {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}}},
   };
-  if (in.index_data.empty()) doc["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["byteOffset"] = 0;
+  if (in.index_data.empty())
+    doc["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["byteOffset"] = 0;
   std::string text = doc.dump();
   while (text.size() % 4) text.push_back(' ');
   bin.resize((bin.size() + 3) / 4 * 4, 0);
@@ -126,8 +125,8 @@ int meshopt_one(const std::uint8_t* data, std::size_t size) {
   in.selector = data[0];
   in.vertices = std::size_t(data[1]) | std::size_t(data[2]) << 8;
   in.triangles = std::size_t(data[3]) | std::size_t(data[4]) << 8;
-  const std::size_t split = std::min<std::size_t>(std::size_t(data[5]) | std::size_t(data[6]) << 8,
-                                                  size - 7);
+  const std::size_t split =
+      std::min<std::size_t>(std::size_t(data[5]) | std::size_t(data[6]) << 8, size - 7);
   in.vertex_data.assign(data + 7, data + 7 + split);
   in.index_data.assign(data + 7 + split, data + size);
   const std::vector<std::uint8_t> glb = meshopt_glb(in);

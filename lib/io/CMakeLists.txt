@@ -13,6 +13,7 @@ add_library(curvify_io
   src/gltf/write_gltf.cpp
   src/gltf/write_layout.cpp
   src/gltf/write_draco.cpp
+  src/gltf/write_meshopt.cpp
   src/gltf/write_json.cpp
   src/accessor_layout.cpp
   src/draco_codec.cpp

@@ -50,6 +50,8 @@ endif()
 add_executable(curvify_meshopt_tests meshopt_inputs_test.cpp)
 target_link_libraries(curvify_meshopt_tests PRIVATE curvify::io curvify::convert GTest::gtest_main
                       curvify_warnings)
+target_include_directories(curvify_meshopt_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+curvify_test_paths(curvify_meshopt_tests)
 set(CURVIFY_MESHOPT_INPUTS "${CMAKE_CURRENT_BINARY_DIR}/meshopt-inputs")
 add_test(NAME curvify_make_meshopt_inputs
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/make_meshopt_inputs.sh" "${CURVIFY_MESHOPT_INPUTS}")

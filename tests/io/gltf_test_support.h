@@ -129,4 +129,40 @@ void append(std::vector<std::uint8_t>& out, std::initializer_list<T> values) {
   }
 }
 
+// The two scenes hold the same accessor data, except that triangle-list indices may differ by
+// a rotation of each triangle's vertices (meshopt's index codec rotates them, keeping the
+// winding).
+inline bool same_triangles(const std::vector<std::uint32_t>& a,
+                           const std::vector<std::uint32_t>& b) {
+  if (a.size() != b.size() || a.size() % 3 != 0) return false;
+  for (std::size_t t = 0; t < a.size(); t += 3) {
+    bool found = false;
+    for (int r = 0; r < 3 && !found; ++r)
+      found = a[t] == b[t + r] && a[t + 1] == b[t + (r + 1) % 3] && a[t + 2] == b[t + (r + 2) % 3];
+    if (!found) return false;
+  }
+  return true;
+}
+inline void expect_same_data(const fs::path& compressed, const fs::path& plain) {
+  SCOPED_TRACE(compressed.string() + " against " + plain.string());
+  const Scene a = read_scene(compressed), b = read_scene(plain);
+  ASSERT_EQ(a.data.size(), b.data.size());
+  ASSERT_EQ(a.document.meshes.size(), b.document.meshes.size());
+  std::vector<bool> triangles(a.data.size(), false);
+  for (const auto& mesh : a.document.meshes)
+    for (const auto& p : mesh.primitives)
+      if (p.indices >= 0 && p.mode == TINYGLTF_MODE_TRIANGLES)
+        triangles[std::size_t(p.indices)] = true;
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    SCOPED_TRACE("accessors[" + std::to_string(i) + "]");
+    EXPECT_EQ(a.data[i].count, b.data[i].count);
+    EXPECT_EQ(a.data[i].type, b.data[i].type);
+    EXPECT_EQ(a.data[i].component_type, b.data[i].component_type);
+    if (triangles[i])
+      EXPECT_TRUE(same_triangles(a.data[i].to_indices(), b.data[i].to_indices()));
+    else
+      EXPECT_TRUE(a.data[i].bytes == b.data[i].bytes);
+  }
+}
+
 }  // namespace curvify::gltf_test

@@ -18,11 +18,13 @@
 
 #include "curvify/convert.h"
 #include "curvify/io.h"
+#include "gltf_test_support.h"
 
 namespace curvify {
 namespace {
 
 namespace fs = std::filesystem;
+using gltf_test::expect_same_data;
 
 struct P4 {
   double x, y, z, w;
@@ -47,46 +49,6 @@ class MeshoptInputs : public ::testing::Test {
       GTEST_SKIP() << "CURVIFY_MESHOPT_INPUTS is not a folder (make_meshopt_inputs.sh skipped)";
   }
 };
-
-// The accessors that are triangle-list indices.
-std::vector<bool> triangle_indices(const Scene& s) {
-  std::vector<bool> out(s.data.size(), false);
-  for (const auto& mesh : s.document.meshes)
-    for (const auto& p : mesh.primitives)
-      if (p.indices >= 0 && p.mode == TINYGLTF_MODE_TRIANGLES) out[std::size_t(p.indices)] = true;
-  return out;
-}
-
-// Triangles equal up to a rotation of their vertices.
-bool same_triangles(const std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t t = 0; t + 2 < a.size(); t += 3) {
-    bool found = false;
-    for (int r = 0; r < 3 && !found; ++r)
-      found = a[t] == b[t + r] && a[t + 1] == b[t + (r + 1) % 3] && a[t + 2] == b[t + (r + 2) % 3];
-    if (!found) return false;
-  }
-  return true;
-}
-
-void expect_same_data(const fs::path& compressed, const fs::path& plain) {
-  SCOPED_TRACE(compressed.string() + " against " + plain.string());
-  const Scene a = read_scene(compressed);
-  const Scene b = read_scene(plain);
-  ASSERT_EQ(a.data.size(), b.data.size());
-  ASSERT_EQ(a.document.meshes.size(), b.document.meshes.size());
-  const std::vector<bool> indices = triangle_indices(a);
-  for (std::size_t i = 0; i < a.data.size(); ++i) {
-    SCOPED_TRACE("accessors[" + std::to_string(i) + "]");
-    EXPECT_EQ(a.data[i].count, b.data[i].count);
-    EXPECT_EQ(a.data[i].type, b.data[i].type);
-    EXPECT_EQ(a.data[i].component_type, b.data[i].component_type);
-    if (indices[i])
-      EXPECT_TRUE(same_triangles(a.data[i].to_indices(), b.data[i].to_indices()));
-    else
-      EXPECT_TRUE(a.data[i].bytes == b.data[i].bytes);
-  }
-}
 
 TEST_F(MeshoptInputs, LosslessModesDecodeToTheUncompressedData) {
   for (const std::string& m : models()) {

@@ -1,4 +1,5 @@
-// Writes every sample model as .glb, as .gltf (+ .bin + images) and as Draco-compressed .glb
+// Writes every sample model as .glb, as .gltf (+ .bin + images), as Draco-compressed .glb and
+// as meshopt-compressed .glb and .gltf
 // into OUT, for scripts/validate.sh to check. Usage: curvify_write_samples ASSETS OUT.
 // OUT is emptied first, so that a later test never validates what an earlier run left.
 // Exit codes: 0 written, 1 a read or write failed or ASSETS holds no model, 2 usage.
@@ -45,6 +46,10 @@ int main(int argc, char** argv) {
       curvify::WriteOptions draco;
       draco.draco.enabled = true;
       curvify::write_scene(scene, folder / (stem + "-draco.glb"), draco);
+      curvify::WriteOptions meshopt;
+      meshopt.meshopt.enabled = true;
+      curvify::write_scene(scene, folder / (stem + "-meshopt.glb"), meshopt);
+      curvify::write_scene(scene, folder / stem / (stem + "-meshopt.gltf"), meshopt);
     } catch (const std::exception& e) {
       std::cerr << e.what() << "\n";
       ++failures;

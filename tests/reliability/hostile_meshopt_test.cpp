@@ -19,8 +19,8 @@ fuzz::MeshoptInput triangle_input() {
   in.vertices = 3;
   in.triangles = 1;
   in.vertex_data.resize(meshopt_encodeVertexBufferBound(3, 12));
-  in.vertex_data.resize(meshopt_encodeVertexBuffer(in.vertex_data.data(), in.vertex_data.size(),
-                                                   positions, 3, 12));
+  in.vertex_data.resize(
+      meshopt_encodeVertexBuffer(in.vertex_data.data(), in.vertex_data.size(), positions, 3, 12));
   in.index_data.resize(meshopt_encodeIndexBufferBound(3, 3));
   in.index_data.resize(
       meshopt_encodeIndexBuffer(in.index_data.data(), in.index_data.size(), indices, 3));
@@ -72,8 +72,7 @@ TEST_F(HostileMeshopt, TheUnbrokenFileReads) {
   std::memcpy(&x1, s.data[0].bytes.data() + 12, 4);
   EXPECT_EQ(x1, 1.0f);
   EXPECT_TRUE(s.document.extensionsRequired.empty() ||
-              std::find(s.document.extensionsRequired.begin(),
-                        s.document.extensionsRequired.end(),
+              std::find(s.document.extensionsRequired.begin(), s.document.extensionsRequired.end(),
                         "EXT_meshopt_compression") == s.document.extensionsRequired.end());
 }
 
@@ -95,22 +94,23 @@ TEST_F(HostileMeshopt, DecodedSizesOverTheBudgetAreRefusedBeforeDecoding) {
   const fs::path file = dir_ / "one.glb";
   write_bytes(file, glb);
   EXPECT_EQ(read_scene(file, budget).data[0].count, 65535u);  // one copy fits
-  const std::string e =
-      error_of(edited(glb,
-                      [](json& d) {
-                        d["bufferViews"].push_back(d["bufferViews"][0]);
-                        d["bufferViews"].push_back(d["bufferViews"][0]);
-                      }),
-               budget);
-  EXPECT_CONTAINS(e, "bufferViews[3].EXT_meshopt_compression: decoded data would exceed the "
-                     "limit of 2000000 bytes");
+  const std::string e = error_of(edited(glb,
+                                        [](json& d) {
+                                          d["bufferViews"].push_back(d["bufferViews"][0]);
+                                          d["bufferViews"].push_back(d["bufferViews"][0]);
+                                        }),
+                                 budget);
+  EXPECT_CONTAINS(e,
+                  "bufferViews[3].EXT_meshopt_compression: decoded data would exceed the "
+                  "limit of 2000000 bytes");
 }
 
 TEST_F(HostileMeshopt, DataThatDoesNotDecode) {
   fuzz::MeshoptInput in = triangle_input();
   in.vertex_data.resize(in.vertex_data.size() / 2);
-  EXPECT_CONTAINS(error_of(fuzz::meshopt_glb(in)), "bufferViews[0].EXT_meshopt_compression: the "
-                                                   "compressed data does not decode");
+  EXPECT_CONTAINS(error_of(fuzz::meshopt_glb(in)),
+                  "bufferViews[0].EXT_meshopt_compression: the "
+                  "compressed data does not decode");
   in = triangle_input();
   in.index_data.resize(2);
   EXPECT_CONTAINS(error_of(fuzz::meshopt_glb(in)), "bufferViews[1].EXT_meshopt_compression");
@@ -129,7 +129,8 @@ TEST_F(HostileMeshopt, PropertiesThatLie) {
     const char* message;
   };
   const std::vector<Case> cases = {
-      {[](json& d) { vertex_ext(d)["mode"] = "POINTS"; }, "is not ATTRIBUTES, TRIANGLES or INDICES"},
+      {[](json& d) { vertex_ext(d)["mode"] = "POINTS"; },
+       "is not ATTRIBUTES, TRIANGLES or INDICES"},
       {[](json& d) { vertex_ext(d)["filter"] = "COLOR"; }, "'COLOR' is not supported"},
       {[](json& d) { vertex_ext(d)["filter"] = "QUATERNION"; }, "is not 8 (filter QUATERNION)"},
       {[](json& d) { vertex_ext(d)["byteStride"] = 6; }, "is not a multiple of 4 in 4..256"},
@@ -142,7 +143,9 @@ TEST_F(HostileMeshopt, PropertiesThatLie) {
       {[](json& d) { vertex_ext(d) = 3; }, "is not a JSON object"},
       {[](json& d) { d["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["count"] = 4; },
        "is not a multiple of 3 (mode TRIANGLES)"},
-      {[](json& d) { d["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["filter"] = "EXPONENTIAL"; },
+      {[](json& d) {
+         d["bufferViews"][1]["extensions"]["EXT_meshopt_compression"]["filter"] = "EXPONENTIAL";
+       },
        "needs mode ATTRIBUTES"},
       {[](json& d) { d["bufferViews"][1].erase("extensions"); }, "a meshopt fallback buffer"},
       {[](json& d) {
@@ -165,8 +168,8 @@ TEST_F(HostileMeshopt, KhrMeshoptCompressionWithTheVersion0CodecReads) {
       v["extensions"].erase("EXT_meshopt_compression");
     }
     d["buffers"][1]["extensions"] = {{"KHR_meshopt_compression", {{"fallback", true}}}};
-    d["extensionsUsed"] = d["extensionsRequired"] = {"KHR_meshopt_compression",
-                                                     "KHR_mesh_quantization"};
+    d["extensionsUsed"] =
+        d["extensionsRequired"] = {"KHR_meshopt_compression", "KHR_mesh_quantization"};
   });
   const fs::path file = dir_ / "khr.glb";
   write_bytes(file, glb);

@@ -38,3 +38,11 @@ curvify_add_test(NAME curvify_draco_output_tests
   LIBS curvify_inspect curvify_io nlohmann_json::nlohmann_json)
 curvify_test_paths(curvify_draco_output_tests CURVIFY_TOOL=curvify)
 add_dependencies(curvify_draco_output_tests curvify)
+
+# curvify --meshopt: lossless EXT_meshopt_compression output, read back and inspected (docs/io.md).
+curvify_add_test(NAME curvify_meshopt_output_tests
+  SOURCES meshopt_output_test.cpp
+  LIBS curvify_inspect curvify_io nlohmann_json::nlohmann_json)
+curvify_test_paths(curvify_meshopt_output_tests CURVIFY_TOOL=curvify)
+target_include_directories(curvify_meshopt_output_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/io)
+add_dependencies(curvify_meshopt_output_tests curvify)

@@ -2,7 +2,6 @@
 // chosen for it, and the tool reads each file back to check), on the bundled samples in every
 // curved geometry and both placements; too coarse --draco-bits fail the file and remove it.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -12,35 +11,16 @@
 
 #include "curvify/inspect.h"
 #include "curvify/io.h"
-#include "test_paths.h"
+#include "tool_run.h"
 
 namespace curvify {
 namespace {
 
 namespace fs = std::filesystem;
+using tool_test::run;
+using tool_test::text_of;
 
-int run(const std::string& args, const fs::path& log) {
-  const std::string command =
-      "'" + std::string(CURVIFY_TOOL) + "' " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-class DracoOutput : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("curvify-draco-" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-  const fs::path samples_ = fs::path(CURVIFY_SOURCE_DIR) / "samples";
-};
+using DracoOutput = tool_test::SampleOutputTest;
 
 TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
   std::size_t files = 0;

@@ -200,7 +200,7 @@ struct Record {
   std::size_t triangles_in = 0, triangles_out = 0, vertices_in = 0, vertices_out = 0;
   std::size_t warnings = 0, peak_memory = 0;
   std::optional<double> max_deviation;
-  std::optional<double> placement_error;  // checked on the written file (--draco)
+  std::optional<double> placement_error;  // checked on the written file (--draco, --meshopt)
   double seconds = 0, radius = 0;
 };
 
@@ -266,10 +266,10 @@ Scene read_input(const BatchOptions& o, const Job& job, const WarningSink& warn)
   return read_scene(job.input, read);
 }
 
-// A quantized (Draco) file is read back and inspected as a pipeline's gate would: it must pass
-// every check of docs/format.md (the default quantization bits are chosen so that it does;
-// --draco-bits may ask for fewer). Returns the largest placement error (source units); a file
-// that fails is removed and the job fails, naming the check.
+// A compressed file is read back and inspected as a pipeline's gate would: it must pass every
+// check of docs/format.md (Draco: the default quantization bits are chosen so that it does;
+// --draco-bits may ask for fewer; meshopt is lossless). Returns the largest placement error
+// (source units); a file that fails is removed and the job fails, naming the check.
 double check_compressed_output(const BatchOptions& o, const Job& job) {
   const Scene back = read_scene(job.output, o.read);
   const InspectReport report = inspect_scene(back);
@@ -283,6 +283,9 @@ double check_compressed_output(const BatchOptions& o, const Job& job) {
     char what[160];
     std::snprintf(what, sizeof what, "%s: %g > %g %s at %s", c.name.c_str(), c.max_error, c.limit,
                   c.unit.c_str(), c.worst.c_str());
+    if (o.write.meshopt.enabled)
+      throw Error(job.input.string() + ": its meshopt-compressed output " + job.output.string() +
+                  " fails curvify-inspect (" + what + "; the output is removed)");
     throw Error(job.input.string() + ": its Draco-compressed output " + job.output.string() +
                 " fails curvify-inspect (" + what +
                 "): the quantization is too coarse; raise "
@@ -324,7 +327,8 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
     WriteOptions write = o.write;
     write.warn = warn;
     write_scene(scene, job.output, write);
-    if (write.draco.enabled) r.placement_error = check_compressed_output(o, job);
+    if (write.draco.enabled || write.meshopt.enabled)
+      r.placement_error = check_compressed_output(o, job);
     r.status = "ok";
     r.triangles_in = report.triangles_in;
     r.triangles_out = report.triangles_out;

@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   std::size_t max_triangles = ConvertOptions{}.max_triangles;
   std::string max_memory = "4G";
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  bool draco = false, quiet = false, verbose = false, external = false;
+  bool draco = false, meshopt = false, quiet = false, verbose = false, external = false;
 
   app.add_option("inputs", inputs,
                  "Input .gltf, .glb, .obj files or folders (searched "
@@ -149,6 +149,9 @@ int main(int argc, char** argv) {
          "curvify-inspect's float limits); defaults position=auto,normal=auto,texcoord=12,"
          "color=8,4d=auto")
       ->needs(draco_opt);
+  app.add_flag("--meshopt", meshopt,
+               "Compress buffer views with EXT_meshopt_compression (lossless; instead of --draco)")
+      ->excludes(draco_opt);
   app.add_option("-j,--jobs", jobs, "Files converted in parallel")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -204,6 +207,7 @@ int main(int argc, char** argv) {
       throw UsageError("--tolerance and --max-edge have no effect with --refine none");
     o.read.allow_external_uris = external;
     o.write.draco.enabled = draco;
+    o.write.meshopt.enabled = meshopt;
     if (!draco_bits.empty()) parse_draco_bits(draco_bits, o.write.draco);
     o.jobs = jobs;
     if (!shard.empty()) {

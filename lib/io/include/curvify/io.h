@@ -55,9 +55,19 @@ struct DracoOptions {
   int speed = 5;                 // Draco encoder speed 0 (slow, small) .. 10 (fast)
 };
 
+// EXT_meshopt_compression on write (off by default; an alternative to Draco, never both).
+// Lossless: every bufferView of accessor data whose element is a multiple of 4 bytes goes
+// through meshoptimizer's vertex codec without filters (so the 4D attributes stay exact
+// floats), index views through its index codec (which may rotate a triangle's vertices,
+// keeping its winding); the uncompressed views lie in a fallback buffer without data.
+struct MeshoptOptions {
+  bool enabled = false;
+};
+
 // How write_scene lays out its output.
 struct WriteOptions {
   DracoOptions draco;
+  MeshoptOptions meshopt;
   bool pretty_json = true;  // .gltf only; .glb JSON is compact
   WarningSink warn;
 };

@@ -1,14 +1,16 @@
 // The glTF writer's internal header: the GltfWriter class, whose work is split by stage over
 // write_gltf.cpp (the order of the stages and the files), write_layout.cpp (the buffer: views,
-// accessors, images), write_draco.cpp (Draco-compressed primitives) and write_json.cpp (the
-// JSON document).
+// accessors, images), write_draco.cpp (Draco-compressed primitives), write_meshopt.cpp
+// (EXT_meshopt_compression) and write_json.cpp (the JSON document).
 //
 // Layout: one buffer; one bufferView per accessor, in accessor order, each starting on a
 // 4-byte boundary, with `target` set for vertex attributes and indices; vertex elements
 // whose size is not a multiple of 4 get a padded byteStride (glTF 2.0, 3.6.2.4); then the
-// Draco blobs, then (for .glb) the images. Indices use UNSIGNED_SHORT when every value is
-// below 65535, else UNSIGNED_INT (never UNSIGNED_BYTE: WebGPU and several engines cannot
-// draw it, and the 2 bytes it saves per index rarely matter). Every accessor gets min/max.
+// Draco blobs, then (for .glb) the images. With meshopt, the compressed views' bytes take
+// their places in that buffer and the views themselves index a fallback buffer (buffers[1]).
+// Indices use UNSIGNED_SHORT when every value is below 65535, else UNSIGNED_INT (never
+// UNSIGNED_BYTE: WebGPU and several engines cannot draw it, and the 2 bytes it saves per index
+// rarely matter). Every accessor gets min/max.
 //
 // The JSON comes from tinygltf's serializer; we then add what it leaves out (the buffer,
 // accessor extensions, sampler names, skin extras, ...) and put back the original text of
@@ -70,8 +72,10 @@ class GltfWriter {
   void analyse_usage();
   void lay_out_accessors();
   void lay_out_images();
-  // Draco (write_draco.cpp).
+  // Draco (write_draco.cpp) and meshopt (write_meshopt.cpp).
   void compress_with_draco();
+  void compress_with_meshopt();
+  bool compress_view(std::size_t view, std::size_t accessor);
   // The JSON (write_json.cpp).
   json serialize();
   void put_back_object_extras(json& j) const;
@@ -97,6 +101,10 @@ class GltfWriter {
   std::size_t bin_size_ = 0;
   std::vector<std::string> image_files_;  // .gltf: file name per image ("" = keep uri)
   bool used_draco_ = false;
+  // meshopt: per bufferView its EXT_meshopt_compression object (null: not compressed), and
+  // the size of the fallback buffer (buffers[1]) that the compressed views' byteOffsets index.
+  std::vector<json> meshopt_views_;
+  std::size_t fallback_size_ = 0;
 };
 
 }  // namespace curvify::io::gltf

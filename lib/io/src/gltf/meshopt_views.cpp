@@ -97,7 +97,7 @@ std::vector<std::uint8_t> GltfReader::decode_meshopt_view(const json& view, cons
                     " bytes)");
   auto text = [&](const char* key, const char* otherwise) {
     return ext.contains(key) && ext[key].is_string() ? ext[key].get<std::string>()
-                                                      : std::string(otherwise);
+                                                     : std::string(otherwise);
   };
   const std::string mode = text("mode", "");
   const std::string filter = text("filter", "NONE");
@@ -139,8 +139,8 @@ std::vector<std::uint8_t> GltfReader::decode_meshopt_view(const json& view, cons
   else
     rc = meshopt_decodeIndexSequence(out.data(), count, stride, data, length);
   if (rc != 0)
-    fail(where, "the compressed data does not decode (libmeshoptimizer error " +
-                    std::to_string(rc) + ")");
+    fail(where,
+         "the compressed data does not decode (libmeshoptimizer error " + std::to_string(rc) + ")");
   if (filter == "OCTAHEDRAL") meshopt_decodeFilterOct(out.data(), count, stride);
   if (filter == "QUATERNION") meshopt_decodeFilterQuat(out.data(), count, stride);
   if (filter == "EXPONENTIAL") meshopt_decodeFilterExp(out.data(), count, stride);

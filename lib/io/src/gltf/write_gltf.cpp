@@ -34,17 +34,26 @@ void GltfWriter::write() {
     throw Error(what_ + ": cannot write '" + ext + "' files (use .glb or .gltf)");
   binary_ = ext == ".glb";
   check_scene(scene_, what_);
+  if (options_.draco.enabled && options_.meshopt.enabled)
+    throw Error(what_ + ": Draco and meshopt compression exclude each other (choose one)");
 
   out_ = copy_without_image_bytes(scene_.document);
   analyse_usage();
   compress_with_draco();
   lay_out_accessors();
   lay_out_images();
-  for (auto* list : {&out_.extensionsUsed, &out_.extensionsRequired})
-    list->erase(std::remove(list->begin(), list->end(), "KHR_draco_mesh_compression"), list->end());
+  compress_with_meshopt();
+  for (const char* name :
+       {"KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"})
+    for (auto* list : {&out_.extensionsUsed, &out_.extensionsRequired})
+      list->erase(std::remove(list->begin(), list->end(), name), list->end());
   if (used_draco_) {
     out_.extensionsUsed.push_back("KHR_draco_mesh_compression");
     out_.extensionsRequired.push_back("KHR_draco_mesh_compression");
+  }
+  if (fallback_size_ > 0) {
+    out_.extensionsUsed.push_back("EXT_meshopt_compression");
+    out_.extensionsRequired.push_back("EXT_meshopt_compression");
   }
 
   json j;

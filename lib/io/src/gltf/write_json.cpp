@@ -104,6 +104,13 @@ json GltfWriter::serialize() {
     if (!binary_) buffer["uri"] = io::encode_uri_file_name(file_.stem().string() + ".bin");
     j["buffers"] = json::array({buffer});
   }
+  if (fallback_size_ > 0) {
+    j["buffers"].push_back({{"byteLength", fallback_size_},
+                            {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+    for (std::size_t k = 0; k < meshopt_views_.size(); ++k)
+      if (!meshopt_views_[k].is_null())
+        j["bufferViews"][k]["extensions"]["EXT_meshopt_compression"] = meshopt_views_[k];
+  }
   put_back_object_extras(j);
   put_back_material_extras(j);
   put_back_root_extras(j);
