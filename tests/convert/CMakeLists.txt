@@ -7,7 +7,7 @@ curvify_add_test(NAME curvify_convert_tests
   LIBS curvify_convert_checks)
 
 curvify_add_test(NAME curvify_convert_assets_tests
-  SOURCES convert_assets_test.cpp
+  SOURCES convert_assets_test.cpp passthrough_test.cpp
   LIBS curvify_convert_checks curvify_io)
 # The asset invariants once more over ../shared/assets where it exists (label shared_assets).
 curvify_add_shared_assets_test(NAME shared_assets_convert COMMAND curvify_convert_assets_tests TIMEOUT 2400)

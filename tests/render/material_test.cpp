@@ -382,6 +382,60 @@ TEST_P(MaterialTest, OcclusionTextureDarkensOnlyTheAmbientTerm) {
             1e-3);
 }
 
+// A base colour texture the renderer cannot decode (only a KTX2 image, KHR_texture_basisu;
+// or a core source that is not an image) is drawn in the material's colour, with a warning
+// naming the texture or image; one that has only a WebP image (EXT_texture_webp) is drawn
+// from it.
+TEST_P(MaterialTest, UndecodableTexturesFallBackToTheColourWithAWarning) {
+  const Geometry g = GetParam();
+  tinygltf::Material m;
+  m.pbrMetallicRoughness.baseColorFactor = {0.8, 0.5, 0.3, 1};
+  Scene plain = lit_plane(g, m);
+  const Image expected = render(plain, Shading::lit, 0.5);
+  for (const bool ktx2_only : {true, false}) {
+    Scene s = lit_plane(g, m);
+    const int texture = add_constant_texture(s, 0, 255, 0);  // green, if it were drawn
+    tinygltf::Image& image = s.document.images.back();
+    if (ktx2_only) {
+      image.mimeType = "image/ktx2";
+      image.image.assign({0xAB, 'K', 'T', 'X', ' ', '2', '0', 0xBB, '\r', '\n', 0x1A, '\n'});
+      tinygltf::Value::Object basisu;
+      basisu["source"] = tinygltf::Value(int(s.document.images.size() - 1));
+      s.document.textures[std::size_t(texture)].extensions["KHR_texture_basisu"] =
+          tinygltf::Value(basisu);
+      s.document.textures[std::size_t(texture)].source = -1;
+    } else {
+      image.image.resize(16);  // a cut PNG
+    }
+    s.document.materials[0].pbrMetallicRoughness.baseColorTexture.index = texture;
+    std::vector<std::string> warnings;
+    const auto& root = s.document.extensions.at("CURVIFY_curved_space");
+    Renderer renderer(s, [&](const std::string& w) { warnings.push_back(w); });
+    RenderSettings rs = settings(Shading::lit);
+    rs.ambient = 0.5;
+    const Image got = renderer.render(
+        pose_scene(s), front_camera(*parse_geometry(root.Get("geometry").Get<std::string>())), rs);
+    EXPECT_LT(max_difference(got, expected), 1e-3) << (ktx2_only ? "KTX2" : "cut PNG");
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find(ktx2_only ? "textures[0] has no image curvify-view can decode"
+                                         : "images[0] cannot be decoded"),
+              std::string::npos)
+        << warnings[0];
+    EXPECT_NE(warnings[0].find("drawn untextured, in the material's colour"), std::string::npos)
+        << warnings[0];
+  }
+  // WebP only: drawn from the EXT_texture_webp image (a PNG's bytes here: OpenImageIO decodes
+  // by content), so the texture's green shows.
+  Scene s = lit_plane(g, m);
+  const int texture = add_constant_texture(s, 0, 255, 0);
+  tinygltf::Value::Object webp;
+  webp["source"] = tinygltf::Value(int(s.document.images.size() - 1));
+  s.document.textures[std::size_t(texture)].extensions["EXT_texture_webp"] = tinygltf::Value(webp);
+  s.document.textures[std::size_t(texture)].source = -1;
+  s.document.materials[0].pbrMetallicRoughness.baseColorTexture.index = texture;
+  EXPECT_GT(max_difference(render(s, Shading::lit, 0.5), expected), 0.05);
+}
+
 INSTANTIATE_TEST_SUITE_P(Geometries, MaterialTest,
                          ::testing::Values(Geometry::euclidean, Geometry::hyperbolic,
                                            Geometry::elliptic, Geometry::spherical),

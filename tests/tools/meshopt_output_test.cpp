@@ -20,9 +20,9 @@ namespace curvify {
 namespace {
 
 namespace fs = std::filesystem;
+using gltf_test::expect_same_data;
 using tool_test::run;
 using tool_test::text_of;
-using gltf_test::expect_same_data;
 
 using MeshoptOutput = tool_test::SampleOutputTest;
 
@@ -40,9 +40,9 @@ TEST_F(MeshoptOutput, EveryBundledSamplePassesTheInspectorAndReadsBackExactly) {
                     dir_ / "log.txt"),
                 0)
           << text_of(dir_ / "log.txt");
-      ASSERT_EQ(run("'" + samples_.string() + "' -o '" + plain.string() + "'" + common,
-                    dir_ / "log.txt"),
-                0)
+      ASSERT_EQ(
+          run("'" + samples_.string() + "' -o '" + plain.string() + "'" + common, dir_ / "log.txt"),
+          0)
           << text_of(dir_ / "log.txt");
       const auto j = nlohmann::json::parse(text_of(report));
       for (const auto& record : j["files"]) {
@@ -55,8 +55,7 @@ TEST_F(MeshoptOutput, EveryBundledSamplePassesTheInspectorAndReadsBackExactly) {
         EXPECT_LT(bytes.size(), fs::file_size(plain / file.filename()));
         expect_same_data(file, plain / file.filename());
         for (const InspectCheck& c : inspect_scene(read_scene(file)).checks)
-          EXPECT_TRUE(c.passed) << file << ": " << c.name << " " << c.max_error << " > "
-                                << c.limit;
+          EXPECT_TRUE(c.passed) << file << ": " << c.name << " " << c.max_error << " > " << c.limit;
         ++files;
       }
     }

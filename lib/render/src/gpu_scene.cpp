@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 
 namespace curvify {
 
@@ -180,6 +181,17 @@ GLuint make_sampler(const tinygltf::Sampler* s) {
   return id;
 }
 
+// The image a texture is drawn from: its core source, else the source of EXT_texture_webp
+// (OpenImageIO may decode WebP); -1 when neither (KTX2 images of KHR_texture_basisu are not
+// decoded here: a texture with only those is drawn untextured).
+int drawn_image(const tinygltf::Texture& t) {
+  if (t.source >= 0) return t.source;
+  const auto it = t.extensions.find("EXT_texture_webp");
+  if (it != t.extensions.end() && it->second.Get("source").IsInt())
+    return it->second.Get("source").Get<int>();
+  return -1;
+}
+
 }  // namespace
 
 GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
@@ -196,10 +208,16 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
   // The images materials use, each decoded once per colour space it is used in: base colour
   // and emission are sRGB, metallic-roughness, occlusion and normal maps are linear data.
   std::map<std::pair<int, bool>, bool> wanted;
+  std::set<int> undrawable;
   auto want = [&](const tinygltf::TextureInfo& info, bool srgb) {
     if (info.index >= 0 && info.index < int(doc.textures.size())) {
-      const int source = doc.textures[std::size_t(info.index)].source;
-      if (source >= 0 && source < int(doc.images.size())) wanted[{source, srgb}] = true;
+      const int source = drawn_image(doc.textures[std::size_t(info.index)]);
+      if (source >= 0 && source < int(doc.images.size()))
+        wanted[{source, srgb}] = true;
+      else if (undrawable.insert(info.index).second)
+        warning("textures[" + std::to_string(info.index) +
+                "] has no image curvify-view can decode (only KHR_texture_basisu's KTX2, or none); "
+                "drawn untextured, in the material's colour");
     }
   };
   auto as_info = [](int index, int tex_coord) {
@@ -224,7 +242,7 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       it = decoded.emplace(image, decode(doc.images[std::size_t(image)], why)).first;
       if (!it->second)
         warning("images[" + std::to_string(image) + "] cannot be decoded (" + why +
-                "); drawn untextured");
+                "); drawn untextured, in the material's colour");
     }
     if (!it->second) continue;
     const Pixels& px = *it->second;
@@ -244,7 +262,7 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
                      bool srgb, GpuTexture& out) {
     if (info.index < 0 || info.index >= int(doc.textures.size())) return;
     const tinygltf::Texture& t = doc.textures[std::size_t(info.index)];
-    const auto tex = textures_.find({t.source, srgb});
+    const auto tex = textures_.find({drawn_image(t), srgb});
     if (tex == textures_.end()) return;
     out.texture = tex->second;
     out.sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())

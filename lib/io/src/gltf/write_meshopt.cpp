@@ -79,10 +79,10 @@ bool GltfWriter::compress_view(std::size_t view, std::size_t accessor) {
     const std::size_t vertices = std::size_t(max) + 1;
     encoded.resize(triangles ? meshopt_encodeIndexBufferBound(count, vertices)
                              : meshopt_encodeIndexSequenceBound(count, vertices));
-    encoded.resize(triangles ? meshopt_encodeIndexBuffer(encoded.data(), encoded.size(),
-                                                         indices.data(), count)
-                             : meshopt_encodeIndexSequence(encoded.data(), encoded.size(),
-                                                           indices.data(), count));
+    encoded.resize(
+        triangles
+            ? meshopt_encodeIndexBuffer(encoded.data(), encoded.size(), indices.data(), count)
+            : meshopt_encodeIndexSequence(encoded.data(), encoded.size(), indices.data(), count));
   } else {
     if (stride % 4 != 0 || stride > 256) return false;
     encoded.resize(meshopt_encodeVertexBufferBound(count, stride));
