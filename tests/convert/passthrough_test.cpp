@@ -64,8 +64,8 @@ const json kTextures = json::parse(R"([
   {"extensions": {"EXT_texture_webp": {"source": 2}}}
 ])");
 const json kVariants = json::parse(R"({"variants": [{"name": "red"}, {"name": "flat"}]})");
-const json kMappings =
-    json::parse(R"({"mappings": [{"material": 1, "variants": [1]}, {"material": 0, "variants": [0]}]})");
+const json kMappings = json::parse(
+    R"({"mappings": [{"material": 1, "variants": [1]}, {"material": 0, "variants": [0]}]})");
 
 // The test file: its JSON and its buffer (in.bin beside it).
 std::pair<json, std::vector<std::uint8_t>> passthrough_gltf() {
@@ -173,8 +173,9 @@ TEST_F(Passthrough, ExtensionsAndUndecodedImagesSurviveAConversion) {
         EXPECT_EQ(p["extensions"]["KHR_materials_variants"], kMappings);
       for (const char* ext : {"KHR_texture_basisu", "EXT_texture_webp", "KHR_materials_clearcoat",
                               "KHR_materials_variants", "KHR_materials_unlit"})
-        EXPECT_NE(std::find(written["extensionsUsed"].begin(), written["extensionsUsed"].end(), ext),
-                  written["extensionsUsed"].end())
+        EXPECT_NE(
+            std::find(written["extensionsUsed"].begin(), written["extensionsUsed"].end(), ext),
+            written["extensionsUsed"].end())
             << ext;
       if (out.extension() == ".glb") {
         const std::string t = text_of(out);
