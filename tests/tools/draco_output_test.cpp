@@ -63,51 +63,15 @@ TEST_F(DracoOutput, EveryBundledSamplePassesTheInspector) {
       << "every .glb of samples/ (less its README)";
 }
 
-// The curated third-party models (tests/data: glTF sample assets of every variant, OBJ files),
-// every curved geometry; both placements, except under the sanitizers, where each geometry takes
-// one placement (alternating) to keep the suite's time: the sweep (tests/inspect/conformance.sh)
-// adds hyperbolic Draco output there too.
+// The curated third-party models (tests/data), every curved geometry; both placements, except
+// under the sanitizers, where each geometry takes one placement to keep the suite's time (the
+// sweep, tests/inspect/conformance.sh, adds hyperbolic Draco output there too).
 TEST_F(DracoOutput, EveryCuratedModelPassesTheInspector) {
-  const fs::path data = CURVIFY_TEST_DATA;
-  std::size_t models = 0;
-  for (const auto& e : fs::recursive_directory_iterator(data)) {
-    const std::string ext = e.path().extension().string();
-    models += e.is_regular_file() && (ext == ".gltf" || ext == ".glb" || ext == ".obj");
-  }
-  ASSERT_GT(models, 20u) << "the curated test data is missing from " << data;
 #ifdef CURVIFY_TEST_SANITIZED
-  const std::vector<std::pair<const char*, const char*>> runs = {
-      {"hyperbolic", "object"}, {"elliptic", "world"}, {"spherical", "object"}};
+  tool_test::convert_and_inspect_curated_data("--draco", tool_test::kOnePlacementEach, dir_);
 #else
-  std::vector<std::pair<const char*, const char*>> runs;
-  for (const char* geometry : {"hyperbolic", "elliptic", "spherical"})
-    for (const char* placement : {"object", "world"}) runs.emplace_back(geometry, placement);
+  tool_test::convert_and_inspect_curated_data("--draco", tool_test::kBothPlacements, dir_);
 #endif
-  for (const auto& [geometry, placement] : runs) {
-    SCOPED_TRACE(std::string(geometry) + " " + placement);
-    const fs::path out = dir_ / (std::string("data-") + geometry + "-" + placement);
-    const fs::path report = out.string() + ".json";
-    // Exit 0: every file converted, and its compressed output read back and inspected by the
-    // tool itself (it removes and fails a file that does not pass).
-    ASSERT_EQ(
-        run("'" + data.string() + "' -o '" + out.string() + "' --draco -q -j 2 -g " + geometry +
-                " --placement " + placement + " --report '" + report.string() + "'",
-            dir_ / "log.txt"),
-        0)
-        << text_of(dir_ / "log.txt");
-    const auto j = nlohmann::json::parse(text_of(report));
-    ASSERT_EQ(j["files"].size(), models);
-    // And here again, independently of the tool's own check.
-    for (const auto& record : j["files"]) {
-      ASSERT_EQ(record["status"], "ok") << record.dump();
-      const std::string output = record["output"].get<std::string>();
-      const InspectReport inspected = inspect_scene(read_scene(output));
-      for (const InspectCheck& c : inspected.checks)
-        EXPECT_TRUE(c.passed) << output << ": " << c.name << " " << c.max_error << " > " << c.limit
-                              << " at " << c.worst;
-    }
-    fs::remove_all(out);
-  }
 }
 
 TEST_F(DracoOutput, TooCoarseBitsFailTheFileAndRemoveIt) {

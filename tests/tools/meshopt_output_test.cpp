@@ -26,6 +26,12 @@ using tool_test::text_of;
 
 using MeshoptOutput = tool_test::SampleOutputTest;
 
+// The curated models too: lossless, so one placement a geometry covers what quantization would
+// make placement-dependent.
+TEST_F(MeshoptOutput, EveryCuratedModelPassesTheInspector) {
+  tool_test::convert_and_inspect_curated_data("--meshopt", tool_test::kOnePlacementEach, dir_);
+}
+
 TEST_F(MeshoptOutput, EveryBundledSamplePassesTheInspectorAndReadsBackExactly) {
   std::size_t files = 0;
   for (const char* geometry : {"hyperbolic", "elliptic", "spherical"})

@@ -297,6 +297,8 @@ sources.push({
 // (WaterBottle, elliptic: mean 2.6 there, 1.1 at exposure 1). Their auto exposures are checked
 // within 25%: the meter's 64 pixels see a few specular highlights of that detail, which move
 // the 95th percentile (WaterBottle, elliptic: 16.6 against 13.7).
+// Skinned models (Fox) are left out: their files are format version 3, which curvify-view poses
+// and the web viewer does not skin yet (it draws the stored pose; docs/web.md, "Not drawn").
 const MODEL_FLAGS = { samples: 1, exposure: 1 };
 const MODELS = [
   ['WaterBottle', 'WaterBottle/glTF-Draco/WaterBottle.gltf'],
@@ -304,7 +306,6 @@ const MODELS = [
   ['MultiUVTest', 'MultiUVTest/glTF-Binary/MultiUVTest.glb'],
   ['VertexColorTest', 'VertexColorTest/glTF-Binary/VertexColorTest.glb'],
   ['SimpleInstancing', 'SimpleInstancing/glTF-Binary/SimpleInstancing.glb'],
-  ['Fox', 'Fox/glTF-Binary/Fox.glb'],
   ['OrientationTest', 'OrientationTest/glTF-Binary/OrientationTest.glb'],
   [
     'MetalRoughSpheresNoTextures',
