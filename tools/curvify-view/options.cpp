@@ -69,6 +69,8 @@ std::vector<std::string> parse_key_script(const std::string& script) {
   return frames;
 }
 
+// Long by design: one declaration a command-line option, in --help's order (docs/viewer.md),
+// then their checks.
 Options parse_options(int argc, char** argv) {
   Options o;
   CLI::App app{

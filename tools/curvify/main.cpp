@@ -70,6 +70,8 @@ void parse_draco_bits(const std::string& spec, DracoOptions& draco) {
 
 }  // namespace
 
+// Long by design: one declaration a command-line option (the --help text and docs/cli.md read
+// alike in this order), then their checks; the work is in plan_jobs and run_batch.
 int main(int argc, char** argv) {
   block_stop_signals();  // before any thread: the batch's watcher thread takes them
   CLI::App app{"curvify " CURVIFY_VERSION
