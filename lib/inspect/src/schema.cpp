@@ -13,37 +13,13 @@
 #include <valijson/validator.hpp>
 
 #include "curvify/curved_space.h"
+#include "curvify/json_value.h"
 
 namespace curvify::inspect_detail {
 
 extern const char kCurvedSpaceSchema[];  // schema_text.cpp, generated from the docs' file
 
 namespace {
-
-nlohmann::json to_json(const tinygltf::Value& v) {
-  switch (v.Type()) {
-    case tinygltf::BOOL_TYPE:
-      return v.Get<bool>();
-    case tinygltf::INT_TYPE:
-      return v.Get<int>();
-    case tinygltf::REAL_TYPE:
-      return v.Get<double>();
-    case tinygltf::STRING_TYPE:
-      return v.Get<std::string>();
-    case tinygltf::ARRAY_TYPE: {
-      nlohmann::json a = nlohmann::json::array();
-      for (std::size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(to_json(v.Get(int(i))));
-      return a;
-    }
-    case tinygltf::OBJECT_TYPE: {
-      nlohmann::json o = nlohmann::json::object();
-      for (const std::string& key : v.Keys()) o[key] = to_json(v.Get(key));
-      return o;
-    }
-    default:  // null; binary data has no JSON form
-      return nullptr;
-  }
-}
 
 // The schema's $defs entry `kind` as a schema of its own (the whole document, its root $ref
 // pointing there, so that references between entries resolve), parsed once.
@@ -112,17 +88,17 @@ InspectCheck check_extension_schema(const tinygltf::Model& document) {
   SchemaCheck check;
   const std::string ext = "extensions." + std::string(curved_space::kExtension);
   if (const tinygltf::Value* root = extension_of(document.extensions))
-    check.validate("root", to_json(*root), ext);
+    check.validate("root", value_to_json(*root), ext);
   for (std::size_t n = 0; n < document.nodes.size(); ++n)
     if (const tinygltf::Value* v = extension_of(document.nodes[n].extensions))
-      check.validate("node", to_json(*v), "nodes[" + std::to_string(n) + "]." + ext);
+      check.validate("node", value_to_json(*v), "nodes[" + std::to_string(n) + "]." + ext);
   for (std::size_t m = 0; m < document.meshes.size(); ++m)
     for (std::size_t p = 0; p < document.meshes[m].primitives.size(); ++p) {
       const tinygltf::Primitive& prim = document.meshes[m].primitives[p];
       const std::string at =
           "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
       if (const tinygltf::Value* v = extension_of(prim.extensions))
-        check.validate("primitive", to_json(*v), at + "." + ext);
+        check.validate("primitive", value_to_json(*v), at + "." + ext);
       nlohmann::json attributes = nlohmann::json::object();
       for (const auto& [name, accessor] : prim.attributes) attributes[name] = accessor;
       check.validate("attributes", attributes, at + ".attributes");
@@ -134,7 +110,7 @@ InspectCheck check_extension_schema(const tinygltf::Model& document) {
     }
   for (std::size_t s = 0; s < document.skins.size(); ++s)  // version 3: curved skins
     if (const tinygltf::Value* v = extension_of(document.skins[s].extensions))
-      check.validate("skin", to_json(*v), "skins[" + std::to_string(s) + "]." + ext);
+      check.validate("skin", value_to_json(*v), "skins[" + std::to_string(s) + "]." + ext);
   return check.finish();
 }
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "curvify/io.h"
+#include "curvify/json_value.h"
 
 namespace curvify::io {
 
@@ -97,9 +98,9 @@ std::string sniff_image_mime_type(std::span<const std::uint8_t> bytes);
 // "png", "jpg", ... for a MIME type ("bin" when unknown).
 std::string extension_for_mime_type(std::string_view mime_type);
 
-// ---- JSON values (json_value.cpp) -----------------------------------------------------------
+// ---- JSON values (json_value.cpp; value_to_json is curvify/json_value.h)
+// -----------------------------------------------------------
 
-nlohmann::json value_to_json(const tinygltf::Value& value);
 // Like tinygltf's own parser: nulls and empty containers dropped, integers as int.
 tinygltf::Value json_to_value(const nlohmann::json& json);
 

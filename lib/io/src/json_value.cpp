@@ -1,4 +1,5 @@
-// tinygltf::Value <-> JSON, and the rule that keeps extras and extensions verbatim.
+// JSON -> tinygltf::Value (the other way is curvify::value_to_json, lib/scene), and the rule that
+// keeps extras and extensions verbatim.
 //
 // tinygltf::Value cannot hold everything JSON can: it drops nulls and empty objects or
 // arrays and narrows integers to int. tinygltf keeps the original text of every extras and
@@ -10,35 +11,6 @@
 namespace curvify::io {
 
 using nlohmann::json;
-
-json value_to_json(const tinygltf::Value& v) {
-  switch (v.Type()) {
-    case tinygltf::REAL_TYPE:
-      return json(v.Get<double>());
-    case tinygltf::INT_TYPE:
-      return json(v.Get<int>());
-    case tinygltf::BOOL_TYPE:
-      return json(v.Get<bool>());
-    case tinygltf::STRING_TYPE:
-      return json(v.Get<std::string>());
-    case tinygltf::ARRAY_TYPE: {
-      json out = json::array();
-      for (std::size_t i = 0; i < v.ArrayLen(); ++i) {
-        const auto& e = v.Get(int(i));
-        if (e.Type() != tinygltf::NULL_TYPE) out.push_back(value_to_json(e));
-      }
-      return out;
-    }
-    case tinygltf::OBJECT_TYPE: {
-      json out = json::object();
-      for (const auto& [key, e] : v.Get<tinygltf::Value::Object>())
-        if (e.Type() != tinygltf::NULL_TYPE) out[key] = value_to_json(e);
-      return out;
-    }
-    default:
-      return json();
-  }
-}
 
 tinygltf::Value json_to_value(const json& j) {
   switch (j.type()) {
