@@ -171,6 +171,19 @@ int add_rotation_animation(Scene& s, std::initializer_list<int> nodes) {
   return int(s.document.animations.size() - 1);
 }
 
+namespace {
+
+// Vertex v of `from` (position, normal, texcoord) appended to m.
+void append_vertex(MeshSpec& m, const MeshSpec& from, std::uint32_t v) {
+  m.positions.insert(m.positions.end(), from.positions.begin() + v * 3,
+                     from.positions.begin() + v * 3 + 3);
+  m.normals.insert(m.normals.end(), from.normals.begin() + v * 3, from.normals.begin() + v * 3 + 3);
+  m.texcoords.insert(m.texcoords.end(), from.texcoords.begin() + v * 2,
+                     from.texcoords.begin() + v * 2 + 2);
+}
+
+}  // namespace
+
 // The shape of a textured vehicle: one body mesh of three primitives (a large one and two
 // small ones, each with its own vertices and material, sharing edges by position along the
 // seams) on a child of a root node that turns Y-up into Z-up; a wheel mesh instanced by two
@@ -188,12 +201,7 @@ Scene vehicle_scene() {
       const std::uint32_t v = box.indices[i];
       if (local[v] < 0) {
         local[v] = std::int64_t(m.positions.size() / 3);
-        m.positions.insert(m.positions.end(), box.positions.begin() + v * 3,
-                           box.positions.begin() + v * 3 + 3);
-        m.normals.insert(m.normals.end(), box.normals.begin() + v * 3,
-                         box.normals.begin() + v * 3 + 3);
-        m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2,
-                           box.texcoords.begin() + v * 2 + 2);
+        append_vertex(m, box, v);
       }
       m.indices.push_back(std::uint32_t(local[v]));
     }
@@ -246,12 +254,7 @@ Scene morphing_scene() {
     for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
       const std::uint32_t v = box.indices[i];
       m.indices.push_back(std::uint32_t(m.positions.size() / 3));
-      m.positions.insert(m.positions.end(), box.positions.begin() + v * 3,
-                         box.positions.begin() + v * 3 + 3);
-      m.normals.insert(m.normals.end(), box.normals.begin() + v * 3,
-                       box.normals.begin() + v * 3 + 3);
-      m.texcoords.insert(m.texcoords.end(), box.texcoords.begin() + v * 2,
-                         box.texcoords.begin() + v * 2 + 2);
+      append_vertex(m, box, v);
     }
   }
   for (MeshSpec& m : parts) {
