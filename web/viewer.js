@@ -9,6 +9,7 @@
 import * as THREE from 'three';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/addons/libs/meshopt_decoder.module.js';
 
 import {
   CurvedFlyControls,
@@ -102,6 +103,7 @@ const loader = new GLTFLoader();
 loader.setDRACOLoader(
   new DRACOLoader().setDecoderPath('./node_modules/three/examples/jsm/libs/draco/gltf/'),
 );
+loader.setMeshoptDecoder(MeshoptDecoder); // curvify --meshopt, gltfpack -c
 loader.register((parser) => new CurvedSpacePlugin(parser));
 
 let state = null; // { name, gltf, space, scene, bounds, view, start, controls, mixer, ... }

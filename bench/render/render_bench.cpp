@@ -3,8 +3,10 @@
 // in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
 //
 //   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N]
-//                [--save PREFIX] [--write PREFIX] [--meter 0|1]
+//                [--save PREFIX] [--write PREFIX] [--meter 0|1] [--gpu-order on|off|both]
 //
+// --gpu-order (ConvertOptions::gpu_order) both draws every geometry twice, in the converter's
+// GPU order and without it, interleaved in one run (docs/benchmarks.md, "GPU order").
 // --write PREFIX writes the converted scenes as PREFIX<geometry>.glb (the web viewer's benchmark,
 // bench/web, draws the same files); with --frames 0 nothing is timed.
 // Besides wall-clock seconds a frame it reports the process's CPU seconds a frame (llvmpipe's
@@ -151,6 +153,7 @@ int main(int argc, char** argv) {
   std::string
       save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
   std::string write;  // --write PREFIX: writes the converted scenes as PREFIX<geometry>.glb
+  std::string gpu_order = "on";
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--size"))
       std::sscanf(argv[i + 1], "%dx%d", &width, &height);
@@ -166,6 +169,8 @@ int main(int argc, char** argv) {
       save = argv[i + 1];
     else if (!std::strcmp(argv[i], "--write"))
       write = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--gpu-order"))
+      gpu_order = argv[i + 1];
     else if (!std::strcmp(argv[i], "--meter"))
       meter = std::atoi(argv[i + 1]) != 0;
   }
@@ -175,10 +180,14 @@ int main(int argc, char** argv) {
     const Scene source = euclidean_scene(triangles);
     struct Row {
       Geometry g;
+      bool gpu_order = true;
       double seconds = 0, cpu = 0, meter = 0, meter_cpu = 0;
       std::size_t triangles = 0;
     };
-    std::vector<Row> rows = {{Geometry::euclidean}, {Geometry::hyperbolic}, {Geometry::elliptic}};
+    std::vector<Row> rows;
+    for (const Geometry g : {Geometry::euclidean, Geometry::hyperbolic, Geometry::elliptic})
+      for (const bool order : {false, true})
+        if (gpu_order == "both" || (gpu_order == "on") == order) rows.push_back({g, order});
     std::vector<Scene> scenes;
     for (const Row& r : rows) {
       Scene s = source;
@@ -186,8 +195,10 @@ int main(int argc, char** argv) {
       o.geometry = r.g;
       o.radius = 6.0;  // the floor spans +-1 curvature radius, the eye at 1.3: inside pi/2
       o.refine = Refine::none;
+      o.gpu_order = r.gpu_order;
       convert_scene(s, o);
-      if (!write.empty()) write_scene(s, write + std::string(geometry_name(r.g)) + ".glb");
+      if (!write.empty() && r.gpu_order == (gpu_order != "off"))
+        write_scene(s, write + std::string(geometry_name(r.g)) + ".glb");
       scenes.push_back(std::move(s));
     }
     if (frames <= 0) return 0;
@@ -235,13 +246,13 @@ int main(int argc, char** argv) {
     std::printf("%dx%d, %d samples, lit, %d frames after %d warm-up (checksum %.3f)\n", width,
                 height, samples, frames, warmup, checksum);
     std::printf(
-        "| geometry | triangles | s/frame | x euclidean | cpu s/frame | x euclidean |%s\n"
-        "|---|---|---|---|---|---|%s\n",
+        "| geometry | GPU order | triangles | s/frame | x first | cpu s/frame | x first |%s\n"
+        "|---|---|---|---|---|---|---|%s\n",
         meter ? " meter s | meter cpu s |" : "", meter ? "---|---|" : "");
     for (const Row& r : rows) {
-      std::printf("| %s | %zu | %.3f | %.2f | %.3f | %.2f |",
-                  std::string(geometry_name(r.g)).c_str(), r.triangles, r.seconds,
-                  r.seconds / rows[0].seconds, r.cpu, r.cpu / rows[0].cpu);
+      std::printf("| %s | %s | %zu | %.3f | %.2f | %.3f | %.2f |",
+                  std::string(geometry_name(r.g)).c_str(), r.gpu_order ? "on" : "off", r.triangles,
+                  r.seconds, r.seconds / rows[0].seconds, r.cpu, r.cpu / rows[0].cpu);
       if (meter) std::printf(" %.3f | %.3f |", r.meter, r.meter_cpu);
       std::printf("\n");
     }

@@ -1,5 +1,7 @@
 # curvify_convert: porting, placements, adaptive refinement and the CURVIFY_curved_space format.
 
+find_package(meshoptimizer REQUIRED)
+
 add_library(curvify_convert
   src/convert.cpp
   src/placement.cpp
@@ -19,9 +21,10 @@ add_library(curvify_convert
   src/port.cpp
   src/morphs.cpp
   src/extras.cpp
-  src/linear.cpp)
+  src/linear.cpp
+  src/gpu_order.cpp)
 add_library(curvify::convert ALIAS curvify_convert)
 target_include_directories(curvify_convert PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(curvify_convert PUBLIC curvify_kernel curvify_scene
-                      PRIVATE curvify_warnings)
+                      PRIVATE meshoptimizer::meshoptimizer curvify_warnings)

@@ -16,3 +16,9 @@ curvify_add_shared_assets_test(NAME shared_assets_convert COMMAND curvify_conver
 curvify_add_test(NAME curvify_convert_threads_tests
   SOURCES convert_threads_test.cpp
   LIBS curvify_convert_checks curvify_io)
+
+# ConvertOptions::gpu_order: applied, nothing drawn changes, deterministic.
+find_package(meshoptimizer REQUIRED)
+curvify_add_test(NAME curvify_gpu_order_tests
+  SOURCES gpu_order_test.cpp
+  LIBS curvify_convert_checks curvify_io meshoptimizer::meshoptimizer)

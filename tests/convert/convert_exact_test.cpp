@@ -191,6 +191,7 @@ TEST(ConvertExact, NegativeScaleIsBakedAndFlipsWinding) {
   ConvertOptions o;
   o.radius = 10;
   o.refine = Refine::none;
+  o.gpu_order = false;  // vertices stay where the checks below look for them
   convert_scene(s, o);
   EXPECT_TRUE(s.document.nodes[n].scale.empty());
   const int mesh = s.document.nodes[n].mesh;

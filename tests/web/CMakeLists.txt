@@ -26,3 +26,8 @@ add_test(NAME WebViewer.Interaction
          COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/interaction)
 set_tests_properties(WebViewer.Interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)
+# three.js's meshopt decoder loads --meshopt output to the same pixels as plain output.
+add_test(NAME WebViewer.LoadsMeshopt
+         COMMAND ${run} meshopt.mjs --curvify $<TARGET_FILE:curvify>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/meshopt)
+set_tests_properties(WebViewer.LoadsMeshopt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)

@@ -95,7 +95,8 @@ int main(int argc, char** argv) {
   std::uint64_t max_memory = std::uint64_t(4) << 30;
   unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
   unsigned threads = 0;  // 0: all cores, shared among the files converted at once
-  bool draco = false, meshopt = false, quiet = false, verbose = false, external = false;
+  bool draco = false, meshopt = false, no_gpu_order = false, quiet = false, verbose = false,
+       external = false;
 
   app.add_option("inputs", inputs,
                  "Input .gltf, .glb, .obj files or folders (searched "
@@ -155,6 +156,9 @@ int main(int argc, char** argv) {
   app.add_flag("--meshopt", meshopt,
                "Compress buffer views with EXT_meshopt_compression (lossless; instead of --draco)")
       ->excludes(draco_opt);
+  app.add_flag("--no-gpu-order", no_gpu_order,
+               "Keep the refinement's order of triangles and vertices (default: reordered for "
+               "the GPU's vertex cache and fetch)");
   app.add_option("-j,--jobs", jobs, "Files converted in parallel")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -195,6 +199,7 @@ int main(int argc, char** argv) {
     o.convert.max_edge = max_edge;
     o.convert.max_triangles = max_triangles;
     o.convert.directional_light_distance = light_distance;
+    o.convert.gpu_order = !no_gpu_order;
     auto positive = [](const std::optional<double>& v, const char* name) {
       if (v && !(*v > 0 && std::isfinite(*v)))
         throw UsageError(std::string(name) + " must be a positive number");

@@ -8,6 +8,7 @@
 
 #include "converter.h"
 #include "curvify/parallel.h"
+#include "gpu_order.h"
 
 namespace curvify {
 
@@ -353,6 +354,7 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
   write_node_extensions(c);
   write_root_extension(c);
   remove_unused_accessors(c);
+  if (options.gpu_order) order_for_gpu(c);
 
   // Past the injective radius the exponential map wraps around (elliptic pi/2, spherical pi).
   const double reach = std::max(c.max_curved_distance, c.farthest / c.radius);
