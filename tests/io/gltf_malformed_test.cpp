@@ -48,6 +48,10 @@ class Malformed : public ::testing::Test {
     EXPECT_EQ(e.rfind(file.string(), 0), 0u) << "does not start with the file name: " << e;
     return e;
   }
+  fs::path write_json(const json& j, const std::string& name = "ok.gltf") {
+    write_text(dir_ / name, j.dump());
+    return dir_ / name;
+  }
   std::vector<std::uint8_t> valid_glb() {
     write_text(dir_ / "ok.gltf", make_triangle().dump());
     write_scene(read_scene(dir_ / "ok.gltf"), dir_ / "ok.glb");
@@ -242,6 +246,77 @@ TEST_F(Malformed, SparseIndexPastTheCount) {
       R"({"count": 1, "indices": {"bufferView": 2, "componentType": 5121}, "values": {"bufferView": 3}})");
   EXPECT_CONTAINS(error_for(j),
                   "accessors[0].sparse.indices: index 5 (entry 0) is not below count 3");
+}
+
+// glTF fixes the types of the attributes and matrices that are read component by component;
+// a file that breaks them is refused with the element named, not read past an element's end.
+TEST_F(Malformed, AttributesAndMatricesOfTheWrongType) {
+  json j = make_triangle();
+  j["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = 0;
+  EXPECT_CONTAINS(error_for(j),
+                  "meshes[0].primitives[0]: attribute TANGENT (accessors[0]) is VEC3, glTF "
+                  "requires VEC4");
+  j = make_triangle();
+  j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 0;
+  EXPECT_CONTAINS(error_for(j), "attribute JOINTS_0 (accessors[0]) is VEC3, glTF requires VEC4");
+  j = make_triangle();
+  j["meshes"][0]["primitives"][0].erase("indices");  // accessors[1] as an attribute only
+  j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 1;
+  EXPECT_CONTAINS(error_for(j), "attribute NORMAL (accessors[1]) is SCALAR, glTF requires VEC3");
+  j = make_triangle();
+  j["meshes"][0]["primitives"][0].erase("indices");
+  j["meshes"][0]["primitives"][0]["targets"] = json::parse(R"([{"POSITION": 1}])");
+  EXPECT_CONTAINS(error_for(j),
+                  "attribute targets[0].POSITION (accessors[1]) is SCALAR, glTF requires VEC3");
+  j = make_triangle();
+  j["meshes"][0]["primitives"][0]["targets"] = json::parse(R"([{"TANGENT": 0}])");
+  EXPECT_EQ(read_error(write_json(j)), "") << "a morph target's TANGENT delta is VEC3";
+  // The fuzzers' finding (tests/reliability/inputs/convert/skin-inverse-bind-matrices-mat2.gltf)
+  // was a MAT2 accessor read as sixteen numbers a joint.
+  j = make_triangle();
+  j["skins"] = json::parse(R"([{"joints": [0], "inverseBindMatrices": 0}])");
+  EXPECT_CONTAINS(error_for(j),
+                  "skins[0]: inverseBindMatrices (accessors[0]) is VEC3, glTF requires MAT4 float");
+}
+
+// Animation samplers: float times, the channel path's output type, one output (three for
+// CUBICSPLINE; one per morph target for weights) per time.
+TEST_F(Malformed, AnimationsOfTheWrongShape) {
+  auto buffer = triangle_buffer();
+  append<float>(buffer, {0, 0.5f, 1});
+  json j = make_triangle();
+  j["buffers"][0] = {{"byteLength", buffer.size()}, {"uri", data_uri(buffer)}};
+  j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 12}});
+  j["accessors"].push_back({{"bufferView", 2},
+                            {"componentType", 5126},
+                            {"count", 3},
+                            {"type", "SCALAR"},
+                            {"min", {0}},
+                            {"max", {1}}});
+  j["animations"] = json::parse(R"([{"samplers": [{"input": 2, "output": 0}],
+      "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]}])");
+  EXPECT_EQ(read_error(write_json(j)), "") << "the valid translation channel";
+  json bad = j;
+  bad["animations"][0]["channels"][0]["target"]["path"] = "rotation";
+  EXPECT_CONTAINS(error_for(bad),
+                  "animations[0].channels[0] (rotation, samplers[0]): output accessors[0] is VEC3, "
+                  "a rotation channel needs VEC4");
+  bad = j;
+  bad["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
+  EXPECT_CONTAINS(error_for(bad), "output accessors[0] has 3 elements, expected 3 times x 3 = 9");
+  bad = j;
+  bad["animations"][0]["samplers"][0]["input"] = 1;
+  EXPECT_CONTAINS(error_for(bad), "input accessors[1] is not SCALAR float (times in seconds)");
+  bad = j;
+  bad["animations"][0]["channels"][0]["target"]["path"] = "weights";
+  EXPECT_CONTAINS(error_for(bad),
+                  "(weights, samplers[0]): the target node has no mesh with morph targets");
+  bad["meshes"][0]["primitives"][0]["targets"] = json::parse(R"([{"POSITION": 0}])");
+  bad["animations"][0]["samplers"][0]["output"] = 2;  // 3 weights for 3 times, one target
+  EXPECT_EQ(read_error(write_json(bad)), "") << "one morph target, one weight per time";
+  bad["meshes"][0]["primitives"][0]["targets"] =
+      json::parse(R"([{"POSITION": 0}, {"POSITION": 0}])");
+  EXPECT_CONTAINS(error_for(bad), "has 3 elements, expected 3 times x 1 x 2 targets = 6");
 }
 
 TEST_F(Malformed, UrisOutsideTheAssetFolder) {

@@ -477,6 +477,131 @@ std::uint32_t max_index(const AccessorData& a) {
   return best;
 }
 
+const char* type_name(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
+    default:
+      return "an unknown type";
+  }
+}
+
+// The attribute types glTF 2.0 (section 3.7.2.1) fixes and the converter, inspector and viewer
+// read component by component. TEXCOORD_n and COLOR_n are interpolated whatever their width, so
+// they are left to the validator.
+int required_type(const std::string& name, bool target) {
+  auto numbered = [&](std::string_view prefix) {
+    return name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0 &&
+           name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
+  };
+  if (name == "POSITION" || name == "NORMAL") return TINYGLTF_TYPE_VEC3;
+  if (name == "TANGENT") return target ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+  if (!target && (numbered("JOINTS_") || numbered("WEIGHTS_"))) return TINYGLTF_TYPE_VEC4;
+  return 0;
+}
+
+void check_attribute_types(const Scene& scene, const std::string& what) {
+  const auto& m = scene.document;
+  for (std::size_t i = 0; i < m.meshes.size(); ++i)
+    for (std::size_t j = 0; j < m.meshes[i].primitives.size(); ++j) {
+      const auto& p = m.meshes[i].primitives[j];
+      const auto where = what + ": " + index_name("meshes", i) + "." + index_name("primitives", j);
+      auto check = [&](const std::string& label, const std::string& name, int index, bool target) {
+        const int type = required_type(name, target);
+        const int have = scene.data[std::size_t(index)].type;
+        if (type != 0 && have != type)
+          throw Error(where + ": attribute " + label + " (" +
+                      index_name("accessors", std::size_t(index)) + ") is " + type_name(have) +
+                      ", glTF requires " + type_name(type));
+      };
+      for (const auto& [name, index] : p.attributes) check(name, name, index, false);
+      for (std::size_t k = 0; k < p.targets.size(); ++k)
+        for (const auto& [name, index] : p.targets[k])
+          check(index_name("targets", k) + "." + name, name, index, true);
+    }
+  for (std::size_t i = 0; i < m.skins.size(); ++i) {
+    const auto& skin = m.skins[i];
+    if (skin.inverseBindMatrices < 0) continue;
+    const AccessorData& d = scene.data[std::size_t(skin.inverseBindMatrices)];
+    const auto where = what + ": " + index_name("skins", i) + ": inverseBindMatrices (" +
+                       index_name("accessors", std::size_t(skin.inverseBindMatrices)) + ") ";
+    if (d.type != TINYGLTF_TYPE_MAT4 || d.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)
+      throw Error(where + "is " + type_name(d.type) + ", glTF requires MAT4 float");
+    if (d.count < skin.joints.size())
+      throw Error(where + "has " + std::to_string(d.count) + " matrices for " +
+                  std::to_string(skin.joints.size()) + " joints");
+  }
+}
+
+// glTF 2.0, section 5.6 (animation samplers and channels): times are SCALAR floats; a channel's
+// output has its path's type (translation and scale VEC3, rotation VEC4, weights SCALAR, one per
+// morph target) and one value per time, three with CUBICSPLINE (in-tangent, value, out-tangent).
+// Everything that samples an animation relies on these, so a file that breaks them is refused.
+void check_animations(const Scene& scene, const std::string& what) {
+  const auto& m = scene.document;
+  for (std::size_t i = 0; i < m.animations.size(); ++i) {
+    const auto& anim = m.animations[i];
+    for (std::size_t j = 0; j < anim.channels.size(); ++j) {
+      const auto& ch = anim.channels[j];
+      if (ch.sampler < 0 || std::size_t(ch.sampler) >= anim.samplers.size()) continue;
+      const auto& sampler = anim.samplers[std::size_t(ch.sampler)];
+      const auto where = what + ": " + index_name("animations", i) + "." +
+                         index_name("channels", j) + " (" + ch.target_path + ", " +
+                         index_name("samplers", std::size_t(ch.sampler)) + "): ";
+      const AccessorData& input = scene.data[std::size_t(sampler.input)];
+      const AccessorData& output = scene.data[std::size_t(sampler.output)];
+      if (input.type != TINYGLTF_TYPE_SCALAR ||
+          input.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        throw Error(where + "input " + index_name("accessors", std::size_t(sampler.input)) +
+                    " is not SCALAR float (times in seconds)");
+      int type = 0;
+      std::size_t per_key = 1;
+      if (ch.target_path == "translation" || ch.target_path == "scale") {
+        type = TINYGLTF_TYPE_VEC3;
+      } else if (ch.target_path == "rotation") {
+        type = TINYGLTF_TYPE_VEC4;
+      } else if (ch.target_path == "weights") {
+        type = TINYGLTF_TYPE_SCALAR;
+        const int mesh = ch.target_node >= 0 && std::size_t(ch.target_node) < m.nodes.size()
+                             ? m.nodes[std::size_t(ch.target_node)].mesh
+                             : -1;
+        per_key = 0;
+        if (mesh >= 0 && std::size_t(mesh) < m.meshes.size() &&
+            !m.meshes[std::size_t(mesh)].primitives.empty())
+          per_key = m.meshes[std::size_t(mesh)].primitives[0].targets.size();
+        if (per_key == 0)
+          throw Error(where + "the target node has no mesh with morph targets to weigh");
+      } else {
+        throw Error(where + "path '" + ch.target_path +
+                    "' is not translation, rotation, scale or weights");
+      }
+      if (output.type != type)
+        throw Error(where + "output " + index_name("accessors", std::size_t(sampler.output)) +
+                    " is " + type_name(output.type) + ", a " + ch.target_path + " channel needs " +
+                    type_name(type));
+      const std::size_t stride = sampler.interpolation == "CUBICSPLINE" ? 3 : 1;
+      if (output.count != input.count * stride * per_key)
+        throw Error(where + "output " + index_name("accessors", std::size_t(sampler.output)) +
+                    " has " + std::to_string(output.count) + " elements, expected " +
+                    std::to_string(input.count) + " times x " + std::to_string(stride) +
+                    (per_key > 1 ? " x " + std::to_string(per_key) + " targets" : "") + " = " +
+                    std::to_string(input.count * stride * per_key));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> triangle_list(int mode, const std::vector<std::uint32_t>& v) {
@@ -551,6 +676,8 @@ void check_scene(const Scene& scene, const std::string& what) {
                     " is not below the vertex count " + std::to_string(vertices));
     }
   }
+  check_attribute_types(scene, what);
+  check_animations(scene, what);
 }
 
 }  // namespace curvify
