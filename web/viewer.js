@@ -3,7 +3,7 @@
 // camera flags as query parameters:
 //   ?src=URL&eye=X,Y,Z&target=X,Y,Z&up=X,Y,Z&fov=DEG&size=WxH
 //   (also camera=INDEX|NAME, near=D, far=D, shading=lit|unlit|normals|depth, samples=N,
-//    ambient=A, exposure=auto|E, background=R,G,B[,A], fog=DIST)
+//    ambient=A, exposure=auto|E, background=R,G,B[,A], fog=DIST, time=T)
 // document.title becomes 'curvify: drawn' after the first complete frame, or
 // 'curvify: error: ...'. window.curvify offers pixels(), step() and frameTime() to test harnesses.
 import * as THREE from 'three';
@@ -58,6 +58,7 @@ function parseOptions(params) {
     exposure: params.get('exposure') === 'auto' ? 'auto' : (number('exposure') ?? 'auto'),
     background: numbers('background', [3, 4]) ?? [0.05, 0.05, 0.06, 1],
     fog: number('fog') ?? 0,
+    time: number('time') ?? 0,
   };
   if (o.background.length === 3) o.background.push(1);
   const size = params.get('size');
@@ -104,7 +105,7 @@ loader.setDRACOLoader(
 );
 loader.register((parser) => new CurvedSpacePlugin(parser));
 
-let state = null; // { name, gltf, space, scene, bounds, view, start, controls, mixer, ... }
+let state = null; // { name, gltf, space, scene, bounds, view, start, controls, playing, ... }
 let drawn = false;
 
 function resize() {
@@ -147,6 +148,7 @@ async function open(name, load) {
     disposeScene(state.scene);
   }
   const scene = new THREE.Scene().add(gltf.scene);
+  space.pose(options.time); // the animations at `time` seconds, as curvify-view's --time
   const size = renderer.getDrawingBufferSize(new THREE.Vector2());
   const bounds = space.bounds();
   const view = chooseView(space, bounds, options, size.x / size.y);
@@ -167,7 +169,7 @@ async function open(name, load) {
     start: { ...view },
     controls,
     follow,
-    mixer: null,
+    playing: false,
     dirty: true,
   };
   curved.remeter();
@@ -212,9 +214,8 @@ function frame(now) {
   const dt = Math.min((now - last) / 1000, 0.1);
   last = now;
   if (!state) return;
-  if (state.mixer) {
-    state.mixer.update(dt);
-    state.space.pose();
+  if (state.playing) {
+    state.space.pose(state.space.time + dt);
     if (state.follow && !state.controls.moving)
       state.view.worldFromCamera = state.follow.worldFromCamera;
     state.dirty = true;
@@ -240,12 +241,8 @@ window.addEventListener('keydown', (e) => {
   if (e.code === 'KeyO') $('file').click();
   if (e.code === 'Space' && state) {
     e.preventDefault();
-    if (state.mixer) {
-      state.mixer = null;
-    } else if (state.gltf.animations.length) {
-      state.mixer = new THREE.AnimationMixer(state.gltf.scene);
-      for (const clip of state.gltf.animations) state.mixer.clipAction(clip).play();
-    }
+    // Plays the animations from the time drawn (curvify-view's window: from --time).
+    state.playing = !state.playing && state.space.animations.length > 0;
   }
 });
 $('file').addEventListener('change', (e) => e.target.files[0] && openFile(e.target.files[0]));

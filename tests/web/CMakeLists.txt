@@ -6,7 +6,7 @@
 # npm ci and exits 77 (skipped, with the reason) without node, npm, Chromium or the packages.
 # Not in the sanitizer build: what they test is JavaScript in the browser, the same in both
 # builds, and the tools they call have their own tests there.
-if(NOT TARGET curvify OR NOT TARGET curvify-view OR CURVIFY_SANITIZE)
+if(NOT TARGET curvify OR NOT TARGET curvify-view OR NOT TARGET curvify-samples OR CURVIFY_SANITIZE)
   return()
 endif()
 set(run bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh)
@@ -19,6 +19,7 @@ foreach(sample lattice lego museum space)
 endforeach()
 add_test(NAME WebViewer.MatchesCurvifyView.features
          COMMAND ${run} features.mjs --curvify $<TARGET_FILE:curvify> --view $<TARGET_FILE:curvify-view>
+                 --samples $<TARGET_FILE:curvify-samples>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/features --assets ${CURVIFY_SHARED_ASSETS})
 set_tests_properties(WebViewer.MatchesCurvifyView.features PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS web)

@@ -10,28 +10,29 @@
 // texture coordinate set, a skin, instancing, vertex colours); without it, those
 // are left out (CI clones the repository alone).
 //
-//   node tests/web/features.mjs --curvify PATH --view PATH --work DIR [--assets DIR]
+//   node tests/web/features.mjs --curvify PATH --view PATH --samples PATH (curvify-samples)
+//        --work DIR [--assets DIR] [--only NAME,...]
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
 import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
-import { compare, encodePng, readPng, srgb8, writePng } from '../../web/test/images.mjs';
+import { compare, encodePng, writePng } from '../../web/test/images.mjs';
 import {
+  agrees,
   args,
   browserWithWebGL,
   Checks,
+  compareWithView,
   convert,
-  expectSameExposure,
+  editGlb,
   mkdirs,
-  renderReference,
-  viewAutoExposure,
 } from './common.mjs';
 
 const a = args();
 const work = path.resolve(a.work);
 const files = path.join(work, 'files');
 mkdirs(files);
-const BACKGROUND = srgb8([0.05, 0.05, 0.06]);
 const SIZE = '320x240';
 
 // ---- the scene ------------------------------------------------------------------------------
@@ -290,6 +291,25 @@ sources.push({
   modes: true,
   exposureTolerance: 0.1,
 });
+// Skins and morph targets (format version 3): curvify-samples' feature scenes (a column of
+// boxes on two joints, the upper one bending 0.6 rad at t = 1 s; a sphere with two 4D morph
+// targets, weights (0, 0), (1, 0.5), (0, 1) at t = 0, 1, 2 s), drawn at the default framing at
+// animation times (curvify-view's --time, the viewer's time=). At each time the web viewer
+// must also not agree with its own image of the file without animations (the stored, bind
+// pose): a viewer that ignores animation fails.
+const scenes = path.join(work, 'scenes');
+mkdirs(scenes);
+execFileSync(a.samples, [scenes, 'skinned', 'morphed', '--features', '--gltf'], {
+  stdio: 'inherit',
+});
+for (const name of ['skinned', 'morphed'])
+  sources.push({
+    name,
+    file: path.join(scenes, `${name}.gltf`),
+    views: [{}],
+    times: [0.5, 1],
+    exposureTolerance: 0.1,
+  });
 // The sample models are drawn with one sample a pixel and compared at exposure 1: their many
 // small, high-contrast edges (MetalRoughSpheres: 98 spheres) differ with the MSAA sample
 // pattern (SwiftShader against llvmpipe: mean 2.1 with 4 samples, 0.9 with 1), and fine
@@ -297,8 +317,8 @@ sources.push({
 // (WaterBottle, elliptic: mean 2.6 there, 1.1 at exposure 1). Their auto exposures are checked
 // within 25%: the meter's 64 pixels see a few specular highlights of that detail, which move
 // the 95th percentile (WaterBottle, elliptic: 16.6 against 13.7).
-// Skinned models (Fox) are left out: their files are format version 3, which curvify-view poses
-// and the web viewer does not skin yet (it draws the stored pose; docs/web.md, "Not drawn").
+// The Fox (a skin of 24 joints, three clips: curvify-view poses every clip at the time, the
+// last one, Run, wins where they overlap) is compared at two times, as the feature scenes.
 const MODEL_FLAGS = { samples: 1, exposure: 1 };
 const MODELS = [
   ['WaterBottle', 'WaterBottle/glTF-Draco/WaterBottle.gltf'],
@@ -306,6 +326,7 @@ const MODELS = [
   ['MultiUVTest', 'MultiUVTest/glTF-Binary/MultiUVTest.glb'],
   ['VertexColorTest', 'VertexColorTest/glTF-Binary/VertexColorTest.glb'],
   ['SimpleInstancing', 'SimpleInstancing/glTF-Binary/SimpleInstancing.glb'],
+  ['Fox', 'Fox/glTF-Binary/Fox.glb', { times: [0.3, 0.6] }],
   ['OrientationTest', 'OrientationTest/glTF-Binary/OrientationTest.glb'],
   [
     'MetalRoughSpheresNoTextures',
@@ -314,20 +335,27 @@ const MODELS = [
 ];
 const models = a.assets && path.join(a.assets, 'glTF-Sample-Assets', 'Models');
 if (models && fs.existsSync(models)) {
-  for (const [name, file] of MODELS)
+  for (const [name, file, more] of MODELS)
     if (fs.existsSync(path.join(models, file)))
       sources.push({
         name,
         file: path.join(models, file),
         views: [MODEL_FLAGS],
         exposureTolerance: 0.25,
+        ...more,
       });
 } else {
   console.log(`note: no shared assets at ${a.assets}; the glTF sample models are left out`);
 }
+// --only NAME[,NAME...]: a subset of the sources (for working on one).
+if (a.only) {
+  const only = new Set(a.only.split(','));
+  sources.splice(0, sources.length, ...sources.filter((s) => only.has(s.name)));
+}
 
 const browser = await browserWithWebGL();
 const server = await serve({ files });
+const context = { browser, server, checks, view: a.view, work };
 const rows = [];
 try {
   for (const source of sources) {
@@ -336,9 +364,11 @@ try {
       const file = path.join(files, `${name}.glb`);
       convert(a.curvify, source.file, file, geometry);
       const runs = [];
-      source.views.forEach((v, k) =>
-        runs.push({ id: `${name}-view${k}`, flags: { size: SIZE, ...v } }),
-      );
+      source.views.forEach((v, k) => {
+        if (!source.times) runs.push({ id: `${name}-view${k}`, flags: { size: SIZE, ...v } });
+        for (const time of source.times || [])
+          runs.push({ id: `${name}-view${k}-t${time}`, flags: { size: SIZE, ...v, time } });
+      });
       if (source.modes) {
         for (const shading of ['unlit', 'normals', 'depth'])
           runs.push({ id: `${name}-${shading}`, flags: { size: SIZE, shading } });
@@ -347,53 +377,40 @@ try {
           flags: { size: SIZE, fog: 12, background: '0.3,0.35,0.4' },
         });
       }
+      // The file without its animations: what a viewer that ignores them draws.
+      const still = path.join(files, `${name}-still.glb`);
+      if (source.times) editGlb(file, still, (json) => delete json.animations);
       for (const { id, flags } of runs) {
-        const refFile = path.join(work, `${id}-curvify-view.png`);
-        const { title, errors, page } = await openViewer(browser, server.url, {
+        const m = await compareWithView(context, {
+          id,
           src: `/files/${name}.glb`,
-          ...flags,
+          file,
+          flags,
+          exposureTolerance: source.exposureTolerance,
         });
-        checks.expect(title === 'curvify: drawn', `${id}: the page says '${title}'`);
-        checks.expect(errors.length === 0, `${id}: console errors: ${errors.join(' | ')}`);
-        if (title !== 'curvify: drawn') {
+        if (!m) continue;
+        const row = { id, ...m };
+        rows.push(row);
+        checks.expect(m.coverage >= 0.005, `${id}: the image is (nearly) empty`);
+        if (flags.time === undefined) continue;
+        const { title, page } = await openViewer(browser, server.url, {
+          src: `/files/${name}-still.glb`,
+          ...flags,
+          exposure: m.exposure,
+        });
+        if (!checks.expect(title === 'curvify: drawn', `${id}: the still file: '${title}'`)) {
           await page.close();
           continue;
         }
-        // As in samples.mjs: compared at the web viewer's auto exposure, which must be within
-        // the source's tolerance of curvify-view's.
-        const lit = !flags.shading;
-        const exposure = lit ? await page.evaluate(() => window.curvify.exposure()) : undefined;
-        renderReference(a.view, file, refFile, lit ? { ...flags, exposure } : flags);
-        if (lit) {
-          // With a fixed exposure, the auto exposure is that of the page without it.
-          let measured = exposure;
-          if (flags.exposure !== undefined) {
-            const auto = await openViewer(browser, server.url, {
-              src: `/files/${name}.glb`,
-              ...flags,
-              exposure: 'auto',
-            });
-            measured = await auto.page.evaluate(() => window.curvify.exposure());
-            await auto.page.close();
-          }
-          const meter = path.join(work, `${id}-meter.exr`);
-          const viewExposure = viewAutoExposure(a.view, file, meter, flags);
-          expectSameExposure(checks, id, measured, viewExposure, source.exposureTolerance);
-        }
-        const web = await pixels(page);
+        const stillImage = await pixels(page);
         await page.close();
-        writePng(path.join(work, `${id}-web.png`), web);
-        const ref = readPng(refFile);
-        const background = flags.background
-          ? srgb8(flags.background.split(',').map(Number))
-          : BACKGROUND;
-        const diff = {};
-        const m = compare(web, ref, background, diff);
-        writePng(path.join(work, `${id}-diff.png`), diff);
-        rows.push({ id, ...m });
-        checks.expect(m.coverage >= 0.005, `${id}: the image is (nearly) empty`);
-        checks.expect(m.iou >= 0.97, `${id}: silhouette IoU ${m.iou.toFixed(4)} < 0.97`);
-        checks.expect(m.mean <= 2, `${id}: mean colour difference ${m.mean.toFixed(2)} > 2`);
+        writePng(path.join(work, `${id}-still-web.png`), stillImage);
+        row.still = compare(m.web, stillImage, m.background);
+        checks.expect(
+          !agrees(row.still),
+          `${id}: the web viewer at t = ${flags.time} agrees with the file's stored pose ` +
+            `(IoU ${row.still.iou.toFixed(4)}, mean ${row.still.mean.toFixed(2)}): not animated`,
+        );
       }
     }
   }
@@ -401,9 +418,11 @@ try {
   await browser.close();
   await server.close();
 }
-console.log('| view | IoU | mean diff | p99 diff | coverage |\n|---|---|---|---|---|');
+console.log(
+  '| view | IoU | mean diff | p99 diff | coverage | against the stored pose: IoU, mean |\n|---|---|---|---|---|---|',
+);
 for (const r of rows)
   console.log(
-    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% |`,
+    `| ${r.id} | ${r.iou.toFixed(4)} | ${r.mean.toFixed(2)} | ${r.p99} | ${(100 * r.coverage).toFixed(1)}% | ${r.still ? `${r.still.iou.toFixed(4)}, ${r.still.mean.toFixed(2)}` : '-'} |`,
   );
 checks.finish();

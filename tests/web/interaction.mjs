@@ -14,7 +14,7 @@ import path from 'node:path';
 import * as K from '../../web/src/math.js';
 import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
 import { compare, srgb8 } from '../../web/test/images.mjs';
-import { args, browserWithWebGL, Checks, convert, mkdirs, repo } from './common.mjs';
+import { args, browserWithWebGL, Checks, convert, editGlb, mkdirs, repo } from './common.mjs';
 
 const a = args();
 const work = path.resolve(a.work);
@@ -27,23 +27,6 @@ const BACKGROUND = srgb8([0.05, 0.05, 0.06]);
 function glbJson(file) {
   const b = fs.readFileSync(file);
   return JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString('utf8'));
-}
-// A copy of a .glb with its JSON changed by edit(json).
-function editGlb(from, to, edit) {
-  const b = fs.readFileSync(from);
-  const length = b.readUInt32LE(12);
-  const json = JSON.parse(b.subarray(20, 20 + length).toString('utf8'));
-  edit(json);
-  let text = Buffer.from(JSON.stringify(json));
-  text = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
-  const rest = b.subarray(20 + length);
-  const header = Buffer.alloc(20);
-  header.write('glTF', 0);
-  header.writeUInt32LE(2, 4);
-  header.writeUInt32LE(20 + text.length + rest.length, 8);
-  header.writeUInt32LE(text.length, 12);
-  header.writeUInt32LE(0x4e4f534a, 16);
-  fs.writeFileSync(to, Buffer.concat([header, text, rest]));
 }
 for (const geometry of ['elliptic', 'spherical', 'hyperbolic']) {
   for (const sample of ['lattice', 'lego', 'museum', 'space']) {
@@ -356,7 +339,7 @@ try {
     });
     checks.expect((await page.title()) === 'curvify: drawn', `version 99: '${await page.title()}'`);
     checks.expect(
-      warnings.some((w) => /version 99 is newer than this reader knows \(2\)/.test(w)),
+      warnings.some((w) => /version 99 is newer than this reader knows \(3\)/.test(w)),
       `version 99: no warning among ${JSON.stringify(warnings)}`,
     );
     await page.close();

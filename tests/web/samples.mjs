@@ -15,18 +15,17 @@
 //   node tests/web/samples.mjs --sample NAME --curvify PATH --view PATH --work DIR
 import path from 'node:path';
 
-import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
-import { compare, readPng, srgb8, writePng } from '../../web/test/images.mjs';
+import { serve } from '../../web/test/browser.mjs';
+import { compare } from '../../web/test/images.mjs';
 import {
   args,
+  BACKGROUND,
   browserWithWebGL,
   Checks,
+  compareWithView,
   convert,
-  expectSameExposure,
   mkdirs,
-  renderReference,
   repo,
-  viewAutoExposure,
 } from './common.mjs';
 
 // The gallery's cameras (scripts/gallery.sh), source coordinates.
@@ -38,9 +37,6 @@ const CAMERAS = {
 };
 const GEOMETRIES = ['elliptic', 'spherical', 'hyperbolic'];
 const SIZE = '400x300';
-const BACKGROUND = srgb8([0.05, 0.05, 0.06]); // curvify-view's default, as both write it
-const MIN_IOU = 0.97;
-const MAX_MEAN = 2;
 const MAX_EXPOSURE_RATIO = 0.1;
 
 const a = args();
@@ -53,6 +49,7 @@ mkdirs(files);
 const checks = new Checks();
 const browser = await browserWithWebGL();
 const server = await serve({ files });
+const context = { browser, server, checks, view: a.view, work };
 const rows = [];
 try {
   for (const geometry of GEOMETRIES) {
@@ -77,56 +74,32 @@ try {
         target: cam.target.join(','),
         fov: cam.fov,
       };
-      const refFile = path.join(work, `${id}-curvify-view.png`);
-      const { title, errors, page } = await openViewer(browser, server.url, {
-        src: `/files/${name}.glb`,
-        ...flags,
-      });
-      checks.expect(title === 'curvify: drawn', `${id}: the page says '${title}'`);
-      checks.expect(errors.length === 0, `${id}: console errors: ${errors.join(' | ')}`);
-      if (title !== 'curvify: drawn') {
-        await page.close();
-        continue;
-      }
-      // The images are compared at the web viewer's auto exposure; curvify-view's own auto
-      // exposure is checked against it apart (both meter 64 pixels, where one pixel's specular
-      // highlight moves the percentile by a few per cent).
-      const exposure = await page.evaluate(() => window.curvify.exposure());
-      renderReference(a.view, path.join(files, `${name}.glb`), refFile, { ...flags, exposure });
-      const viewExposure = viewAutoExposure(
-        a.view,
-        path.join(files, `${name}.glb`),
-        path.join(work, `${id}-meter.exr`),
-        flags,
-      );
-      expectSameExposure(checks, id, exposure, viewExposure, MAX_EXPOSURE_RATIO);
-      const web = await pixels(page);
       // Draws the geodesic bounding balls culled (the agreement covers them: none was visible).
-      const culled = await page.evaluate(() =>
-        window.curvify.state.space.draws.reduce(
-          (n, d) => n + d.objects.filter((o) => o.userData.inFrustum === false).length,
-          0,
-        ),
-      );
-      const drawn = await page.evaluate(() =>
-        window.curvify.state.space.draws.reduce((n, d) => n + d.objects.length, 0),
-      );
-      await page.close();
-      writePng(path.join(work, `${id}-web.png`), web);
-      const ref = readPng(refFile);
-      const diff = {};
-      const m = compare(web, ref, BACKGROUND, diff);
-      writePng(path.join(work, `${id}-diff.png`), diff);
-      const refCoverage = compare(ref, ref, BACKGROUND).coverage;
-      rows.push({ id, ...m, refCoverage, culled, drawn, exposure, viewExposure });
+      const inspect = (page) =>
+        page.evaluate(() => {
+          const draws = window.curvify.state.space.draws;
+          return {
+            culled: draws.reduce(
+              (n, d) => n + d.objects.filter((o) => o.userData.inFrustum === false).length,
+              0,
+            ),
+            drawn: draws.reduce((n, d) => n + d.objects.length, 0),
+          };
+        });
+      const m = await compareWithView(context, {
+        id,
+        src: `/files/${name}.glb`,
+        file: path.join(files, `${name}.glb`),
+        flags,
+        exposureTolerance: MAX_EXPOSURE_RATIO,
+        inspect,
+      });
+      if (!m) continue;
+      const refCoverage = compare(m.ref, m.ref, BACKGROUND).coverage;
+      rows.push({ id, ...m, ...m.extra, refCoverage });
       checks.expect(
         refCoverage >= 0.005,
         `${id}: curvify-view's image is (nearly) empty (${(100 * refCoverage).toFixed(2)}%)`,
-      );
-      checks.expect(m.iou >= MIN_IOU, `${id}: silhouette IoU ${m.iou.toFixed(4)} < ${MIN_IOU}`);
-      checks.expect(
-        m.mean <= MAX_MEAN,
-        `${id}: mean colour difference ${m.mean.toFixed(2)} > ${MAX_MEAN}`,
       );
       if (label === 'back')
         checks.expect(

@@ -18,7 +18,7 @@ import {
 } from 'three';
 
 import { curvatureSign } from './math.js';
-import { fragmentShader, vertexShader } from './shaders.js';
+import { fragmentShader, MORPH_TEXTURE_WIDTH, vertexShader } from './shaders.js';
 
 // KHR_texture_transform as a column-major 3x3 matrix: uv' = T(offset) R(rotation) S(scale) uv,
 // R turning the UVs counter-clockwise in the image's (u right, v down) frame (the glTF
@@ -97,15 +97,19 @@ export class CurvedMaterials {
     return this.textures.get(key);
   }
 
-  // flags: { hasNormals, hasTangents, hasColors, farCopy }
+  // flags: { hasNormals, hasTangents, hasColors, joints, morphTargets, farCopy } (joints: the
+  // skin's joint count, 0 unskinned; morphTargets: 4D targets, 0 none)
   get(materialIndex, flags) {
     const f = flags;
-    const key = `${materialIndex}|${f.hasNormals}|${f.hasTangents}|${f.hasColors}|${f.farCopy}`;
+    const key = `${materialIndex}|${f.hasNormals}|${f.hasTangents}|${f.hasColors}|${f.joints}|${f.morphTargets}|${f.farCopy}`;
     if (!this.materials.has(key)) this.materials.set(key, this.build(materialIndex, flags));
     return this.materials.get(key);
   }
 
-  async build(materialIndex, { hasNormals, hasTangents, hasColors, farCopy }) {
+  async build(
+    materialIndex,
+    { hasNormals, hasTangents, hasColors, joints, morphTargets, farCopy },
+  ) {
     const def = (this.json.materials || [])[materialIndex] || DEFAULT_MATERIAL;
     const pbr = def.pbrMetallicRoughness || {};
     const ext = def.extensions || {};
@@ -151,6 +155,18 @@ export class CurvedMaterials {
     if (this.geometry === 'elliptic') defines.ELLIPTIC = 1;
     if (alphaMode === 1) defines.ALPHA_MASK = 1;
     if (farCopy) defines.PATH_OFFSET = Math.PI.toFixed(9);
+    // Skins and morph targets (per draw: the joints' motions, the weights, the deltas).
+    if (joints > 0) {
+      defines.JOINT_COUNT = joints;
+      uniforms.joint_motion = { value: new Float32Array(16 * joints) };
+    }
+    if (morphTargets > 0) {
+      defines.MORPH_TARGETS = morphTargets;
+      defines.MORPH_TEXTURE_WIDTH = MORPH_TEXTURE_WIDTH;
+      uniforms.morph_weight = { value: new Float32Array(morphTargets) };
+      uniforms.morph_deltas = { value: null };
+      uniforms.morph_vertices = { value: 0 };
+    }
 
     const material = new RawShaderMaterial({
       name: (def.name || `material_${materialIndex}`) + (farCopy ? ' (far copy)' : ''),
@@ -178,6 +194,8 @@ export class CurvedMaterials {
       _normal4d: [0, 0, 0, 0],
       _tangent4d: [0, 0, 0, 0],
       tangent: [0, 0, 0, 1],
+      skinIndex: [0, 0, 0, 0],
+      skinWeight: [0, 0, 0, 0],
     };
     // Per draw (CurvedSpace.prepare, in double): the clip matrix P * anti * V * C * F in place of
     // the modelViewMatrix three.js just computed from matrixWorld, and the eye, the lights and
@@ -192,6 +210,12 @@ export class CurvedMaterials {
       u.model_view.value = c.modelView;
       u.light_position.value = c.lightPosition;
       u.light_direction.value = c.lightDirection;
+      if (u.joint_motion) u.joint_motion.value = c.draw.skin.motion;
+      if (u.morph_weight) {
+        u.morph_weight.value = c.draw.morph.weights;
+        u.morph_deltas.value = c.draw.morph.texture;
+        u.morph_vertices.value = c.draw.morph.vertices;
+      }
       material.uniformsNeedUpdate = true;
     };
     material.userData.gltfMaterial = materialIndex;

@@ -12,12 +12,16 @@
 // test is the geodesic bounding ball's; in elliptic and spherical space a second object (same
 // geometry) beside it draws the antipodal / far copy.
 // Primitives without _POSITION4D are hidden: they have no curved position.
-import { Matrix4 } from 'three';
+// Format version 3: a skinned primitive (JOINTS_0, WEIGHTS_0, a skin with curved inverse bind
+// matrices) and a primitive whose targets carry _POSITION4D deltas deform in the vertex stage;
+// the animations are sampled by animation.js (CurvedSpace.pose(time)), not by three.js.
+import { DataTexture, FloatType, Matrix4, NearestFilter, RGBAFormat } from 'three';
 
+import { loadAnimations } from './animation.js';
 import * as K from './math.js';
 import { CurvedMaterials } from './material.js';
-import { MAX_LIGHTS } from './shaders.js';
-import { CurvedSpace, EXTENSION } from './space.js';
+import { MAX_LIGHTS, MORPH_TEXTURE_WIDTH } from './shaders.js';
+import { CurvedSpace, EXTENSION, MAX_JOINTS, MAX_MORPH_TARGETS } from './space.js';
 
 export class CurvedSpacePlugin {
   constructor(parser, { warn } = {}) {
@@ -31,6 +35,7 @@ export class CurvedSpacePlugin {
     const root = json.extensions?.[EXTENSION];
     if (!root) return;
     const space = new CurvedSpace(json, root, this.warn);
+    space.animations = await loadAnimations(json, (i) => this.parser.getDependency('accessor', i));
     const materials = new CurvedMaterials(this.parser, space.geometry, space.frame, this.warn);
     const associations = this.parser.associations;
 
@@ -120,6 +125,8 @@ export class CurvedSpacePlugin {
       geometry.getAttribute('tangent')?.itemSize === 4;
     const hasColors = geometry.hasAttribute('color');
     const materialIndex = prim.material ?? -1;
+    draw.skin = readSkin(space, draw, geometry, this.warn);
+    draw.morph = await readMorphs(this.parser, prim, positions.count);
     draw.blended = (space.json.materials || [])[materialIndex]?.alphaMode === 'BLEND';
     draw.triangles = triangles(object, geometry);
 
@@ -147,7 +154,8 @@ export class CurvedSpacePlugin {
       ]);
       radius = Math.max(radius, K.distance(metric, center, p));
     }
-    draw.ball = { center, radius: radius * (1 + 1e-6) + 1e-7 };
+    // Deforming draws have no ball (not culled): their vertices leave the stored pose.
+    draw.ball = draw.skin || draw.morph ? null : { center, radius: radius * (1 + 1e-6) + 1e-7 };
 
     const copies = space.passes.map((pass, k) => {
       const o = k === 0 ? object : object.clone(false);
@@ -167,6 +175,7 @@ export class CurvedSpacePlugin {
       // Per draw, set by CurvedSpace.prepare, read by the material's onBeforeRender.
       o.curved = {
         anti: pass.anti,
+        draw,
         clip: new Matrix4(),
         modelView: new Matrix4(),
         eye: new Float32Array([0, 0, 0, 1]),
@@ -191,6 +200,8 @@ export class CurvedSpacePlugin {
           hasNormals,
           hasTangents,
           hasColors,
+          joints: draw.skin ? draw.skin.count : 0,
+          morphTargets: draw.morph ? draw.morph.targets : 0,
           farCopy: pass.pathOffset > 0,
         }),
       ),
@@ -198,6 +209,75 @@ export class CurvedSpacePlugin {
     copies.forEach((o, k) => (o.material = built[k]));
     draw.objects = copies;
   }
+}
+
+// The curved skin of a draw (docs/format.md, section 8.1), or null: its node's skin with
+// curved inverse bind matrices and the primitive's JOINTS_0 and WEIGHTS_0 (as curvify-view,
+// which takes no JOINTS_1 / WEIGHTS_1: at most 4 influences a vertex).
+function readSkin(space, draw, geometry, warn) {
+  const node = space.json.nodes[draw.node];
+  if (node.skin === undefined) return null;
+  const skin = (space.json.skins || [])[node.skin];
+  const joints = geometry.getAttribute('skinIndex');
+  const weights = geometry.getAttribute('skinWeight');
+  if (!skin || !joints || !weights || joints.itemSize !== 4 || weights.itemSize !== 4) return null;
+  const list = skin.extensions?.[EXTENSION]?.inverseBindMatrices;
+  if (list === undefined) return null; // versions 1 and 2: drawn in the stored pose
+  const at = `skins[${node.skin}].extensions.${EXTENSION}.inverseBindMatrices`;
+  const jointNodes = skin.joints || [];
+  if (!Array.isArray(list) || list.length !== jointNodes.length) {
+    warn(
+      `${at}: not an array of ${jointNodes.length} matrices (one per joint); drawn in its stored pose`,
+    );
+    return null;
+  }
+  const inverseBinds = list.map((m) => K.fromArray(m));
+  const bad = inverseBinds.findIndex((m) => !m);
+  if (bad >= 0) {
+    warn(`${at}[${bad}]: not 16 numbers; drawn in its stored pose`);
+    return null;
+  }
+  const count = Math.min(jointNodes.length, MAX_JOINTS);
+  if (jointNodes.length > MAX_JOINTS)
+    warn(`skins[${node.skin}] has ${jointNodes.length} joints; the first ${MAX_JOINTS} are used`);
+  return { joints: jointNodes, inverseBinds, count, motion: new Float32Array(16 * count) };
+}
+
+// The 4D morph targets of a draw (docs/format.md, section 4.1), or null: the leading targets
+// with a _POSITION4D delta of the primitive's vertex count (and their _NORMAL4D deltas, zero
+// where absent) in a float texture, as curvify-view uploads them.
+async function readMorphs(parser, prim, vertices) {
+  const json = parser.json;
+  const chosen = [];
+  for (const target of prim.targets || []) {
+    const p = target._POSITION4D;
+    if (p === undefined || json.accessors?.[p]?.count !== vertices) break;
+    const n = target._NORMAL4D;
+    chosen.push([p, n !== undefined && json.accessors?.[n]?.count === vertices ? n : undefined]);
+  }
+  if (!chosen.length) return null;
+  const targets = Math.min(chosen.length, MAX_MORPH_TARGETS);
+  const texels = 2 * targets * vertices;
+  const width = Math.min(MORPH_TEXTURE_WIDTH, texels);
+  const height = Math.ceil(texels / width);
+  const data = new Float32Array(4 * width * height);
+  const get = (index) => parser.getDependency('accessor', index);
+  for (let k = 0; k < targets; ++k) {
+    const [p, n] = chosen[k];
+    const parts = [await get(p), n === undefined ? null : await get(n)];
+    parts.forEach((a, part) => {
+      if (!a) return;
+      const base = 4 * (2 * k + part) * vertices;
+      for (let i = 0; i < vertices; ++i)
+        for (let c = 0; c < 4; ++c)
+          data[base + 4 * i + c] = c < a.itemSize ? a.getComponent(i, c) : 0;
+    });
+  }
+  const texture = new DataTexture(data, width, height, RGBAFormat, FloatType);
+  texture.minFilter = texture.magFilter = NearestFilter;
+  texture.generateMipmaps = false;
+  texture.needsUpdate = true;
+  return { targets, vertices, texture, weights: new Float32Array(targets) };
 }
 
 function triangles(object, geometry) {

@@ -13,6 +13,9 @@
 // - lit colour is scaled by the exposure and, for display output, tone mapped (ACES filmic).
 
 export const MAX_LIGHTS = 8;
+// Texels a row of a morph target texture: target k's position delta of vertex i at texel
+// 2 k V + i, its normal delta at 2 k V + V + i (curvify-view's buffer texture, in rows).
+export const MORPH_TEXTURE_WIDTH = 4096;
 
 export const vertexShader = /* glsl */ `
 precision highp float;
@@ -28,6 +31,30 @@ in vec4 tangent;      // TANGENT: the handedness in w
 in vec2 uv;           // TEXCOORD_0
 in vec2 uv1;          // TEXCOORD_1
 in vec4 color;        // COLOR_0
+in vec4 skinIndex;    // JOINTS_0
+in vec4 skinWeight;   // WEIGHTS_0
+
+// Skins and morph targets (docs/format.md, sections 4.1 and 8.1), in the stored frame: the
+// morphed point p4 + sum w_k delta_k, blended by the joints' motions K_j = (C_N F)^-1 C_j B_j F
+// (CurvedSpace.pose), projected back once, as curvify-view's vertex stage. JOINT_COUNT and
+// MORPH_TARGETS are compile-time (material.js): no branch on a uniform.
+#ifndef CURVATURE
+#define CURVATURE 0.0
+#endif
+const float curvature = CURVATURE;
+#ifdef JOINT_COUNT
+uniform mat4 joint_motion[JOINT_COUNT];
+#endif
+#ifdef MORPH_TARGETS
+uniform float morph_weight[MORPH_TARGETS];
+uniform int morph_vertices;
+uniform highp sampler2D morph_deltas;  // RGBA32F, MORPH_TEXTURE_WIDTH texels a row
+vec4 morph_delta(int at) {
+  return texelFetch(morph_deltas, ivec2(at % MORPH_TEXTURE_WIDTH, at / MORPH_TEXTURE_WIDTH), 0);
+}
+#endif
+
+float vdot(vec4 a, vec4 b) { return dot(a.xyz, b.xyz) + curvature * a.w * b.w; }
 
 out vec4 v_position;  // the stored frame, as drawn (times anti): shading happens there
 // Only the varyings a primitive uses: each costs interpolation in every fragment.
@@ -47,12 +74,39 @@ out vec4 v_color;
 #endif
 
 void main() {
-  v_position = anti * _position4d;
+  vec4 p = _position4d, n = _normal4d, t = _tangent4d;
+#if defined(JOINT_COUNT) || defined(MORPH_TARGETS)
+#ifdef MORPH_TARGETS
+  for (int k = 0; k < MORPH_TARGETS; ++k) {
+    if (morph_weight[k] == 0.0) continue;
+    int at = 2 * k * morph_vertices + gl_VertexID;
+    p += morph_weight[k] * morph_delta(at);
+    n += morph_weight[k] * morph_delta(at + morph_vertices);
+  }
+#endif
+#ifdef JOINT_COUNT
+  mat4 s = skinWeight.x * joint_motion[int(skinIndex.x)] +
+           skinWeight.y * joint_motion[int(skinIndex.y)] +
+           skinWeight.z * joint_motion[int(skinIndex.z)] +
+           skinWeight.w * joint_motion[int(skinIndex.w)];
+  p = s * p;
+  n = s * n;
+  t = s * t;
+#endif
+  // Eq. 36: back onto the geometry, normals and tangents into its tangent space, unit.
+  p = curvature == 0.0 ? p / p.w : p * inversesqrt(abs(vdot(p, p)));
+  n = curvature == 0.0 ? vec4(n.xyz, 0.0) : n - curvature * vdot(p, n) * p;
+  t = curvature == 0.0 ? vec4(t.xyz, 0.0) : t - curvature * vdot(p, t) * p;
+  float nn = vdot(n, n), tt = vdot(t, t);
+  n = nn > 0.0 ? n * inversesqrt(nn) : n;
+  t = tt > 0.0 ? t * inversesqrt(tt) : t;
+#endif
+  v_position = anti * p;
 #ifdef HAS_NORMALS
-  v_normal = anti * _normal4d;  // -p's tangent space carries -n: the same surface side
+  v_normal = anti * n;  // -p's tangent space carries -n: the same surface side
 #endif
 #ifdef HAS_TANGENTS
-  v_tangent = anti * _tangent4d;
+  v_tangent = anti * t;
   v_handedness = tangent.w;
 #endif
 #ifdef HAS_UV
@@ -62,7 +116,7 @@ void main() {
 #ifdef HAS_COLORS
   v_color = color;
 #endif
-  gl_Position = modelViewMatrix * _position4d;
+  gl_Position = modelViewMatrix * p;
   gl_PointSize = 1.0;
 }
 `;

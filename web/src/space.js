@@ -5,17 +5,25 @@
 // camera-relative V * C * F of every draw (and its negation for the antipodal / far copy) in
 // the object's `curved` record (with the clip matrix P * anti * V * C * F, the eye and the lights
 // in the primitive's stored frame), which the curved material hands to three.js per draw,
-// culling by geodesic bounding balls, and the draw order.
+// culling by geodesic bounding balls, and the draw order. pose(time) poses the animations at
+// a time as curvify-view's `--time` does (animation.js), with skins and morph targets (format
+// version 3): per skinned draw the joints' motions K_j = (C_N F)^-1 C_j(t) B_j F in the stored
+// frame, per morphed draw its weights, both for the vertex stage (shaders.js).
 import { Matrix4, Quaternion, Vector3 } from 'three';
 
+import { morphWeights, posedLocals } from './animation.js';
 import { defaultLights } from './look.js';
 import * as K from './math.js';
 import { MAX_LIGHTS } from './shaders.js';
 
 export const EXTENSION = 'CURVIFY_curved_space';
 // The newest version of docs/format.md this reader knows. Drawing is the same for 1 and 2
-// (they differ in how the writer maps normals; the stored ones are used as they are).
-export const FORMAT_VERSION = 2;
+// (they differ in how the writer maps normals; the stored ones are used as they are); 3 adds
+// curved skins and 4D morph targets.
+export const FORMAT_VERSION = 3;
+// As curvify-view (lib/render/src/shaders.h): joints a skin's vertex stage takes, morph targets.
+export const MAX_JOINTS = 128;
+export const MAX_MORPH_TARGETS = 64;
 
 // Passes per geometry: anti = -1 draws -p; spherical splits the depth range (far copy behind).
 export function passesOf(geometry) {
@@ -93,11 +101,9 @@ export class CurvedSpace {
     this.draws = []; // filled by the plugin, in pose order
     this.lights = [];
     this.cameras = [];
-    this.animated = new Set();
-    for (const a of json.animations || [])
-      for (const ch of a.channels || [])
-        if (ch.target && (ch.target.path === 'translation' || ch.target.path === 'rotation'))
-          this.animated.add(ch.target.node);
+    this.animations = []; // animation.js's loadAnimations (the plugin fills it)
+    this.locals = null; // the posed local isometries (pose)
+    this.time = 0;
   }
 
   // A node's stored isometry M, else the object rule of its fallback translation and rotation.
@@ -145,23 +151,73 @@ export class CurvedSpace {
     }
   }
 
-  // The local isometry: posed by the object rule T(exp(t / R)) Rot(r) from the three.js node's
-  // position and quaternion when an animation drives it, else the stored matrix.
+  // The local isometry at the posed time (pose), else the stored one.
   local(index) {
+    return this.locals ? this.locals[index] : this.storedLocal(index);
+  }
+
+  // The stored matrix, else the object rule T(exp(t / R)) Rot(r) of the fallback TRS.
+  storedLocal(index) {
     const n = this.nodes[index];
-    if (this.animated.has(index) && n.object) {
-      const p = n.object.position,
-        q = n.object.quaternion;
-      return K.nodeIsometry(this.geometry, [p.x, p.y, p.z], [q.x, q.y, q.z, q.w], this.radius);
-    }
     return n.matrix || K.nodeIsometry(this.geometry, n.fallback.t, n.fallback.r, this.radius);
   }
 
-  // Curved world matrices of every draw, light and camera for the current animation state.
-  pose() {
+  // Every node's curved world matrix from the posed locals, through its parents whether or not
+  // the scene holds it (joints; curvify-view's posed_world_matrices).
+  allWorlds() {
+    const n = this.nodes.length;
+    const parent = new Array(n).fill(-1);
+    this.nodes.forEach((node, i) => {
+      for (const c of node.children) if (c >= 0 && c < n && parent[c] < 0) parent[c] = i;
+    });
+    const world = new Array(n);
+    const state = new Uint8Array(n); // 0 new, 1 in progress, 2 done
+    for (let start = 0; start < n; ++start) {
+      const chain = [];
+      for (let i = start; i >= 0 && state[i] === 0; i = parent[i]) {
+        state[i] = 1;
+        chain.push(i);
+      }
+      for (let k = chain.length - 1; k >= 0; --k) {
+        const i = chain[k],
+          p = parent[i];
+        world[i] = p >= 0 && state[p] === 2 ? K.multiply(world[p], this.local(i)) : this.local(i);
+        state[i] = 2;
+      }
+    }
+    return world;
+  }
+
+  // Poses the scene at `time` seconds of its animations (curvify-view's --time; 0 by default,
+  // as there): the curved world matrices of every draw, light and camera, the joints' motions
+  // of skinned draws and the weights of morphed ones.
+  pose(time = 0) {
+    this.time = time;
+    this.locals = posedLocals(this, this.animations, time, (i) => this.storedLocal(i));
     const worlds = new Map();
     this.walk((node, world) => worlds.set(node, world));
-    for (const d of this.draws) d.world = K.multiply(worlds.get(d.node) || K.identity(), d.frame);
+    let all = null;
+    for (const d of this.draws) {
+      d.world = K.multiply(worlds.get(d.node) || K.identity(), d.frame);
+      if (d.skin) {
+        all ||= this.allWorlds();
+        const storedInverse = K.inverse(this.geometry, d.world);
+        for (let j = 0; j < d.skin.count; ++j) {
+          const jn = d.skin.joints[j];
+          const joint = jn >= 0 && jn < all.length ? all[jn] : K.identity();
+          const motion = K.multiply(
+            K.multiply(K.multiply(storedInverse, joint), d.skin.inverseBinds[j]),
+            d.frame,
+          );
+          d.skin.motion.set(motion, 16 * j);
+        }
+      }
+      if (d.morph) {
+        const w = morphWeights(this.json, this.animations, d.node, time);
+        d.morph.weights.fill(0);
+        for (let k = 0; k < d.morph.targets && k < w.length; ++k) d.morph.weights[k] = w[k];
+      }
+    }
     for (const l of this.lights) {
       const C = worlds.get(l.node) || K.identity();
       l.position = K.apply(C, K.origin());
@@ -294,11 +350,9 @@ export class CurvedSpace {
           c.lightPosition.set(K.apply(storedFromCamera, l.position), 4 * i);
           c.lightDirection.set(K.apply(storedFromCamera, l.direction), 4 * i);
         });
-        object.userData.inFrustum = this.ballInFrustum(
-          K.apply(MV, d.ball.center),
-          d.ball.radius,
-          planes,
-        );
+        // Skinned and morphed vertices leave the stored pose's ball: always drawn.
+        object.userData.inFrustum =
+          !d.ball || this.ballInFrustum(K.apply(MV, d.ball.center), d.ball.radius, planes);
         const item = { path: eyePath(g, K.apply(MV, d.center)) + pass.pathOffset, object };
         (d.blended ? blended : solid).push(item);
       }
