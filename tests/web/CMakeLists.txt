@@ -27,3 +27,13 @@ add_test(NAME WebViewer.Interaction
          COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/interaction)
 set_tests_properties(WebViewer.Interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)
+# Node alone, no browser: the web viewer's GLSL against curvify-view's (the shared math the
+# same text) and its animation sampling on hand-computed cases.
+find_program(CURVIFY_NODE node)
+if(CURVIFY_NODE)
+  add_test(NAME WebViewer.ShadersInStep
+           COMMAND ${CURVIFY_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/shaders.mjs)
+  add_test(NAME WebViewer.Animation
+           COMMAND ${CURVIFY_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/animation.mjs)
+  set_tests_properties(WebViewer.ShadersInStep WebViewer.Animation PROPERTIES LABELS web)
+endif()
