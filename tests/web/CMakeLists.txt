@@ -25,6 +25,7 @@ set_tests_properties(WebViewer.MatchesCurvifyView.features PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS web)
 add_test(NAME WebViewer.Interaction
          COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
+                 --samples $<TARGET_FILE:curvify-samples>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/interaction)
 set_tests_properties(WebViewer.Interaction PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 LABELS web)
 # Node alone, no browser: the web viewer's GLSL against curvify-view's (the shared math the

@@ -5,10 +5,12 @@
 // Converted by curvify into every curved geometry and drawn by the web viewer and by
 // curvify-view at the default framing and at one eye: the images must agree as in samples.mjs
 // (silhouette IoU >= 0.97, mean 8-bit colour difference over the silhouettes <= 2), in lit,
-// unlit, normals and depth shading, and with fog.
+// unlit, normals and depth shading, and with fog. Curved skins and 4D morph targets (format
+// version 3) in curvify-samples' skinned and morphed scenes, at animation times; each must also
+// differ from the file's stored pose.
 // With ../shared/assets present it adds glTF sample models that exercise more (Draco, a second
-// texture coordinate set, a skin, instancing, vertex colours); without it, those
-// are left out (CI clones the repository alone).
+// texture coordinate set, the Fox's animated skin, instancing, vertex colours); without it,
+// those are left out (CI clones the repository alone).
 //
 //   node tests/web/features.mjs --curvify PATH --view PATH --samples PATH (curvify-samples)
 //        --work DIR [--assets DIR] [--only NAME,...]

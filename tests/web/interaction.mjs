@@ -1,13 +1,13 @@
 // The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
 // by drag and drop, flying (W forward then S back by the same steps restores the picture;
-// dragging looks around), the same picture 12 curvature radii out, Space playing the camera path, scripts/web.sh (its URL opens, TERM
-// stops it), the extension's version (a newer one is read with a warning), the error titles (a
-// Euclidean file, bad query parameters, a missing file, version 0, an unknown mapping), and the
-// plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
+// dragging looks around), the same picture 12 curvature radii out, Space playing the camera path
+// and a skin, scripts/web.sh (its URL opens, TERM stops it), the extension's version (a newer
+// one is read with a warning), the error titles (a Euclidean file, bad query parameters, a
+// missing file, version 0, an unknown mapping), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
 // fallback translation and rotation gives its stored isometry.
 //
-//   node tests/web/interaction.mjs --curvify PATH --work DIR
-import { spawn } from 'node:child_process';
+//   node tests/web/interaction.mjs --curvify PATH --samples PATH (curvify-samples) --work DIR
+import { execFileSync, spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -253,29 +253,51 @@ try {
   }
 
   // ---- animations ---------------------------------------------------------------------------
+  // Space plays the file's animations: the picture `ms` milliseconds after pressing it against
+  // the one before, and the animation time reached.
+  const play = async (what, query, ms) => {
+    const { page, title } = await openViewer(browser, server.url, { size: '320x240', ...query });
+    checks.expect(title === 'curvify: drawn', `${what}: '${title}'`);
+    const before = await pixels(page);
+    await page.keyboard.press('Space');
+    await new Promise((resolve) => setTimeout(resolve, ms));
+    const moved = compare(await pixels(page), before, BACKGROUND);
+    const time = await page.evaluate(() => window.curvify.state.space.time);
+    await page.close();
+    console.log(`${what}: played to t = ${time.toFixed(2)} s, IoU ${moved.iou.toFixed(4)}`);
+    return moved;
+  };
   {
-    // Space plays the file's animations; a file camera follows its path (space: 'flyby').
+    // A file camera follows its path (space: 'flyby').
     convert(
       a.curvify,
       path.join(repo, 'samples', 'space.glb'),
       path.join(files, 'space-hyperbolic.glb'),
       'hyperbolic',
     );
-    const { page, title } = await openViewer(browser, server.url, {
-      src: '/files/space-hyperbolic.glb',
-      camera: 'flyby',
-      size: '320x240',
-    });
-    checks.expect(title === 'curvify: drawn', `animation: '${title}'`);
-    const before = await pixels(page);
-    await page.keyboard.press('Space');
-    await new Promise((resolve) => setTimeout(resolve, 1500));
-    const moved = compare(await pixels(page), before, BACKGROUND);
+    const moved = await play(
+      'camera path',
+      { src: '/files/space-hyperbolic.glb', camera: 'flyby' },
+      1500,
+    );
     checks.expect(
       moved.mean > 1,
       `Space plays the camera path: mean change ${moved.mean.toFixed(2)}`,
     );
-    await page.close();
+  }
+  {
+    // A skin: curvify-samples' column, bending from t = 0 to 1 s.
+    const scenes = path.join(work, 'scenes');
+    mkdirs(scenes);
+    execFileSync(a.samples, [scenes, 'skinned', '--features', '--gltf']);
+    convert(
+      a.curvify,
+      path.join(scenes, 'skinned.gltf'),
+      path.join(files, 'skinned-hyperbolic.glb'),
+      'hyperbolic',
+    );
+    const moved = await play('skin', { src: '/files/skinned-hyperbolic.glb' }, 1000);
+    checks.expect(moved.iou < 0.97, `Space plays the skin: IoU ${moved.iou.toFixed(4)} to t = 0`);
   }
 
   // ---- scripts/web.sh: serves the page and the file, prints the URL ------------------------
