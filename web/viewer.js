@@ -146,6 +146,7 @@ async function open(name, load) {
   if (state) {
     state.controls.dispose();
     disposeScene(state.scene);
+    for (const d of state.space.draws) d.morph?.texture.dispose(); // one a morphed draw
   }
   const scene = new THREE.Scene().add(gltf.scene);
   space.pose(options.time); // the animations at `time` seconds, as curvify-view's --time
