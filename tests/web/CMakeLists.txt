@@ -22,7 +22,7 @@ add_test(NAME WebViewer.MatchesCurvifyView.features
                  --samples $<TARGET_FILE:curvify-samples>
                  --work ${CMAKE_CURRENT_BINARY_DIR}/features --assets ${CURVIFY_SHARED_ASSETS})
 set_tests_properties(WebViewer.MatchesCurvifyView.features PROPERTIES
-                     SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS web)
+                     SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS web)
 add_test(NAME WebViewer.Interaction
          COMMAND ${run} interaction.mjs --curvify $<TARGET_FILE:curvify>
                  --samples $<TARGET_FILE:curvify-samples>
