@@ -1,20 +1,20 @@
 // The web viewer as a user meets it, in headless Chromium: a file opened by the file picker and
 // by drag and drop, flying (W forward then S back by the same steps restores the picture;
-// dragging looks around), the same picture 12 curvature radii out, Space playing the camera path, scripts/web.sh (its URL opens, TERM
-// stops it), the extension's version (a newer one is read with a warning), the error titles (a
-// Euclidean file, bad query parameters, a missing file, version 0, an unknown mapping), and the
-// plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
+// dragging looks around), the same picture 12 curvature radii out, Space playing the camera path
+// and a skin, scripts/web.sh (its URL opens, TERM stops it), the extension's version (a newer
+// one is read with a warning), the error titles (a Euclidean file, bad query parameters, a
+// missing file, version 0, an unknown mapping), and the plugin's math against the converter's: the object rule T(exp(t / R)) Rot(r) of every node's
 // fallback translation and rotation gives its stored isometry.
 //
-//   node tests/web/interaction.mjs --curvify PATH --work DIR
-import { spawn } from 'node:child_process';
+//   node tests/web/interaction.mjs --curvify PATH --samples PATH (curvify-samples) --work DIR
+import { execFileSync, spawn } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
 import * as K from '../../web/src/math.js';
 import { openViewer, pixels, serve } from '../../web/test/browser.mjs';
 import { compare, srgb8 } from '../../web/test/images.mjs';
-import { args, browserWithWebGL, Checks, convert, mkdirs, repo } from './common.mjs';
+import { args, browserWithWebGL, Checks, convert, editGlb, mkdirs, repo } from './common.mjs';
 
 const a = args();
 const work = path.resolve(a.work);
@@ -27,23 +27,6 @@ const BACKGROUND = srgb8([0.05, 0.05, 0.06]);
 function glbJson(file) {
   const b = fs.readFileSync(file);
   return JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString('utf8'));
-}
-// A copy of a .glb with its JSON changed by edit(json).
-function editGlb(from, to, edit) {
-  const b = fs.readFileSync(from);
-  const length = b.readUInt32LE(12);
-  const json = JSON.parse(b.subarray(20, 20 + length).toString('utf8'));
-  edit(json);
-  let text = Buffer.from(JSON.stringify(json));
-  text = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
-  const rest = b.subarray(20 + length);
-  const header = Buffer.alloc(20);
-  header.write('glTF', 0);
-  header.writeUInt32LE(2, 4);
-  header.writeUInt32LE(20 + text.length + rest.length, 8);
-  header.writeUInt32LE(text.length, 12);
-  header.writeUInt32LE(0x4e4f534a, 16);
-  fs.writeFileSync(to, Buffer.concat([header, text, rest]));
 }
 for (const geometry of ['elliptic', 'spherical', 'hyperbolic']) {
   for (const sample of ['lattice', 'lego', 'museum', 'space']) {
@@ -270,29 +253,51 @@ try {
   }
 
   // ---- animations ---------------------------------------------------------------------------
+  // Space plays the file's animations: the picture `ms` milliseconds after pressing it against
+  // the one before, and the animation time reached.
+  const play = async (what, query, ms) => {
+    const { page, title } = await openViewer(browser, server.url, { size: '320x240', ...query });
+    checks.expect(title === 'curvify: drawn', `${what}: '${title}'`);
+    const before = await pixels(page);
+    await page.keyboard.press('Space');
+    await new Promise((resolve) => setTimeout(resolve, ms));
+    const moved = compare(await pixels(page), before, BACKGROUND);
+    const time = await page.evaluate(() => window.curvify.state.space.time);
+    await page.close();
+    console.log(`${what}: played to t = ${time.toFixed(2)} s, IoU ${moved.iou.toFixed(4)}`);
+    return moved;
+  };
   {
-    // Space plays the file's animations; a file camera follows its path (space: 'flyby').
+    // A file camera follows its path (space: 'flyby').
     convert(
       a.curvify,
       path.join(repo, 'samples', 'space.glb'),
       path.join(files, 'space-hyperbolic.glb'),
       'hyperbolic',
     );
-    const { page, title } = await openViewer(browser, server.url, {
-      src: '/files/space-hyperbolic.glb',
-      camera: 'flyby',
-      size: '320x240',
-    });
-    checks.expect(title === 'curvify: drawn', `animation: '${title}'`);
-    const before = await pixels(page);
-    await page.keyboard.press('Space');
-    await new Promise((resolve) => setTimeout(resolve, 1500));
-    const moved = compare(await pixels(page), before, BACKGROUND);
+    const moved = await play(
+      'camera path',
+      { src: '/files/space-hyperbolic.glb', camera: 'flyby' },
+      1500,
+    );
     checks.expect(
       moved.mean > 1,
       `Space plays the camera path: mean change ${moved.mean.toFixed(2)}`,
     );
-    await page.close();
+  }
+  {
+    // A skin: curvify-samples' column, bending from t = 0 to 1 s.
+    const scenes = path.join(work, 'scenes');
+    mkdirs(scenes);
+    execFileSync(a.samples, [scenes, 'skinned', '--features', '--gltf']);
+    convert(
+      a.curvify,
+      path.join(scenes, 'skinned.gltf'),
+      path.join(files, 'skinned-hyperbolic.glb'),
+      'hyperbolic',
+    );
+    const moved = await play('skin', { src: '/files/skinned-hyperbolic.glb' }, 1000);
+    checks.expect(moved.iou < 0.97, `Space plays the skin: IoU ${moved.iou.toFixed(4)} to t = 0`);
   }
 
   // ---- scripts/web.sh: serves the page and the file, prints the URL ------------------------
@@ -356,7 +361,7 @@ try {
     });
     checks.expect((await page.title()) === 'curvify: drawn', `version 99: '${await page.title()}'`);
     checks.expect(
-      warnings.some((w) => /version 99 is newer than this reader knows \(2\)/.test(w)),
+      warnings.some((w) => /version 99 is newer than this reader knows \(3\)/.test(w)),
       `version 99: no warning among ${JSON.stringify(warnings)}`,
     );
     await page.close();
