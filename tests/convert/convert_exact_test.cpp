@@ -315,6 +315,34 @@ TEST(ConvertExact, FarFloorAdaptiveMeetsToleranceAndBeatsUniform) {
   EXPECT_LT(double(triangles[0]), 0.4 * double(triangles[1]));
 }
 
+// The refiner measures the positions the file will hold: every new position is a float32 value
+// (GCC 12.2 at -O2 once vectorized the rounding away for x and y, so the refiner measured points
+// the file never held and certification failed on far floors by 1e-4 of the tolerance). Cuts at
+// fractions like 4/9 (an edge cut into 9 pieces) give doubles that are not floats.
+TEST(ConvertExact, RefinedPositionsAreFloatsAndMeetTheToleranceAsStored) {
+  auto is_float = [](const Vec3& v) {
+    return double(float(v.x)) == v.x && double(float(v.y)) == v.y && double(float(v.z)) == v.z;
+  };
+  const Vec3 blended =
+      blend_position({15, -1, 15}, {20, -1, 20}, {15, -1, 15}, double(float(4.0 / 9.0)), 0.0);
+  EXPECT_TRUE(is_float(blended)) << blended.x << " " << blended.y << " " << blended.z;
+  const MeshSpec m = grid({46, -1, 0}, 4, 2);
+  const std::vector<Vec3> positions = positions_of(m);
+  const Patch patch{positions, m.indices};
+  for (const Refine mode : {Refine::adaptive, Refine::compact, Refine::uniform}) {
+    SCOPED_TRACE(std::string(refine_name(mode)));
+    const RefineParams p = refine_params(Geometry::hyperbolic, 0.001, 1'000'000);
+    const RefineResult r = refine_triangles({&patch, 1}, p, mode);
+    const RefinedPatch& out = r.patches[0];
+    ASSERT_GT(out.new_positions.size(), 1000u);
+    std::size_t not_float = 0;
+    for (const Vec3& v : out.new_positions) not_float += !is_float(v);
+    EXPECT_EQ(not_float, 0u) << "of " << out.new_positions.size() << " new positions";
+    if (mode != Refine::uniform)
+      EXPECT_LE(worst_deviation(p, positions, out) * p.radius, p.tolerance * (1 + 1e-9));
+  }
+}
+
 // Compact refinement takes out vertices inside input triangles: fewer triangles than adaptive,
 // in both curved geometries (a far floor in hyperbolic space, a floor within the injective
 // radius in elliptic space), every triangle still within the tolerance (recomputed by the

@@ -134,8 +134,13 @@ inline float* float_data(AccessorData& d) {
 // ---------------------------------------------------------------------------------------------
 // Numbers
 
+// double(float(x)), through a volatile so that the optimizer cannot drop the rounding: GCC 12.2
+// at -O2 vectorizes round_to_float(Vec3) and leaves x and y unrounded (z rounded). The refiner
+// then measured new vertices the file never holds, and certification failed by ~1e-4 of the
+// tolerance on far floors (RoundToFloat.BlendedPositionsAreFloats).
 inline double round_to_float(double x) {
-  return double(float(x));
+  const volatile float f = float(x);
+  return f;
 }
 inline Vec3 round_to_float(const Vec3& v) {
   return {round_to_float(v.x), round_to_float(v.y), round_to_float(v.z)};
