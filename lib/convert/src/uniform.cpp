@@ -140,8 +140,11 @@ class Uniform {
           for (int e = 0; e < 3; ++e)
             longest = std::max(longest, distance(ctx_.g, ctx_.port(positions_[f.w[e]]),
                                                  ctx_.port(positions_[f.w[(e + 1) % 3]])));
-      n = std::max({2, int(std::ceil(std::sqrt(dev1 / ctx_.tolerance))),
-                    std::isfinite(ctx_.max_edge) ? int(std::ceil(longest / ctx_.max_edge)) : 1});
+      // Capped before the conversion to int (a tiny tolerance or max_edge gives counts beyond
+      // it); check_budget refuses such a count anyway.
+      auto parts = [](double k) { return int(std::min(1e6, std::ceil(k))); };
+      n = std::max({2, parts(std::sqrt(dev1 / ctx_.tolerance)),
+                    std::isfinite(ctx_.max_edge) ? parts(longest / ctx_.max_edge) : 1});
       check_budget(n);
       if (meets(n, max_dev)) {
         while (n > 2 && meets(n - 1, max_dev)) --n;

@@ -5,13 +5,15 @@
 namespace curvify::refine_detail {
 
 float Refiner::split_fraction(const Face& x, int i, std::uint32_t u, std::uint32_t v) const {
+  // Pieces above 64 are cut at the midpoint: counts are capped there before they become ints
+  // (a ratio of 1e10 does not fit one).
+  auto pieces = [](double k) { return int(std::min(65.0, std::ceil(k * (1 - 1e-6)))); };
   int k = 2;
   if (x.edge_state[i] == kFail) {
     const double ratio = double(x.edge_s2[i]) / ctx_.tolerance_s2;  // ~ (s / tolerance)^2
-    if (ratio > 1) k = std::max(k, int(std::ceil(std::sqrt(std::sqrt(ratio)) * (1 - 1e-6))));
+    if (ratio > 1) k = std::max(k, pieces(std::sqrt(std::sqrt(ratio))));
     if (ctx_.too_long(p4_[u], p4_[v]))
-      k = std::max(k,
-                   int(std::ceil(distance(ctx_.g, p4_[u], p4_[v]) / ctx_.max_edge * (1 - 1e-6))));
+      k = std::max(k, pieces(distance(ctx_.g, p4_[u], p4_[v]) / ctx_.max_edge));
   }
   if (k % 2 == 0 || k > 64) return 0.5f;
   return float(double(k / 2) / k);
