@@ -1,5 +1,5 @@
 // ConvertOptions::gpu_order (the tool's --no-gpu-order turns it off): triangle primitives come
-// out in meshoptimizer's vertex-cache and vertex-fetch order. The order must be applied (the
+// out in meshoptimizer's vertex-cache order. The order must be applied (the
 // average cache miss ratio of a refined grid drops below a bound that the refinement's own
 // order does not meet), change nothing drawn (the same triangles, with the same winding and
 // the same values of every attribute and morph target, 4D ones included), keep every vertex,

@@ -74,8 +74,8 @@ struct ConvertOptions {
   // output is the same for every count. A refinement that fails a triangle cap may hold up to
   // `threads` meshes' refinements at once before it stops.
   unsigned threads = 1;
-  // Triangle primitives written in GPU order: triangles in vertex-cache order, vertices in
-  // first-use order (meshoptimizer), the same drawing from fewer vertex-shader runs and fetches.
+  // Triangle primitives written in GPU order: triangles in meshoptimizer's vertex-cache order,
+  // the same drawing from fewer vertex-shader runs.
   bool gpu_order = true;
   WarningSink warn;  // may be empty
 };
