@@ -4,6 +4,7 @@ add_library(curvify_convert
   src/convert.cpp
   src/placement.cpp
   src/skins.cpp
+  src/skin_poses.cpp
   src/animations.cpp
   src/meshes.cpp
   src/refine/build.cpp

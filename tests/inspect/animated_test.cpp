@@ -39,6 +39,7 @@ TEST(InspectAnimated, FeatureScenesPassInThreeGeometries) {
       EXPECT_GT(named(skinned, "skin_isometries").checked, 0u);
       EXPECT_GT(named(skinned, "skin_bind_pose").checked, 0u);
       EXPECT_GT(named(skinned, "skin_rigid_parts").checked, 0u);
+      EXPECT_GT(named(skinned, "skin_tolerance").checked, 0u);
       const InspectReport morphed = inspect_scene(converted("morphed", g, placement));
       for (const InspectCheck& c : morphed.checks)
         EXPECT_TRUE(c.passed) << c.name << " " << c.worst;

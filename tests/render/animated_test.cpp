@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "../convert/skinned_tube.h"
 #include "curvify/convert.h"
 #include "curvify/curved_space.h"
 #include "curvify/io.h"
@@ -72,6 +73,76 @@ TEST(RenderAnimated, CharactersMoveAndTheBindPoseIsTheStaticImage) {
         for (auto& p : mesh.primitives) p.targets.clear();
       EXPECT_LT(difference(render_at(bind, view, 0), render_at(still, view, 0)), 2e-3);
     }
+}
+
+// A skinned scene's pose at `time` baked into its 4D data (section 8.1 on the CPU, in double:
+// every JOINTS_n/WEIGHTS_n set), and its curved skins removed: drawn statically, it is the image
+// the vertex shader must draw for the skinned file at that time.
+Scene baked_pose(const Scene& scene, double time) {
+  Scene out = scene;
+  const auto root = *curved_space::read_root(scene.document, "scene");
+  const Geometry g = root.geometry;
+  const std::vector<Mat4> world = curved_space::posed_world_matrices(scene, root, time);
+  for (std::size_t ni = 0; ni < scene.document.nodes.size(); ++ni) {
+    const tinygltf::Node& node = scene.document.nodes[ni];
+    if (node.mesh < 0 || node.skin < 0) continue;
+    const tinygltf::Skin& skin = scene.document.skins[std::size_t(node.skin)];
+    const auto B = *curved_space::skin_inverse_bind_matrices(skin, "skin");
+    std::vector<Mat4> joints;
+    for (const int j : skin.joints) joints.push_back(world[std::size_t(j)]);
+    for (auto& p : out.document.meshes[std::size_t(node.mesh)].primitives) {
+      const Mat4 F = curved_space::primitive_frame(p).value_or(Mat4::identity());
+      const Mat4 to_stored = inverse(g, Isometry{world[ni] * F}).m;
+      const AccessorData& P4 = scene.accessor(p.attributes.at("_POSITION4D"));
+      const AccessorData& N4 = scene.accessor(p.attributes.at("_NORMAL4D"));
+      std::vector<float> positions, normals;
+      for (std::size_t i = 0; i < P4.count; ++i) {
+        const Influences inf = vertex_influences(scene, p, i);
+        const Mat4 S =
+            to_stored * curved_space::skin_matrix(joints, B, inf.joints, inf.weights) * F;
+        const Point4 x = project_to_geometry(
+            g, S * Vec4{P4.get(i, 0), P4.get(i, 1), P4.get(i, 2), P4.get(i, 3)});
+        const Tangent4 n = normalized(
+            g, project_to_tangent(
+                   g, x, S * Vec4{N4.get(i, 0), N4.get(i, 1), N4.get(i, 2), N4.get(i, 3)}));
+        positions.insert(positions.end(), {float(x.v.x), float(x.v.y), float(x.v.z), float(x.v.w)});
+        normals.insert(normals.end(), {float(n.v.x), float(n.v.y), float(n.v.z), float(n.v.w)});
+      }
+      p.attributes["_POSITION4D"] =
+          out.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, positions));
+      p.attributes["_NORMAL4D"] =
+          out.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, normals));
+    }
+  }
+  for (auto& skin : out.document.skins) skin.extensions.clear();
+  out.document.animations.clear();
+  return out;
+}
+
+TEST(RenderAnimated, EightInfluencesAreDrawnAsTheirCpuBlend) {
+  std::string why;
+  if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3 context: " << why;
+  test::SkinnedTubeSpec spec;
+  spec.joints = 8, spec.influences = 8, spec.bend = 2.5, spec.radius = 0.5;
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
+    SCOPED_TRACE(geometry_name(g));
+    Scene scene = test::skinned_tube(spec).scene;
+    ConvertOptions options;
+    options.geometry = g, options.fit_distance = 1.0, options.refine = Refine::none;
+    convert_scene(scene, options);
+    ASSERT_TRUE(scene.document.meshes[0].primitives[0].attributes.count("JOINTS_1"));
+    const PosedScene rest = pose_scene(scene);
+    const View view = default_view(rest, scene_bounds(scene, rest), std::numbers::pi / 3, 1.0);
+    const Image drawn = render_at(scene, view, 0.5);
+    EXPECT_LT(difference(drawn, render_at(baked_pose(scene, 0.5), view, 0)), 0.02);
+    // The same blend without the second set of influences differs: the test sees them.
+    Scene half = scene;
+    for (auto& p : half.document.meshes[0].primitives) {
+      p.attributes.erase("JOINTS_1");
+      p.attributes.erase("WEIGHTS_1");
+    }
+    EXPECT_GT(difference(drawn, render_at(baked_pose(half, 0.5), view, 0)), 0.1);
+  }
 }
 
 }  // namespace

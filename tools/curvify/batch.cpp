@@ -117,6 +117,8 @@ Record convert_one(const BatchOptions& o, const Job& job, Console& console, unsi
     r.vertices_in = report.vertices_in;
     r.vertices_out = report.vertices_out;
     r.max_deviation = report.max_deviation;
+    r.worst_pose_deviation = report.worst_pose_deviation;
+    r.worst_pose = report.worst_pose;
     r.radius = report.radius;
   } catch (const Error& e) {
     // Every error line names the file (library messages do; a message from deeper down, e.g.

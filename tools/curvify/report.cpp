@@ -59,6 +59,10 @@ nlohmann::ordered_json to_json(const Job& job, const Record& r) {
   j["vertices_out"] = r.vertices_out;
   j["max_deviation"] =
       r.max_deviation ? nlohmann::ordered_json(*r.max_deviation) : nlohmann::ordered_json();
+  if (r.worst_pose_deviation)
+    j["worst_pose"] = {{"pose", r.worst_pose}, {"deviation", *r.worst_pose_deviation}};
+  else
+    j["worst_pose"] = nullptr;
   j["placement_error"] =
       r.placement_error ? nlohmann::ordered_json(*r.placement_error) : nlohmann::ordered_json();
   j["seconds"] = r.seconds;

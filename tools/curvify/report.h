@@ -19,6 +19,8 @@ struct Record {
   std::size_t triangles_in = 0, triangles_out = 0, vertices_in = 0, vertices_out = 0;
   std::size_t warnings = 0, peak_memory = 0;
   std::optional<double> max_deviation;
+  std::optional<double> worst_pose_deviation;  // ConvertReport::worst_pose_deviation
+  std::string worst_pose;
   std::optional<double> placement_error;  // checked on the written file (--draco, --meshopt)
   double seconds = 0, radius = 0;
 };

@@ -370,6 +370,8 @@ ConvertReport convert_scene(Scene& scene, const ConvertOptions& requested) {
   report.vertices_out = out.vertices;
   report.max_deviation = c.refine == Refine::none ? std::nullopt : c.max_deviation;
   if (c.refine != Refine::none && !report.max_deviation) report.max_deviation = 0.0;
+  report.worst_pose_deviation = c.worst_pose_deviation;
+  report.worst_pose = c.worst_pose;
   report.radius = c.radius;
   report.tolerance = c.tolerance;
   report.max_curved_distance = c.max_curved_distance;

@@ -46,6 +46,13 @@ struct Converter {
   // Triangle cap bookkeeping: output of units done, input of units still to do.
   std::size_t committed_triangles = 0, pending_triangles = 0;
   std::optional<double> max_deviation;
+  // The tolerance over poses (morph targets, skinned poses): the worst pose and its deviation.
+  std::string worst_pose;
+  std::optional<double> worst_pose_deviation;
+  void record_pose(const std::string& pose, double deviation) {
+    if (deviation >= 0 && (!worst_pose_deviation || deviation > *worst_pose_deviation))
+      worst_pose = pose, worst_pose_deviation = deviation;
+  }
   double max_curved_distance = 0;
 
   // Euclidean source transforms, per node.

@@ -16,6 +16,7 @@
 #include "curvify/curved_space.h"
 #include "curvify/parallel.h"
 #include "port.h"
+#include "skin_poses.h"
 
 namespace curvify::convert_detail {
 
@@ -126,6 +127,9 @@ class UnitConverter {
   void repair_directions(tinygltf::Primitive& p, const std::string& where);
   void apply_refinement();
   void refine_morph_targets_of_unit();
+  void refine_skinned_poses_of_unit();
+  template <typename Posed>
+  bool refine_pose(const std::string& pose, const Posed& posed, double& deviation);
   // The refiner's limits for this conversion, with `reserved` triangles counted elsewhere.
   RefineParams refine_params(std::size_t reserved) const {
     RefineParams params;
@@ -582,68 +586,118 @@ void UnitConverter::refine_morph_targets_of_unit() {
     if (active_[pi] && mode_of(mesh.primitives[pi]) == TINYGLTF_MODE_TRIANGLES)
       targets = std::max(targets, mesh.primitives[pi].targets.size());
   for (std::size_t k = 0; k < targets; ++k) {
-    struct Input {
-      std::size_t prim;
-      std::vector<std::uint32_t> kept, indices;
-      std::vector<Vec3> base, posed;
-    };
-    std::vector<Input> inputs;
-    std::size_t triangles_before = 0;
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      tinygltf::Primitive& p = mesh.primitives[pi];
-      if (!active_[pi] || mode_of(p) != TINYGLTF_MODE_TRIANGLES || k >= p.targets.size() ||
-          !p.targets[k].count("POSITION"))
-        continue;
-      const std::string where = prim_name(u_.mesh, pi);
-      const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
-      const AccessorData& delta = c_.scene.accessor(p.targets[k].at("POSITION"));
-      if (delta.count != pos.count) continue;  // port_morph_targets names the mismatch
-      Input in;
-      in.prim = pi;
-      const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
-      std::vector<std::uint32_t> remap(pos.count, UINT32_MAX);
-      for (const std::uint32_t i : idx) remap[i] = 0;
-      for (std::uint32_t i = 0; i < pos.count; ++i)
-        if (remap[i] == 0) remap[i] = std::uint32_t(in.kept.size()), in.kept.push_back(i);
-      for (const std::uint32_t i : idx) in.indices.push_back(remap[i]);
-      for (const std::uint32_t v : in.kept) {
-        in.base.push_back(read_vec3(pos, v));
-        in.posed.push_back(canonical_zero(read_vec3(pos, v) + read_vec3(delta, v)));
-      }
-      triangles_before += idx.size() / 3;
-      inputs.push_back(std::move(in));
-    }
-    if (inputs.empty()) continue;
-    std::vector<Patch> patches;
-    for (const Input& in : inputs) patches.push_back({in.posed, in.indices});
-    const RefineParams params =
-        refine_params(c_.committed_triangles + c_.pending_triangles - triangles_before);
-    RefineResult r;
-    try {
-      r = refine_triangles(patches, params, c_.refine);
-    } catch (const Error& e) {
-      throw Error(
-          e.kind(),
-          {c_.file, "meshes[" + std::to_string(u_.mesh) + "] morph target " + std::to_string(k)},
-          e.what(), e.limit());
-    }
-    for (std::size_t j = 0; j < inputs.size(); ++j) {
-      RefinedPatch& rp = r.patches[j];
-      c_.committed_triangles += rp.indices.size() / 3;
-      c_.committed_triangles -= inputs[j].indices.size() / 3;
-      if (rp.new_vertices.empty()) continue;
-      // The base positions of the new vertices, by the same recipes.
-      std::vector<Vec3> base = inputs[j].base;
-      for (const VertexRecipe& v : rp.new_vertices)
-        base.push_back(
-            blend_position(base[v.parent[0]], base[v.parent[1]], base[v.parent[2]], v.w1, v.w2));
-      const std::span<const Vec3> new_base(base.data() + inputs[j].base.size(),
-                                           rp.new_vertices.size());
-      store(inputs[j].prim, interpolate(inputs[j].prim, inputs[j].kept, rp.new_vertices, new_base),
-            std::move(rp.indices));
-      rp = {};
-    }
+    double deviation = 0;
+    const std::string pose =
+        "meshes[" + std::to_string(u_.mesh) + "] morph target " + std::to_string(k);
+    refine_pose(
+        pose,
+        [&](const tinygltf::Primitive& p, std::span<const std::uint32_t> kept,
+            std::span<const Vec3> base) {
+          std::vector<Vec3> posed;
+          if (k >= p.targets.size() || !p.targets[k].count("POSITION")) return posed;
+          const AccessorData& delta = c_.scene.accessor(p.targets[k].at("POSITION"));
+          if (delta.count != vertex_count(p))
+            return posed;  // port_morph_targets names the mismatch
+          for (std::size_t i = 0; i < kept.size(); ++i)
+            posed.push_back(canonical_zero(base[i] + read_vec3(delta, kept[i])));
+          return posed;
+        },
+        deviation);
+    c_.record_pose(pose, deviation);
   }
+  refine_skinned_poses_of_unit();
+}
+
+// The tolerance at the skinned poses (docs/format.md, section 6; skin_poses.h): each pose is
+// refined like a morph target's, in rounds until one splits nothing.
+void UnitConverter::refine_skinned_poses_of_unit() {
+  if (c_.refine == Refine::none || c_.g == Geometry::euclidean || !(c_.tolerance > 0)) return;
+  const SkinPoses poses(c_, u_);
+  if (poses.size() == 0) return;
+  std::vector<double> deviation(poses.size(), 0);
+  bool converged = false;
+  for (int round = 0; round < kSkinPoseRounds && !converged; ++round) {
+    converged = true;
+    for (std::size_t k = 0; k < poses.size(); ++k)
+      converged &= !refine_pose(
+          poses.name(k),
+          [&](const tinygltf::Primitive& p, std::span<const std::uint32_t> kept,
+              std::span<const Vec3> base) {
+            return poses.posed(k, SkinPoses::influences(c_.scene, p, kept), base);
+          },
+          deviation[k]);
+  }
+  if (!converged)
+    warn("meshes[" + std::to_string(u_.mesh) + "]: the skinned poses still split after " +
+         std::to_string(kSkinPoseRounds) + " rounds; the tolerance may not hold in every pose");
+  for (std::size_t k = 0; k < poses.size(); ++k) c_.record_pose(poses.name(k), deviation[k]);
+}
+
+// Refines the unit's triangle primitives in one pose: `posed(p, kept, base)` gives the posed
+// positions of the vertices `kept` of primitive p (base: their positions now), or nothing for a
+// primitive the pose leaves out. New vertices take the base positions their recipes blend.
+// Returns whether vertices were added; `deviation` receives the pose's largest deviation.
+template <typename Posed>
+bool UnitConverter::refine_pose(const std::string& pose, const Posed& posed, double& deviation) {
+  tinygltf::Mesh& mesh = c_.doc.meshes[u_.mesh];
+  struct Input {
+    std::size_t prim;
+    std::vector<std::uint32_t> kept, indices;
+    std::vector<Vec3> base, posed;
+  };
+  std::vector<Input> inputs;
+  std::size_t triangles_before = 0;
+  for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+    tinygltf::Primitive& p = mesh.primitives[pi];
+    if (!active_[pi] || mode_of(p) != TINYGLTF_MODE_TRIANGLES) continue;
+    const std::string where = prim_name(u_.mesh, pi);
+    const AccessorData& pos = c_.scene.accessor(p.attributes.at("POSITION"));
+    Input in;
+    in.prim = pi;
+    const std::vector<std::uint32_t> idx = indices_of(c_, p, pos.count, where);
+    std::vector<std::uint32_t> remap(pos.count, UINT32_MAX);
+    for (const std::uint32_t i : idx) remap[i] = 0;
+    for (std::uint32_t i = 0; i < pos.count; ++i)
+      if (remap[i] == 0) remap[i] = std::uint32_t(in.kept.size()), in.kept.push_back(i);
+    for (const std::uint32_t i : idx) in.indices.push_back(remap[i]);
+    for (const std::uint32_t v : in.kept) in.base.push_back(read_vec3(pos, v));
+    in.posed = posed(p, std::span<const std::uint32_t>(in.kept), std::span<const Vec3>(in.base));
+    if (in.posed.size() != in.base.size()) continue;
+    triangles_before += idx.size() / 3;
+    inputs.push_back(std::move(in));
+  }
+  deviation = -1;  // no pose here
+  if (inputs.empty()) return false;
+  std::vector<Patch> patches;
+  for (const Input& in : inputs) patches.push_back({in.posed, in.indices});
+  const RefineParams params =
+      refine_params(c_.committed_triangles + c_.pending_triangles - triangles_before);
+  RefineResult r;
+  try {
+    r = refine_triangles(patches, params, c_.refine);
+  } catch (const Error& e) {
+    throw Error(e.kind(), {c_.file, pose}, e.what(), e.limit());
+  }
+  deviation = r.max_deviation;
+  bool split = false;
+  for (std::size_t j = 0; j < inputs.size(); ++j) {
+    RefinedPatch& rp = r.patches[j];
+    c_.committed_triangles += rp.indices.size() / 3;
+    c_.committed_triangles -= inputs[j].indices.size() / 3;
+    if (rp.new_vertices.empty()) continue;
+    split = true;
+    // The base positions of the new vertices, by the same recipes.
+    std::vector<Vec3> base = inputs[j].base;
+    for (const VertexRecipe& v : rp.new_vertices)
+      base.push_back(
+          blend_position(base[v.parent[0]], base[v.parent[1]], base[v.parent[2]], v.w1, v.w2));
+    const std::span<const Vec3> new_base(base.data() + inputs[j].base.size(),
+                                         rp.new_vertices.size());
+    store(inputs[j].prim, interpolate(inputs[j].prim, inputs[j].kept, rp.new_vertices, new_base),
+          std::move(rp.indices));
+    rp = {};
+  }
+  return split;
 }
 
 void UnitConverter::refine_lines_of(std::size_t prim) {

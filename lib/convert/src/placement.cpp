@@ -306,6 +306,28 @@ void flatten_hierarchy(Converter& c, std::size_t n, const std::vector<char>& kee
     if (!(i < n && keep[i])) c.parent[i] = -1;
 }
 
+// A kept node's animation channels against its rigid parent: its new local translation is the
+// parent's world shape (the rotation-free part of the parent's world matrix, polar
+// decomposition) times the source translation, so translation keys map by that shape (as under
+// object placement by the parent's bake); its own scale went into the inverse bind matrices, so
+// scale keys lose it.
+void keep_animation_exact(Converter& c, int i, int p) {
+  const Mat3& parent = c.world[p].a;
+  Mat3 shape = polar_rotation(parent).transposed() * parent;
+  // A uniform shape (the usual case: no scale, or an armature scaled 0.01) exactly so, so that
+  // an unscaled skeleton's keys are not rounded through a map that is only nearly the identity.
+  const double s = std::cbrt(std::abs(parent.determinant()));
+  bool uniform = true;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k)
+      uniform &= std::abs(shape.m[r][k] - (r == k ? s : 0.0)) <= 1e-12 * std::max(1.0, s);
+  if (uniform) shape = Mat3::diagonal({s, s, s});
+  if (std::abs(s - 1) <= 1e-12 && uniform) shape = Mat3{};
+  c.nodes[i].parent_bake = shape;
+  const tinygltf::Node& node = c.doc.nodes[i];
+  if (node.matrix.size() != 16) c.nodes[i].static_scale = vec3_of(node.scale, {1, 1, 1});
+}
+
 }  // namespace
 
 void place_world(Converter& c) {
@@ -366,6 +388,7 @@ void place_world(Converter& c) {
         invert(c.nodes[p].new_world, parent_inverse);
         local = parent_inverse * self.new_world;
         local.a = polar_rotation(local.a);  // exactly a rotation again
+        keep_animation_exact(c, i, p);
       }
       self.translation = local.t;
       self.rotation = quaternion_of(local.a);

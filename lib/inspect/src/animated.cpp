@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "curvify/fallback_pose.h"
 #include "inspect_internal.h"
 
 namespace curvify::inspect_detail {
@@ -94,22 +95,20 @@ std::vector<double> keyframe_times(const Scene& scene) {
   return picked;
 }
 
-struct Influences {
-  std::vector<int> joints;
-  std::vector<double> weights;
-};
-// The skin influences of vertex i from JOINTS_n / WEIGHTS_n.
-Influences influences(const Scene& s, const tinygltf::Primitive& p, std::size_t i) {
-  Influences out;
-  for (int set = 0;; ++set) {
-    const AccessorData* j = find(s, p.attributes, "JOINTS_" + std::to_string(set));
-    const AccessorData* w = find(s, p.attributes, "WEIGHTS_" + std::to_string(set));
-    if (!j || !w || j->components() != 4 || w->components() != 4 || i >= j->count || i >= w->count)
-      break;
-    for (int c = 0; c < 4; ++c)
-      out.joints.push_back(int(j->get(i, c))), out.weights.push_back(w->get(i, c));
+// The triangles of a triangle primitive with `n` vertices (corner indices, 3 a triangle; none
+// for other modes).
+std::vector<std::uint32_t> triangle_indices(const Scene& s, const tinygltf::Primitive& p,
+                                            std::size_t n) {
+  std::vector<std::uint32_t> idx;
+  if (!(p.mode == TINYGLTF_MODE_TRIANGLES || p.mode < 0)) return idx;
+  if (p.indices >= 0) {
+    idx = s.accessor(p.indices).to_indices();
+  } else {
+    idx.resize(n);
+    for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
   }
-  return out;
+  idx.resize(idx.size() / 3 * 3);
+  return idx;
 }
 
 }  // namespace
@@ -149,6 +148,20 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
               "every triangle of every morph target at weight 1 deviates at most the declared "
               "tolerance (the worst pose is named)",
               root.tolerance.value_or(0), "source units");
+  // The declared tolerance at the sampled skinned poses (section 6): the fallback skinned by
+  // glTF's rules, each animation alone at its keyframes (at most kPosesPerAnimation of them).
+  // Within 0.1%: the converter refined the source's poses, the fallback holds them in float keys
+  // and inverse bind matrices.
+  Check skin_poses("skin_tolerance",
+                   "every triangle of every skinned mesh deviates at most the declared tolerance "
+                   "at the sampled poses of every animation (the worst pose is named)",
+                   root.tolerance.value_or(0) * 1.001, "source units");
+  const std::vector<PoseSample> samples = root.tolerance && root.version >= 3
+                                              ? pose_samples(scene, kPosesPerAnimation)
+                                              : std::vector<PoseSample>{};
+  std::vector<std::vector<Mat4>> fallback_frames;
+  for (const PoseSample& pose : samples)
+    fallback_frames.push_back(posed_fallback_world_matrices(scene, pose));
   const Worlds rest = rest_worlds(doc);
   std::vector<std::vector<Mat4>> frames;
   for (const double t : keyframe_times(scene))
@@ -227,14 +240,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
             continue;
           }
           if (!d4 || d4->count != n || (dP && dP->count != n)) continue;
-          if (root.tolerance && dP && (p.mode == TINYGLTF_MODE_TRIANGLES || p.mode < 0)) {
-            std::vector<std::uint32_t> idx;
-            if (p.indices >= 0) {
-              idx = scene.accessor(p.indices).to_indices();
-            } else {
-              idx.resize(n);
-              for (std::size_t i = 0; i < n; ++i) idx[i] = std::uint32_t(i);
-            }
+          if (root.tolerance && dP) {
+            const std::vector<std::uint32_t> idx = triangle_indices(scene, p, n);
             auto target_x = [&](std::uint32_t v) {
               const Vec3 x = vec3_at(*P, v) + vec3_at(*dP, v);
               return object ? x : (W * Vec4{x.x, x.y, x.z, 1}).xyz();
@@ -283,13 +290,38 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
         }
       }
       if (!skin || !B || B->size() != skin->joints.size()) continue;
+      const std::vector<std::uint32_t> tris =
+          samples.empty() ? std::vector<std::uint32_t>{} : triangle_indices(scene, p, n);
+      if (!tris.empty()) {
+        std::vector<Influences> inf(n);
+        for (std::size_t i = 0; i < n; ++i) inf[i] = vertex_influences(scene, p, i);
+        const Mat4 to_node =
+            object ? inverse(Geometry::euclidean, Isometry{W}).m : Mat4::identity();
+        std::vector<Vec3> x(n);
+        for (std::size_t k = 0; k < samples.size(); ++k) {
+          const std::vector<Mat4> J = fallback_joint_matrices(scene, *skin, fallback_frames[k]);
+          for (std::size_t i = 0; i < n; ++i) {
+            const Vec3 w = skin_point(J, inf[i], vec3_at(*P, i));
+            x[i] = (to_node * Vec4{w.x, w.y, w.z, 1}).xyz();
+          }
+          for (std::size_t t = 0; t < tris.size(); t += 3) {
+            if (tris[t] >= n || tris[t + 1] >= n || tris[t + 2] >= n) continue;
+            skin_poses.record(
+                R * triangle_deviation(g, R, x[tris[t]], x[tris[t + 1]], x[tris[t + 2]]),
+                *root.tolerance * 1.001, [&] {
+                  return where + ", triangle " + std::to_string(t / 3) + ", " +
+                         pose_name(scene, samples[k]);
+                });
+          }
+        }
+      }
       // Skinned points at rest and on the sampled frames.
       std::vector<Mat4> joint_rest(skin->joints.size());
       for (std::size_t j = 0; j < skin->joints.size(); ++j)
         joint_rest[j] = rest.curved[std::size_t(skin->joints[j])];
       std::vector<std::vector<std::size_t>> rigid_vertices(skin->joints.size());
       for (std::size_t i = 0; i < n; ++i) {
-        const Influences inf = influences(scene, p, i);
+        const Influences inf = vertex_influences(scene, p, i);
         if (inf.joints.empty()) break;
         const Vec4 fp = F * vec4_at(*P4, i);
         const double m = std::max(1.0, max_abs(C * fp));
@@ -328,8 +360,8 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
       }
     }
   }
-  return {isometries.finish(), bind.finish(),  rigid.finish(),
-          tangent.finish(),    exact.finish(), poses.finish()};
+  return {isometries.finish(), bind.finish(),  rigid.finish(),     tangent.finish(),
+          exact.finish(),      poses.finish(), skin_poses.finish()};
 }
 
 }  // namespace curvify::inspect_detail

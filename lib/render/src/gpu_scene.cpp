@@ -374,16 +374,23 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       }
       g.vertex_count = GLsizei(positions.count);
       // Skins and morph targets in curved space (docs/format.md, sections 4.1 and 8.1).
-      if (prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0")) {
-        const AccessorData& j = scene.accessor(prim.attributes.at("JOINTS_0"));
-        const AccessorData& w = scene.accessor(prim.attributes.at("WEIGHTS_0"));
-        if (j.components() == 4 && w.components() == 4 && j.count == positions.count &&
-            w.count == positions.count) {
-          upload(kJoints0, floats(j, 4), 4);
-          upload(kWeights0, floats(w, 4), 4);
-          g.skinned = true;
-        }
-      }
+      // One set of 4 influences (JOINTS_n and WEIGHTS_n, VEC4 of the vertex count): uploaded
+      // to the two locations, or false.
+      auto influence_set = [&](int set, GLuint joints_at, GLuint weights_at) {
+        const auto j = prim.attributes.find("JOINTS_" + std::to_string(set));
+        const auto w = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+        if (j == prim.attributes.end() || w == prim.attributes.end()) return false;
+        const AccessorData& jd = scene.accessor(j->second);
+        const AccessorData& wd = scene.accessor(w->second);
+        if (jd.components() != 4 || wd.components() != 4 || jd.count != positions.count ||
+            wd.count != positions.count)
+          return false;
+        upload(joints_at, floats(jd, 4), 4);
+        upload(weights_at, floats(wd, 4), 4);
+        return true;
+      };
+      g.skinned = influence_set(0, kJoints0, kWeights0);
+      g.eight_influences = g.skinned && influence_set(1, kJoints1, kWeights1);
       std::vector<float> deltas;
       for (const auto& target : prim.targets) {
         const auto d4 = target.find("_POSITION4D");

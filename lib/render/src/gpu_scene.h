@@ -23,10 +23,11 @@ struct GpuPrimitive {
   bool has_tangents = false;  // _TANGENT4D (with TANGENT's handedness)
   bool has_colors = false;
   int material = -1;
-  bool skinned = false;      // JOINTS_0 and WEIGHTS_0 uploaded (kJoints0, kWeights0)
-  int morph_targets = 0;     // targets with 4D deltas in morph_texture
-  GLuint morph_buffer = 0;   // per target: vertex_count position deltas, then normal deltas
-  GLuint morph_texture = 0;  // the buffer texture (RGBA32F) over morph_buffer
+  bool skinned = false;           // JOINTS_0 and WEIGHTS_0 uploaded (kJoints0, kWeights0)
+  bool eight_influences = false;  // and JOINTS_1, WEIGHTS_1 (kJoints1, kWeights1)
+  int morph_targets = 0;          // targets with 4D deltas in morph_texture
+  GLuint morph_buffer = 0;        // per target: vertex_count position deltas, then normal deltas
+  GLuint morph_texture = 0;       // the buffer texture (RGBA32F) over morph_buffer
   GLsizei vertex_count = 0;
   Vec4 center;  // mean stored position, for sorting blended primitives
   std::size_t triangles = 0;

@@ -263,6 +263,7 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     // Skins and morphs (docs/format.md, sections 4.1 and 8.1), in the stored frame.
     const bool skinned = prim.skinned && !d.joints.empty();
     glUniform1i(s.skinned, skinned);
+    glUniform1i(s.eight_influences, skinned && prim.eight_influences);
     if (skinned) {
       const std::size_t joints = std::min<std::size_t>(d.joints.size(), kMaxJoints);
       std::vector<float> motion(joints * 16);

@@ -35,11 +35,14 @@ layout(location = 5) in vec4 tangent4;    // _TANGENT4D
 layout(location = 6) in float handedness;  // TANGENT.w
 layout(location = 7) in vec4 joints0;      // JOINTS_0
 layout(location = 8) in vec4 weights0;     // WEIGHTS_0
+layout(location = 9) in vec4 joints1;      // JOINTS_1 (8 influences)
+layout(location = 10) in vec4 weights1;    // WEIGHTS_1
 
 // Skins and morph targets (docs/format.md, sections 4.1 and 8.1), in the stored frame: the
 // morphed point p4 + sum w_k delta_k, blended by the joints' motions K_j, projected back once.
 uniform float curvature;
 uniform bool skinned;
+uniform bool eight_influences;  // JOINTS_1 / WEIGHTS_1 bound (a disabled attribute reads 0,0,0,1)
 uniform mat4 joint_motion[128];
 uniform int morph_count;
 uniform int morph_vertices;
@@ -69,6 +72,9 @@ void main() {
     if (skinned) {
       mat4 s = weights0.x * joint_motion[int(joints0.x)] + weights0.y * joint_motion[int(joints0.y)] +
                weights0.z * joint_motion[int(joints0.z)] + weights0.w * joint_motion[int(joints0.w)];
+      if (eight_influences)
+        s += weights1.x * joint_motion[int(joints1.x)] + weights1.y * joint_motion[int(joints1.y)] +
+             weights1.z * joint_motion[int(joints1.z)] + weights1.w * joint_motion[int(joints1.w)];
       p = s * p;
       n = s * n;
       t = s * t;
@@ -391,6 +397,7 @@ CurvedShader CurvedShader::build(bool alpha_mask) {
   s.anti = at("anti");
   s.skinned = at("skinned");
   s.joint_motion = at("joint_motion");
+  s.eight_influences = at("eight_influences");
   s.morph_count = at("morph_count");
   s.morph_vertices = at("morph_vertices");
   s.morph_weight = at("morph_weight");

@@ -39,7 +39,7 @@ struct CurvedShader {
   GLint anti = -1;        // +1, or -1 for the antipodal / far copy (the drawn representative)
   // Skins and morphs: the joints' motions K_j in the stored frame (float mat4[kMaxJoints]), the
   // target count, the vertex count (the buffer's stride), weights, and the delta buffer's unit.
-  GLint skinned = -1, joint_motion = -1;
+  GLint skinned = -1, joint_motion = -1, eight_influences = -1;
   GLint morph_count = -1, morph_vertices = -1, morph_weight = -1, morph_deltas = -1;
   // Geometry and pass.
   GLint curvature = -1;    // L: +1 elliptic and spherical, -1 hyperbolic, 0 Euclidean
@@ -80,6 +80,8 @@ enum Attribute : GLuint {
   kHandedness = 6,  // TANGENT.w
   kJoints0 = 7,     // JOINTS_0, as float
   kWeights0 = 8,    // WEIGHTS_0
+  kJoints1 = 9,     // JOINTS_1, as float (8 influences)
+  kWeights1 = 10,   // WEIGHTS_1
 };
 // The texture unit of the morph deltas (after the material's slots).
 constexpr int kMorphUnit = 5;

@@ -8,13 +8,10 @@
 #include <string>
 
 #include "curvify/curved_space.h"
+#include "pose_sampling.h"
 
 namespace curvify::curved_space {
 
-namespace {
-
-// Linear, step or cubic-spline sampling of one animation sampler at time t (glTF 2.0 rules);
-// `components` values per key (3 translation, 4 rotation). Rotations are normalized by the caller.
 std::vector<double> sample_values(const Scene& scene, const tinygltf::AnimationSampler& s, double t,
                                   int components, bool rotation) {
   const AccessorData& input = scene.accessor(s.input);
@@ -70,6 +67,8 @@ std::vector<double> sample_values(const Scene& scene, const tinygltf::AnimationS
   for (std::size_t c = 0; c < out.size(); ++c) out[c] = (1 - u) * a[c] + u * b[c];
   return out;
 }
+
+namespace {
 
 // The translation column and the rotation of the polar decomposition of a glTF node matrix
 // (docs/format.md, section 3: a reader's fallback for a node without the extension).
@@ -167,10 +166,8 @@ std::vector<Mat4> posed_local_matrices(const Scene& scene, const Root& root, dou
   return out;
 }
 
-std::vector<Mat4> posed_world_matrices(const Scene& scene, const Root& root, double time,
-                                       const WarningSink& warn) {
-  const std::vector<Mat4> local = posed_local_matrices(scene, root, time, warn);
-  const auto& nodes = scene.document.nodes;
+std::vector<Mat4> world_matrices(const std::vector<tinygltf::Node>& nodes,
+                                 const std::vector<Mat4>& local) {
   std::vector<int> parent(nodes.size(), -1);
   for (std::size_t i = 0; i < nodes.size(); ++i)
     for (const int c : nodes[i].children)
@@ -193,6 +190,11 @@ std::vector<Mat4> posed_world_matrices(const Scene& scene, const Root& root, dou
     }
   }
   return world;
+}
+
+std::vector<Mat4> posed_world_matrices(const Scene& scene, const Root& root, double time,
+                                       const WarningSink& warn) {
+  return world_matrices(scene.document.nodes, posed_local_matrices(scene, root, time, warn));
 }
 
 std::vector<double> morph_weights(const Scene& scene, int node, double time) {

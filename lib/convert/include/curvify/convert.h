@@ -97,8 +97,13 @@ struct ConvertReport {
   // The largest deviation of an output triangle or segment, in source units, as measured by
   // the refinement (math.md samples); nullopt when nothing was refined (Refine::none).
   std::optional<double> max_deviation;
-  double radius = 0;     // R used, source units
-  double tolerance = 0;  // tolerance used, source units (0 with Refine::none)
+  // The tolerance over poses (docs/format.md, section 6): of the morph targets at weight 1 and
+  // the sampled skinned poses that refinement held the tolerance at, the one whose largest
+  // triangle deviation (source units) is the largest; nullopt without such poses.
+  std::optional<double> worst_pose_deviation;
+  std::string worst_pose;  // e.g. "nodes[3] 'Fox', animations[1] 'Walk' at 0.5 s"
+  double radius = 0;       // R used, source units
+  double tolerance = 0;    // tolerance used, source units (0 with Refine::none)
   // The largest curved distance of a vertex from the origin (curved units).
   double max_curved_distance = 0;
   std::size_t warnings = 0;
