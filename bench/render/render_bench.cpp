@@ -14,7 +14,6 @@
 // The scene: a grid of UV spheres on a floor (a Euclidean scene of `triangles` triangles),
 // converted with curvify_convert (refine none, so every geometry draws the same triangles) at
 // the same radius, lit by two point lights.
-#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -27,6 +26,7 @@
 #include "curvify/convert.h"
 #include "curvify/io.h"
 #include "curvify/render.h"
+#include "frame_options.h"
 
 using namespace curvify;
 
@@ -136,28 +136,19 @@ Scene euclidean_scene(std::size_t triangles) {
   return s;
 }
 
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  int width = 1920, height = 1080, frames = 6, warmup = 2, samples = 1;
+  bench::FrameOptions frame;
+  int samples = 1;
   std::size_t triangles = 1'000'000;
   bool meter = true;
   std::string
       save;  // --save PREFIX: writes the last frame of each geometry as PREFIX<geometry>.png
   std::string write;  // --write PREFIX: writes the converted scenes as PREFIX<geometry>.glb
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--size"))
-      std::sscanf(argv[i + 1], "%dx%d", &width, &height);
-    else if (!std::strcmp(argv[i], "--frames"))
-      frames = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--warmup"))
-      warmup = std::atoi(argv[i + 1]);
+    if (frame.parse(argv[i], argv[i + 1]))
+      continue;
     else if (!std::strcmp(argv[i], "--samples"))
       samples = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--triangles"))
@@ -169,6 +160,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--meter"))
       meter = std::atoi(argv[i + 1]) != 0;
   }
+  const int width = frame.width, height = frame.height, frames = frame.frames,
+            warmup = frame.warmup;
   try {
     HeadlessContext gl;
     std::printf("GL: %s\n", gl.description().c_str());
@@ -214,19 +207,19 @@ int main(int argc, char** argv) {
         const View view = orbit_view(posed[i], start[i], bounds[i], k, 48);
         if (meter) {
           const auto t0 = std::chrono::steady_clock::now();
-          const double c0 = cpu_seconds();
+          const double c0 = bench::cpu_seconds();
           checksum += auto_exposure(*renderers[i], posed[i], view, rs);
           const double dt =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           if (k >= warmup)
-            rows[i].meter += dt / frames, rows[i].meter_cpu += (cpu_seconds() - c0) / frames;
+            rows[i].meter += dt / frames, rows[i].meter_cpu += (bench::cpu_seconds() - c0) / frames;
         }
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = cpu_seconds();
+        const double c0 = bench::cpu_seconds();
         const Image image = renderers[i]->render(posed[i], view, rs);
         const double dt =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double dc = cpu_seconds() - c0;
+        const double dc = bench::cpu_seconds() - c0;
         checksum += image.rgba[image.rgba.size() / 2];
         if (k >= warmup) rows[i].seconds += dt / frames, rows[i].cpu += dc / frames;
         if (k == warmup + frames - 1 && !save.empty())
