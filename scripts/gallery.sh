@@ -3,7 +3,8 @@
 # Makes the sample scenes, converts them with curvify and renders them with curvify-view (default
 # auto exposure and tone map; one exposure per grid and per GIF):
 # comparison grids (Euclidean / elliptic / hyperbolic, as in the paper's figures 6-8), the
-# space scene forward and backward in elliptic space, one orbit GIF, and the images of
+# space scene forward and backward in elliptic space, one orbit GIF, the skinned and morphing
+# feature scenes animated in three geometries (GIFs), and the images of
 # docs/choosing.md. Needs a build with the viewer (-DCURVIFY_BUILD_VIEWER=ON).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -50,6 +51,16 @@ render space-elliptic-backward.png "$space_e" --size 480x320 --eye 0,3,24 --targ
 # --- One orbit of the hyperbolic lattice.
 lattice_h=$(convert_sample lattice lattice-hyperbolic --geometry hyperbolic)
 render lattice-hyperbolic-orbit.gif "$lattice_h" --frames 24 --orbit --size 240x180 --samples 2
+
+# --- Animation in curved space (format version 3): the skinned feature column bending and the
+# morphing box, in hyperbolic, elliptic and spherical space (the GIFs play the animations).
+"$build/tools/curvify-samples/curvify-samples" "$work" skinned morphed >/dev/null
+for g in hyperbolic elliptic spherical; do
+  for scene in skinned morphed; do
+    file=$(convert_sample "$scene" "$scene-$g" --geometry "$g")
+    render "$scene-$g.gif" "$file" --frames 24 --fps 12 --size 160x160
+  done
+done
 
 # --- docs/choosing.md: radius, placement, tolerance; hyperbolic, one camera a row.
 # World placement keeps the lattice's beams joined at every radius (see the placement pair).
