@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "../convert/skinned_tube.h"
 #include "curvify/convert.h"
 #include "curvify/curved_space.h"
 #include "curvify/inspect.h"
@@ -46,6 +47,38 @@ TEST(InspectAnimated, FeatureScenesPassInThreeGeometries) {
       EXPECT_GT(named(morphed, "morph_deltas_tangent").checked, 0u);
       EXPECT_GT(named(morphed, "morph_targets_exact").checked, 0u);
     }
+}
+
+// Eight influences a vertex (JOINTS_1/WEIGHTS_1) under a scaled armature: every check passes in
+// three geometries, the skin checks see the vertices; the same file with its mesh refined in the
+// bind pose alone fails skin_tolerance at a named pose.
+TEST(InspectAnimated, EightInfluencesPassAndBindPoseRefinementFailsTheSkinnedPoses) {
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
+    SCOPED_TRACE(geometry_name(g));
+    test::SkinnedTubeSpec spec;
+    spec.joints = 8, spec.influences = 8, spec.bend = 2.5, spec.armature_scale = 0.5;
+    Scene s = test::skinned_tube(spec).scene;
+    Scene still = s;
+    still.document.animations.clear();
+    ConvertOptions o;
+    o.geometry = g, o.radius = 2, o.tolerance = 0.002;
+    convert_scene(s, o);
+    convert_scene(still, o);
+    const InspectReport r = inspect_scene(s);
+    for (const InspectCheck& c : r.checks) EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
+    EXPECT_GT(named(r, "skin_bind_pose").checked, 0u);
+    EXPECT_GT(named(r, "skin_tolerance").checked, 0u);
+    ASSERT_TRUE(s.document.meshes[0].primitives[0].attributes.count("WEIGHTS_1"));
+    // The bind-pose refinement in the animated file.
+    auto& prim = s.document.meshes[0].primitives[0];
+    const auto& still_prim = still.document.meshes[0].primitives[0];
+    for (auto& [name, acc] : prim.attributes)
+      acc = s.add_accessor(still.accessor(still_prim.attributes.at(name)));
+    prim.indices = s.add_accessor(still.accessor(still_prim.indices));
+    const InspectCheck poses = named(inspect_scene(s), "skin_tolerance");
+    EXPECT_FALSE(poses.passed);
+    EXPECT_NE(poses.worst.find("animations[0] 'bend' at "), std::string::npos) << poses.worst;
+  }
 }
 
 TEST(InspectAnimated, StaticFilesHaveNoAnimatedChecks) {
