@@ -9,6 +9,8 @@ packages=(
   # geometry and glTF
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libtinygltf-dev libdraco-dev
   nlohmann-json3-dev libstb-dev libvalijson-dev libmeshoptimizer-dev
+  # vector sin, cos and expm1 for the kernel's porting on AVX2 / AVX-512 (lib/kernel)
+  libsleef-dev
   # images (OpenImageIO's CMake config needs OpenCV core)
   libopenimageio-dev libopencv-core-dev openimageio-tools
   # headless and windowed OpenGL

@@ -2,6 +2,7 @@
 // geometry. Sample points lie within sample_radius(g) of the origin (3 curved units for the
 // curved geometries), so matrix entries stay below cosh 6 ~ 200 and double rounding below
 // ~1e-12; every tolerance is orders of magnitude below what a wrong formula produces.
+#include <limits>
 #include <vector>
 
 #include "test_util.h"
@@ -57,7 +58,11 @@ TEST_P(KernelProperty, PortedNormalsAreUnitAndTangent) {
   for (int i = 0; i < kSamples; ++i) {
     const double scale = 1 + p[i].w * p[i].w;
     ASSERT_EQ(p[i], p_only[i]) << i;
-    ASSERT_EQ(p[i], exp_map(g, P[i]).v) << i;
+    // exp_map is the scalar path (libm); the batch may run vectorized (SLEEF), within 6 ulp of
+    // it (port_paths_test.cpp).
+    ASSERT_LE(max_abs_diff(p[i], exp_map(g, P[i]).v),
+              6 * std::numeric_limits<double>::epsilon() * max_abs(p[i]))
+        << i;
     ASSERT_NEAR(test::tangent_residual(g, {p[i]}, n[i]), 0.0, 1e-14 * scale) << i;
     ASSERT_NEAR(metric_dot(g, n[i], n[i]), 1.0, 1e-14 * scale) << i;
     if (!curved(g)) {

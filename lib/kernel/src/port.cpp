@@ -10,9 +10,15 @@
 // V = normalize(a P^ + S T_perp) (math.md, "Porting"). The normal is computed as
 // normalize(a |S| P^ + sign(S) N_perp), the same direction without the division, so that it
 // stays defined at S = 0. T(p) is an isometry: a unit V stays unit in the metric and <p, v> = 0.
+//
+// The batched functions run vectorized where the CPU allows (port_simd_kernel.h, the same
+// operations in the same order, SLEEF's sin, cos and expm1 for libm's); port_one, the scalar
+// loops here, and any CPU without AVX2 use libm.
 #include <algorithm>
 
 #include "internal.h"
+#include "port_paths.h"
+#include "port_simd.h"
 
 namespace curvify {
 
@@ -78,9 +84,8 @@ const auto spherical = [](double d2) { return detail::spherical_exp_coefficients
 const auto hyperbolic = [](double d2) { return detail::hyperbolic_exp_coefficients(d2); };
 const auto euclidean = [](double) { return detail::ExpCoefficients{1.0, 1.0, 0.0}; };
 
-}  // namespace
-
-void port_points(Geometry g, std::span<const Vec3> positions_curved_units, std::span<Vec4> out) {
+void port_points_scalar(Geometry g, std::span<const Vec3> positions_curved_units,
+                        std::span<Vec4> out) {
   switch (g) {
     case Geometry::euclidean:
       return port_points_with(euclidean, positions_curved_units, out);
@@ -91,8 +96,6 @@ void port_points(Geometry g, std::span<const Vec3> positions_curved_units, std::
       return port_points_with(hyperbolic, positions_curved_units, out);
   }
 }
-
-namespace {
 
 void port_vectors(Geometry g, Rule rule, std::span<const Vec3> positions,
                   std::span<const Vec3> vectors, std::span<Vec4> out_points,
@@ -109,6 +112,60 @@ void port_vectors(Geometry g, Rule rule, std::span<const Vec3> positions,
   }
 }
 
+// The vectorized loops read and write the arrays as plain doubles.
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Vec4) == 4 * sizeof(double));
+
+#ifdef CURVIFY_SIMD_PORT
+// For the lanes whose direction came out zero: the scalar rule with the lane's own d2 and S
+// (which repeats the vector's operations first, so it lands on the same fallback).
+void fix_direction(detail::simd::Rule rule, const double* P, const double* E, double d2, double S,
+                   double* V) {
+  const Vec3 v =
+      differential_direction(rule == detail::simd::Rule::normal ? Rule::normal : Rule::tangent,
+                             {P[0], P[1], P[2]}, d2, S, {E[0], E[1], E[2]});
+  V[0] = v.x, V[1] = v.y, V[2] = v.z;
+}
+
+bool cpu_has(detail::PortPath path) {
+  __builtin_cpu_init();
+  if (path == detail::PortPath::avx2)
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}
+#endif
+
+void port_simd(detail::PortPath path, Geometry g, detail::PortRule rule,
+               std::span<const Vec3> positions, std::span<const Vec3> vectors,
+               std::span<Vec4> out_points, std::span<Vec4> out_vectors) {
+#ifdef CURVIFY_SIMD_PORT
+  namespace simd = detail::simd;
+  using simd::Curve, simd::PortJob;
+  PortJob job;
+  job.curve = g == Geometry::euclidean    ? Curve::flat
+              : g == Geometry::hyperbolic ? Curve::hyperbolic
+                                          : Curve::spherical;
+  job.L = curvature_sign(g);
+  job.positions = reinterpret_cast<const double*>(positions.data());
+  job.out_points = reinterpret_cast<double*>(out_points.data());
+  job.n = std::min(positions.size(), out_points.size());
+  job.fix = fix_direction;
+  if (rule != detail::PortRule::none) {
+    job.rule = rule == detail::PortRule::normal ? simd::Rule::normal : simd::Rule::tangent;
+    job.vectors = reinterpret_cast<const double*>(vectors.data());
+    job.out_vectors = reinterpret_cast<double*>(out_vectors.data());
+    job.n = std::min({job.n, vectors.size(), out_vectors.size()});
+  }
+  if (job.n == 0) return;
+  if (path == detail::PortPath::avx512)
+    port_avx512(job);
+  else
+    port_avx2(job);
+#else
+  (void)path, (void)g, (void)rule, (void)positions, (void)vectors, (void)out_points,
+      (void)out_vectors;
+#endif
+}
+
 Tangent4 port_one(Geometry g, Rule rule, const Vec3& X, const Vec3& E) {
   Vec4 p[1], v[1];
   port_vectors(g, rule, std::span(&X, 1), std::span(&E, 1), p, v);
@@ -117,16 +174,54 @@ Tangent4 port_one(Geometry g, Rule rule, const Vec3& X, const Vec3& E) {
 
 }  // namespace
 
+namespace detail {
+
+bool port_path_supported(PortPath path) {
+  if (path == PortPath::scalar) return true;
+#ifdef CURVIFY_SIMD_PORT
+  static const bool avx2 = cpu_has(PortPath::avx2), avx512 = cpu_has(PortPath::avx512);
+  return path == PortPath::avx2 ? avx2 : avx512;
+#else
+  return false;
+#endif
+}
+
+PortPath default_port_path() {
+  static const PortPath best = port_path_supported(PortPath::avx512) ? PortPath::avx512
+                               : port_path_supported(PortPath::avx2) ? PortPath::avx2
+                                                                     : PortPath::scalar;
+  return best;
+}
+
+void port_on(PortPath path, Geometry g, PortRule rule, std::span<const Vec3> positions,
+             std::span<const Vec3> vectors, std::span<Vec4> out_points,
+             std::span<Vec4> out_vectors) {
+  if (path != PortPath::scalar && port_path_supported(path))
+    return port_simd(path, g, rule, positions, vectors, out_points, out_vectors);
+  if (rule == PortRule::none) return port_points_scalar(g, positions, out_points);
+  port_vectors(g, rule == PortRule::normal ? Rule::normal : Rule::tangent, positions, vectors,
+               out_points, out_vectors);
+}
+
+}  // namespace detail
+
+void port_points(Geometry g, std::span<const Vec3> positions_curved_units, std::span<Vec4> out) {
+  detail::port_on(detail::default_port_path(), g, detail::PortRule::none, positions_curved_units,
+                  {}, out, {});
+}
+
 void port_points_and_normals(Geometry g, std::span<const Vec3> positions,
                              std::span<const Vec3> normals, std::span<Vec4> out_points,
                              std::span<Vec4> out_normals) {
-  port_vectors(g, Rule::normal, positions, normals, out_points, out_normals);
+  detail::port_on(detail::default_port_path(), g, detail::PortRule::normal, positions, normals,
+                  out_points, out_normals);
 }
 
 void port_points_and_tangents(Geometry g, std::span<const Vec3> positions,
                               std::span<const Vec3> tangents, std::span<Vec4> out_points,
                               std::span<Vec4> out_tangents) {
-  port_vectors(g, Rule::tangent, positions, tangents, out_points, out_tangents);
+  detail::port_on(detail::default_port_path(), g, detail::PortRule::tangent, positions, tangents,
+                  out_points, out_tangents);
 }
 
 Tangent4 surface_normal(Geometry g, const Vec3& X, const Vec3& N) {
