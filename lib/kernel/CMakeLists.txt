@@ -1,5 +1,5 @@
-# curvify_kernel: curved-space math (STL only, double precision, no I/O) and the threads of
-# one conversion (curvify/parallel.h).
+# curvify_kernel: curved-space math (STL only, double precision, no I/O; SLEEF for the vectorized
+# porting) and the threads of one conversion (curvify/parallel.h).
 add_library(curvify_kernel
   src/geometry.cpp
   src/matrix.cpp
