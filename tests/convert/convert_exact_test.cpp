@@ -338,8 +338,9 @@ TEST(ConvertExact, RefinedPositionsAreFloatsAndMeetTheToleranceAsStored) {
     std::size_t not_float = 0;
     for (const Vec3& v : out.new_positions) not_float += !is_float(v);
     EXPECT_EQ(not_float, 0u) << "of " << out.new_positions.size() << " new positions";
-    if (mode != Refine::uniform)
+    if (mode != Refine::uniform) {
       EXPECT_LE(worst_deviation(p, positions, out) * p.radius, p.tolerance * (1 + 1e-9));
+    }
   }
 }
 
