@@ -6,6 +6,9 @@ add_library(curvify_convert
   src/skins.cpp
   src/animations.cpp
   src/meshes.cpp
+  src/meshes/prepare.cpp
+  src/meshes/refine.cpp
+  src/meshes/finish.cpp
   src/refine/build.cpp
   src/refine/cut.cpp
   src/refine/edit.cpp
