@@ -17,10 +17,6 @@ bool linear_output(const std::filesystem::path& output) {
   return ext == ".exr";
 }
 
-namespace {
-
-// The frame settings; the exposure is --exposure's number, or 1 until auto exposure measures it.
-// EXR holds linear radiance: exposure 1, no tone map.
 RenderSettings settings_of(const Options& o) {
   RenderSettings s;
   s.width = o.width;
@@ -36,6 +32,8 @@ RenderSettings settings_of(const Options& o) {
   s.depth_aov = o.depth_aov;
   return s;
 }
+
+namespace {
 
 // Auto exposure applies to lit display output without --exposure.
 bool auto_exposed(const Options& o) {

@@ -62,6 +62,9 @@ struct Options {
 
 // True for outputs that hold linear radiance (.exr): no exposure, no tone map.
 bool linear_output(const std::filesystem::path& output);
+// The frame settings of the options; the exposure is --exposure's number, or 1 until auto
+// exposure measures it. EXR holds linear radiance: exposure 1, no tone map.
+RenderSettings settings_of(const Options& o);
 
 // "w*3,.,2" -> {"w", "w", "w", "", "2"}; throws Failure{kUsage} naming an unknown key.
 std::vector<std::string> parse_key_script(const std::string& script);

@@ -107,9 +107,27 @@ void screenshot(State& st, const Options& o, const RenderSettings& settings,
   }
 }
 
-}  // namespace
+// The keyboard of one frame: keys held and keys pressed (edge-triggered), and --keys' scripted
+// key of the frame, as if held during it (and pressed, for the keys that act once).
+class Keys {
+ public:
+  explicit Keys(GLFWwindow* window) : window_(window) {}
+  void next_frame(int scripted) { scripted_ = scripted; }
+  bool held(int key) const { return glfwGetKey(window_, key) == GLFW_PRESS || scripted_ == key; }
+  bool pressed(int key) {
+    const bool down = glfwGetKey(window_, key) == GLFW_PRESS;
+    const bool edge = down && !was_down_[key];
+    was_down_[key] = down;
+    return edge || scripted_ == key;
+  }
 
-int run_window(const Options& o, Scene scene, const WarningSink& warn, const WarningSink& info) {
+ private:
+  GLFWwindow* window_;
+  bool was_down_[GLFW_KEY_LAST + 1] = {};
+  int scripted_ = GLFW_KEY_UNKNOWN;
+};
+
+GLFWwindow* open_window(const Options& o) {
   if (!glfwInit()) throw Failure{kNoGl, "--window: cannot initialize GLFW (no display?)"};
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -124,8 +142,139 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
+  return window;
+}
 
-  int code = kOk;
+// The window is a display, like PNG output, whatever --output names; it draws no AOV.
+RenderSettings window_settings(const Options& o) {
+  RenderSettings settings = settings_of(o);
+  settings.exposure = o.exposure.value_or(1);
+  settings.tone_map = ToneMap::aces_filmic;
+  settings.depth_aov = false;
+  return settings;
+}
+
+// Fly: a translation in the camera's frame (w a s d q e, shift for speed); look: a rotation
+// there (dragging with the left button).
+void fly_and_look(State& st, const Options& o, const Keys& keys, GLFWwindow* window, double dt) {
+  const Geometry g = st.posed.geometry;
+  double speed = std::max(st.bounds.radius, 0.05) * 0.6 * dt;
+  if (glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) speed *= 4;
+  Vec3 move;
+  if (keys.held(GLFW_KEY_W)) move.z -= speed;
+  if (keys.held(GLFW_KEY_S)) move.z += speed;
+  if (keys.held(GLFW_KEY_A)) move.x -= speed;
+  if (keys.held(GLFW_KEY_D)) move.x += speed;
+  if (keys.held(GLFW_KEY_Q)) move.y -= speed;
+  if (keys.held(GLFW_KEY_E)) move.y += speed;
+  if (length(move) > 0)
+    st.view.world_from_camera = st.view.world_from_camera * translation(g, exp_map(g, move));
+  double mx = 0, my = 0;
+  glfwGetCursorPos(window, &mx, &my);
+  const bool drag = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  if (drag && st.dragging) {
+    const double k = st.view.yfov / std::max(o.height, 1);
+    st.view.world_from_camera = st.view.world_from_camera *
+                                rotation(axis_angle(0, 1, 0, -(mx - st.mouse_x) * k)) *
+                                rotation(axis_angle(1, 0, 0, -(my - st.mouse_y) * k));
+  }
+  st.dragging = drag, st.mouse_x = mx, st.mouse_y = my;
+  // Keep the frame an isometry to double precision after many small steps.
+  const Point4 eye = project_to_geometry(g, (st.view.world_from_camera * origin()).v);
+  const Tangent4 ahead = st.view.world_from_camera * Tangent4{{0, 0, -1, 0}};
+  const Tangent4 up = st.view.world_from_camera * Tangent4{{0, 1, 0, 0}};
+  st.view.world_from_camera =
+      look_at(g, eye, exp_at(g, eye, normalized(g, project_to_tangent(g, eye, ahead.v))), up);
+}
+
+// 1-4 switch the geometry, + and - the radius, esc closes, space pauses the animations (which
+// advance by dt while playing).
+void scene_keys(State& st, const Options& o, Keys& keys, GLFWwindow* window, double dt,
+                const WarningSink& warn) {
+  const Geometry geometries[4] = {Geometry::euclidean, Geometry::elliptic, Geometry::spherical,
+                                  Geometry::hyperbolic};
+  for (int i = 0; i < 4; ++i)
+    if (keys.pressed(GLFW_KEY_1 + i) && geometries[i] != st.geometry)
+      switch_geometry(st, o, geometries[i], st.radius, warn);
+  if (keys.pressed(GLFW_KEY_EQUAL) || keys.pressed(GLFW_KEY_KP_ADD))
+    switch_geometry(st, o, st.geometry, st.radius * 1.25, warn);
+  if (keys.pressed(GLFW_KEY_MINUS) || keys.pressed(GLFW_KEY_KP_SUBTRACT))
+    switch_geometry(st, o, st.geometry, st.radius / 1.25, warn);
+  if (keys.pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
+  if (keys.pressed(GLFW_KEY_SPACE)) st.playing = !st.playing;
+  if (st.playing && !st.scene.document.animations.empty()) {
+    st.time += dt;
+    st.posed = pose_scene(st.scene, st.time, {});
+  }
+}
+
+void show_frame_rate(GLFWwindow* window, const State& st, double dt) {
+  char title[160];
+  std::snprintf(title, sizeof title, "curvify-view  %s  R=%.3g  %.1f fps",
+                std::string(geometry_name(st.posed.geometry)).c_str(), st.posed.radius,
+                dt > 0 ? 1 / dt : 0.0);
+  glfwSetWindowTitle(window, title);
+}
+
+// The frame loop until the window closes or --exit-after frames are drawn (then --output is
+// written).
+void run_frames(State& st, const Options& o, GLFWwindow* window, const WarningSink& warn,
+                const WarningSink& info) {
+  RenderSettings settings = window_settings(o);
+  const bool auto_exposed = !o.exposure && o.shading == Shading::lit;
+  auto last = std::chrono::steady_clock::now();
+  double title_timer = 0;
+  int frames = 0;
+  Keys keys(window);
+  while (!glfwWindowShouldClose(window)) {
+    glfwPollEvents();
+    const auto now = std::chrono::steady_clock::now();
+    double dt = std::min(std::chrono::duration<double>(now - last).count(), 0.1);
+    last = now;
+    int scripted = GLFW_KEY_UNKNOWN;
+    if (!o.keys.empty()) {
+      dt = 1.0 / 30;  // scripted runs are reproducible: no wall-clock step
+      if (std::size_t(frames) < o.keys.size()) scripted = glfw_key(o.keys[std::size_t(frames)]);
+    }
+    keys.next_frame(scripted);
+    fly_and_look(st, o, keys, window, dt);
+    scene_keys(st, o, keys, window, dt, warn);
+
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window, &fw, &fh);
+    settings.width = std::max(fw, 1);
+    settings.height = std::max(fh, 1);
+    if (auto_exposed && st.measure_exposure) {
+      settings.exposure = auto_exposure(*st.renderer, st.posed, st.view, settings);
+      st.measure_exposure = false;
+    }
+    if (keys.pressed(GLFW_KEY_P)) screenshot(st, o, settings, warn, info);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glEnable(GL_FRAMEBUFFER_SRGB);
+    st.renderer->draw(st.posed, st.view, settings);
+    glfwSwapBuffers(window);
+    ++frames;
+
+    title_timer += dt;
+    if (title_timer > 0.5) show_frame_rate(window, st, dt), title_timer = 0;
+    if (o.exit_after && frames >= o.exit_after) {
+      if (!o.output.empty()) {
+        try {
+          write_image(st.renderer->render(st.posed, st.view, for_file(settings, o.output)),
+                      o.output);
+        } catch (const Error& e) {
+          throw Failure{kOutput, e.what()};
+        }
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+int run_window(const Options& o, Scene scene, const WarningSink& warn, const WarningSink& info) {
+  GLFWwindow* window = open_window(o);
   try {
     State st;
     st.source = scene;
@@ -138,125 +287,7 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
     st.geometry = st.posed.geometry;
     st.radius = st.posed.radius;
     glfwSetWindowUserPointer(window, &st);
-
-    RenderSettings settings;
-    settings.samples = o.samples;
-    settings.background = o.background;
-    settings.shading = o.shading;
-    settings.ambient = o.ambient;
-    settings.exposure = o.exposure.value_or(1);
-    settings.tone_map = ToneMap::aces_filmic;  // the window is a display, like PNG output
-    settings.fog_distance = o.fog;
-    const bool auto_exposed = !o.exposure && o.shading == Shading::lit;
-
-    auto last = std::chrono::steady_clock::now();
-    double title_timer = 0;
-    int frames = 0;
-    bool was_down[GLFW_KEY_LAST + 1] = {};
-    // --keys: this frame's scripted key, as if held during the frame (and pressed, for the
-    // keys that act once).
-    int scripted = GLFW_KEY_UNKNOWN;
-    auto held = [&](int key) { return glfwGetKey(window, key) == GLFW_PRESS || scripted == key; };
-    auto pressed = [&](int key) {  // edge-triggered
-      const bool down = glfwGetKey(window, key) == GLFW_PRESS;
-      const bool edge = down && !was_down[key];
-      was_down[key] = down;
-      return edge || scripted == key;
-    };
-    while (!glfwWindowShouldClose(window)) {
-      glfwPollEvents();
-      const auto now = std::chrono::steady_clock::now();
-      double dt = std::min(std::chrono::duration<double>(now - last).count(), 0.1);
-      last = now;
-      scripted = GLFW_KEY_UNKNOWN;
-      if (!o.keys.empty()) {
-        dt = 1.0 / 30;  // scripted runs are reproducible: no wall-clock step
-        if (std::size_t(frames) < o.keys.size()) scripted = glfw_key(o.keys[std::size_t(frames)]);
-      }
-      const Geometry g = st.posed.geometry;
-
-      // Fly: a translation in the camera's frame; look: a rotation there.
-      double speed = std::max(st.bounds.radius, 0.05) * 0.6 * dt;
-      if (glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS) speed *= 4;
-      Vec3 move;
-      if (held(GLFW_KEY_W)) move.z -= speed;
-      if (held(GLFW_KEY_S)) move.z += speed;
-      if (held(GLFW_KEY_A)) move.x -= speed;
-      if (held(GLFW_KEY_D)) move.x += speed;
-      if (held(GLFW_KEY_Q)) move.y -= speed;
-      if (held(GLFW_KEY_E)) move.y += speed;
-      if (length(move) > 0)
-        st.view.world_from_camera = st.view.world_from_camera * translation(g, exp_map(g, move));
-      double mx = 0, my = 0;
-      glfwGetCursorPos(window, &mx, &my);
-      const bool drag = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-      if (drag && st.dragging) {
-        const double k = st.view.yfov / std::max(o.height, 1);
-        st.view.world_from_camera = st.view.world_from_camera *
-                                    rotation(axis_angle(0, 1, 0, -(mx - st.mouse_x) * k)) *
-                                    rotation(axis_angle(1, 0, 0, -(my - st.mouse_y) * k));
-      }
-      st.dragging = drag, st.mouse_x = mx, st.mouse_y = my;
-      // Keep the frame an isometry to double precision after many small steps.
-      const Point4 eye = project_to_geometry(g, (st.view.world_from_camera * origin()).v);
-      const Tangent4 ahead = st.view.world_from_camera * Tangent4{{0, 0, -1, 0}};
-      const Tangent4 up = st.view.world_from_camera * Tangent4{{0, 1, 0, 0}};
-      st.view.world_from_camera =
-          look_at(g, eye, exp_at(g, eye, normalized(g, project_to_tangent(g, eye, ahead.v))), up);
-
-      const Geometry keys[4] = {Geometry::euclidean, Geometry::elliptic, Geometry::spherical,
-                                Geometry::hyperbolic};
-      for (int i = 0; i < 4; ++i)
-        if (pressed(GLFW_KEY_1 + i) && keys[i] != st.geometry)
-          switch_geometry(st, o, keys[i], st.radius, warn);
-      if (pressed(GLFW_KEY_EQUAL) || pressed(GLFW_KEY_KP_ADD))
-        switch_geometry(st, o, st.geometry, st.radius * 1.25, warn);
-      if (pressed(GLFW_KEY_MINUS) || pressed(GLFW_KEY_KP_SUBTRACT))
-        switch_geometry(st, o, st.geometry, st.radius / 1.25, warn);
-      if (pressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
-      // Animations play (nodes, skins, morph weights); space pauses them.
-      if (pressed(GLFW_KEY_SPACE)) st.playing = !st.playing;
-      if (st.playing && !st.scene.document.animations.empty()) {
-        st.time += dt;
-        st.posed = pose_scene(st.scene, st.time, {});
-      }
-
-      int fw = 0, fh = 0;
-      glfwGetFramebufferSize(window, &fw, &fh);
-      settings.width = std::max(fw, 1);
-      settings.height = std::max(fh, 1);
-      if (auto_exposed && st.measure_exposure) {
-        settings.exposure = auto_exposure(*st.renderer, st.posed, st.view, settings);
-        st.measure_exposure = false;
-      }
-      if (pressed(GLFW_KEY_P)) screenshot(st, o, settings, warn, info);
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      glEnable(GL_FRAMEBUFFER_SRGB);
-      st.renderer->draw(st.posed, st.view, settings);
-      glfwSwapBuffers(window);
-      ++frames;
-
-      title_timer += dt;
-      if (title_timer > 0.5) {
-        char title[160];
-        std::snprintf(title, sizeof title, "curvify-view  %s  R=%.3g  %.1f fps",
-                      std::string(geometry_name(st.posed.geometry)).c_str(), st.posed.radius,
-                      dt > 0 ? 1 / dt : 0.0);
-        glfwSetWindowTitle(window, title);
-        title_timer = 0;
-      }
-      if (o.exit_after && frames >= o.exit_after) {
-        if (!o.output.empty()) {
-          try {
-            write_image(st.renderer->render(st.posed, st.view, for_file(settings, o.output)),
-                        o.output);
-          } catch (const Error& e) {
-            throw Failure{kOutput, e.what()};
-          }
-        }
-        break;
-      }
-    }
+    run_frames(st, o, window, warn, info);
     st.renderer.reset();
   } catch (const Failure&) {
     glfwDestroyWindow(window);
@@ -269,7 +300,7 @@ int run_window(const Options& o, Scene scene, const WarningSink& warn, const War
   }
   glfwDestroyWindow(window);
   glfwTerminate();
-  return code;
+  return kOk;
 }
 #endif
 

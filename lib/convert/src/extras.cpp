@@ -5,6 +5,7 @@
 #include <string>
 
 #include "converter.h"
+#include "curvify/curved_space.h"
 
 namespace curvify::convert_detail {
 
@@ -117,7 +118,8 @@ void write_root_extension(Converter& c) {
   for (const tinygltf::Mesh& mesh : c.doc.meshes)
     for (const tinygltf::Primitive& p : mesh.primitives)
       for (const auto& target : p.targets)
-        if (target.count("_POSITION4D") || target.count("_NORMAL4D") || target.count("_TANGENT4D"))
+        if (target.count(curved_space::kPosition4D) || target.count(curved_space::kNormal4D) ||
+            target.count(curved_space::kTangent4D))
           root.version = curved_space::kVersion;
   curved_space::write_root(c.doc, root);
 }

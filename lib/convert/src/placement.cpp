@@ -16,6 +16,8 @@
 #include <map>
 #include <string>
 
+#include "curvify/node_tree.h"
+
 namespace curvify::convert_detail {
 
 namespace {
@@ -123,19 +125,25 @@ void expand_instancing(Converter& c) {
 void compute_transforms(Converter& c) {
   const auto& doc = c.doc;
   const std::size_t n = doc.nodes.size();
-  c.parent.assign(n, -1);
+  const NodeTree tree = node_tree(doc);
+  if (!tree.problems.empty()) {
+    const NodeTree::Problem& p = tree.problems.front();
+    switch (p.kind) {
+      case NodeTree::Problem::Kind::child_out_of_range:
+        c.fail(node_name(doc, p.node) + ": child " + std::to_string(p.child) + " is out of range");
+      case NodeTree::Problem::Kind::own_child:
+        c.fail(node_name(doc, p.node) + " is its own child (a cycle)");
+      case NodeTree::Problem::Kind::second_parent:
+        c.fail(node_name(doc, p.child) + " has two parents (" +
+               std::to_string(tree.parent[std::size_t(p.child)]) + " and " +
+               std::to_string(p.node) + ")");
+    }
+  }
+  c.parent = tree.parent;
   c.local.assign(n, Affine{});
   c.world.assign(n, Affine{});
   for (std::size_t i = 0; i < n; ++i) {
     const tinygltf::Node& node = doc.nodes[i];
-    for (const int child : node.children) {
-      if (child < 0 || std::size_t(child) >= n)
-        c.fail(node_name(doc, int(i)) + ": child " + std::to_string(child) + " is out of range");
-      if (c.parent[child] != -1)
-        c.fail(node_name(doc, child) + " has two parents (" + std::to_string(c.parent[child]) +
-               " and " + std::to_string(i) + ")");
-      c.parent[child] = int(i);
-    }
     if (node.matrix.size() == 16) {
       Mat4 m;
       std::copy(node.matrix.begin(), node.matrix.end(), m.m.begin());
@@ -153,21 +161,13 @@ void compute_transforms(Converter& c) {
       for (const double v : row)
         if (!std::isfinite(v)) c.fail(node_name(doc, int(i)) + ": transform is not finite");
   }
-  c.order.clear();
-  std::vector<int> stack;
-  for (std::size_t i = n; i-- > 0;)
-    if (c.parent[i] == -1) stack.push_back(int(i));
-  while (!stack.empty()) {
-    const int i = stack.back();
-    stack.pop_back();
-    c.order.push_back(i);
+  c.order = tree.order;
+  for (const int i : c.order) {
     c.world[i] = c.parent[i] >= 0 ? c.world[c.parent[i]] * c.local[i] : c.local[i];
     // Finite local transforms can multiply past double's range (400 nested scales of 10).
     if (!is_finite(c.world[i]))
       c.fail(node_name(doc, i) + ": world transform is not finite (the transforms of its " +
              "ancestors multiply beyond double's range)");
-    const auto& ch = doc.nodes[i].children;
-    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
   }
   if (c.order.size() != n) c.fail("the node hierarchy has a cycle");
 }

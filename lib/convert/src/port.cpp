@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
+#include "curvify/curved_space.h"
 #include "curvify/parallel.h"
 
 namespace curvify::convert_detail {
@@ -71,53 +73,44 @@ void require_finite_source(const Converter& c, const tinygltf::Primitive& p,
              "too large to port)");
 }
 
-Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::string& where) {
-  const AccessorData& P = c.scene.accessor(pos);
-  const std::size_t n = P.count;
-  const AccessorData* N = nrm >= 0 ? &c.scene.accessor(nrm) : nullptr;
-  const AccessorData* T = tan >= 0 ? &c.scene.accessor(tan) : nullptr;
-  if (N && (N->count != n || N->components() != 3))
-    c.fail(where + ": NORMAL does not match POSITION");
-  if (T && (T->count != n || T->components() != 4))
-    c.fail(where + ": TANGENT does not match POSITION");
-
+// The primitive's bounding box (source units; empty for no vertices: +inf, -inf).
+std::pair<Vec3, Vec3> bounding_box(const Converter& c, const AccessorData& P) {
   using Box = std::pair<Vec3, Vec3>;
   auto grow = [](Box& b, const Vec3& lo, const Vec3& hi) {
     b.first = {std::min(b.first.x, lo.x), std::min(b.first.y, lo.y), std::min(b.first.z, lo.z)};
     b.second = {std::max(b.second.x, hi.x), std::max(b.second.y, hi.y), std::max(b.second.z, hi.z)};
   };
-  const auto [lo, hi] = parallel_reduce(
-      c.options.threads, n, kChunk,
+  return parallel_reduce(
+      c.options.threads, P.count, kChunk,
       Box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}},
       [&](Box& b, std::size_t i) {
         const Vec3 p = read_vec3(P, i);
         grow(b, p, p);
       },
       [&](Box& b, const Box& piece) { grow(b, piece.first, piece.second); });
-  Converter::Ported out;
-  const Isometry* frame_inverse = nullptr;
-  Isometry inv;
-  if (n > 0) {
-    const Vec3 centre = (lo + hi) * 0.5;
-    const double half = length(hi - lo) * 0.5;
-    const bool use = c.placement == Placement::world ? !(centre == Vec3{}) : length(centre) > half;
-    if (use) {
-      out.frame = translation(c.g, exp_map(c.g, centre / c.radius));
-      inv = inverse(c.g, *out.frame);
-      frame_inverse = &inv;
-    }
-  }
-  // Written in place into the accessors' bytes: no temporary copies of a million vertices.
-  // The three arrays are allocated (and zeroed, their pages faulted in) as tasks of their own.
-  AccessorData p4, n4, t4;
-  parallel_for(threads_for(c.options.threads, n), 3, [&](std::size_t k) {
-    if (k == 0) p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
-    if (k == 1 && N) n4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
-    if (k == 2 && T) t4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
-  });
+}
+
+// The primitive's frame F (docs/format.md, section 4): a translation to its bounding-box centre
+// where that keeps the stored coordinates small (world placement: wherever the centre is not the
+// origin; object placement: where the box does not hold the node's origin).
+std::optional<Isometry> frame_for(const Converter& c, const Vec3& lo, const Vec3& hi) {
+  const Vec3 centre = (lo + hi) * 0.5;
+  const double half = length(hi - lo) * 0.5;
+  const bool use = c.placement == Placement::world ? !(centre == Vec3{}) : length(centre) > half;
+  if (!use) return std::nullopt;
+  return translation(c.g, exp_map(c.g, centre / c.radius));
+}
+
+// The ported vertices (in the frame, when frame_inverse is given) written in place into p4, n4
+// and t4, in pieces of kChunk vertices on c.options.threads threads; each piece writes its own
+// range of the outputs and its own extremes of w. Returns the extremes (w_min, w_max): how far
+// the stored points reach.
+std::pair<double, double> port_vertices(const Converter& c, const AccessorData& P,
+                                        const AccessorData* N, const AccessorData* T,
+                                        const Isometry* frame_inverse, AccessorData& p4,
+                                        AccessorData& n4, AccessorData& t4) {
+  const std::size_t n = P.count;
   const double inv_r = 1.0 / c.radius;
-  // Pieces of kChunk vertices on c.options.threads threads; each writes its own range of the
-  // outputs and its own extremes of w (how far the stored points reach).
   const std::size_t pieces = (n + kChunk - 1) / kChunk;
   std::vector<double> piece_w_max(pieces, -INFINITY), piece_w_min(pieces, INFINITY);
   parallel_ranges(c.options.threads, n, kChunk, [&](std::size_t start, std::size_t end) {
@@ -150,15 +143,14 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
   double w_max = -INFINITY, w_min = INFINITY;
   for (std::size_t k = 0; k < pieces; ++k)
     w_max = std::max(w_max, piece_w_max[k]), w_min = std::min(w_min, piece_w_min[k]);
-  // The distance of the farthest stored point from the origin: acosh(w) (H), acos(w) (S),
-  // and for flat space the extent of the stored coordinates.
-  double local_max = 0;
-  if (n > 0) {
-    if (c.g == Geometry::hyperbolic)
-      local_max = std::acosh(std::max(1.0, w_max));
-    else if (c.g != Geometry::euclidean)
-      local_max = std::acos(std::clamp(w_min, -1.0, 1.0));
-  }
+  return {w_min, w_max};
+}
+
+// Warnings where the stored numbers cannot keep the accuracy the file is measured against:
+// float32 at the farthest stored point (local_max, curved distance from the frame), double in
+// the frame inverse of a distant hyperbolic primitive.
+void warn_of_precision(Converter& c, const std::string& where, const std::optional<Isometry>& frame,
+                       double local_max) {
   // float32 rounds each coordinate by 6e-8 of its size. A drawn hyperbolic point at distance
   // D (coordinates ~cosh D) moves by about 6e-8 cosh^2 D: the relative errors of x and w
   // change the ray x/w that the GPU projects, and the metric stretches that by cosh^2 D
@@ -175,23 +167,64 @@ Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::st
            " (source units), more than " + std::to_string(reference) +
            (c.placement == Placement::object ? "; world placement adds frames"
                                              : "; use a larger radius"));
-  if (out.frame && c.g == Geometry::hyperbolic) {
+  if (frame && c.g == Geometry::hyperbolic) {
     // The frame inverse is applied in double to points with coordinates ~e^D.
-    const double d = distance(c.g, origin(), *out.frame * origin());
+    const double d = distance(c.g, origin(), *frame * origin());
     const double double_error = 1.1e-16 * std::exp(2 * (d + local_max)) * c.radius;
     if (double_error > reference)
       c.warn(where + ": the primitive lies at curved distance " + std::to_string(d) +
              "; even double precision keeps its frame-relative coordinates only to about " +
              std::to_string(double_error) + " (source units); use a larger radius");
   }
+}
+
+Converter::Ported compute(Converter& c, int pos, int nrm, int tan, const std::string& where) {
+  const AccessorData& P = c.scene.accessor(pos);
+  const std::size_t n = P.count;
+  const AccessorData* N = nrm >= 0 ? &c.scene.accessor(nrm) : nullptr;
+  const AccessorData* T = tan >= 0 ? &c.scene.accessor(tan) : nullptr;
+  if (N && (N->count != n || N->components() != 3))
+    c.fail(where + ": NORMAL does not match POSITION");
+  if (T && (T->count != n || T->components() != 4))
+    c.fail(where + ": TANGENT does not match POSITION");
+
+  const auto [lo, hi] = bounding_box(c, P);
+  Converter::Ported out;
+  const Isometry* frame_inverse = nullptr;
+  Isometry inv;
+  if (n > 0) out.frame = frame_for(c, lo, hi);
+  if (out.frame) {
+    inv = inverse(c.g, *out.frame);
+    frame_inverse = &inv;
+  }
+  // Written in place into the accessors' bytes: no temporary copies of a million vertices.
+  // The three arrays are allocated (and zeroed, their pages faulted in) as tasks of their own.
+  AccessorData p4, n4, t4;
+  parallel_for(threads_for(c.options.threads, n), 3, [&](std::size_t k) {
+    if (k == 0) p4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+    if (k == 1 && N) n4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+    if (k == 2 && T) t4 = float_accessor(TINYGLTF_TYPE_VEC4, n);
+  });
+  const auto [w_min, w_max] = port_vertices(c, P, N, T, frame_inverse, p4, n4, t4);
+  // The distance of the farthest stored point from the origin: acosh(w) (H), acos(w) (S),
+  // and for flat space the extent of the stored coordinates.
+  double local_max = 0;
+  if (n > 0) {
+    if (c.g == Geometry::hyperbolic)
+      local_max = std::acosh(std::max(1.0, w_max));
+    else if (c.g != Geometry::euclidean)
+      local_max = std::acos(std::clamp(w_min, -1.0, 1.0));
+  }
+  warn_of_precision(c, where, out.frame, local_max);
   if (out.frame)
     for (const double v : out.frame->m.m)
       if (!std::isfinite(v))
         c.fail(where + ": coordinates too large to port (bounding-box centre at |c| = " +
                number(length((lo + hi) * 0.5)) + ", radius " + number(c.radius) +
                "): its frame is not finite");
-  const std::pair<const char*, const AccessorData*> ported[] = {
-      {"_POSITION4D", &p4}, {"_NORMAL4D", &n4}, {"_TANGENT4D", &t4}};
+  const std::pair<const char*, const AccessorData*> ported[] = {{curved_space::kPosition4D, &p4},
+                                                                {curved_space::kNormal4D, &n4},
+                                                                {curved_space::kTangent4D, &t4}};
   for (const auto& [name, data] : ported)
     if (const std::ptrdiff_t i = first_non_finite(*data, c.options.threads); i >= 0)
       c.fail(where + ": coordinates too large to port (|x| up to " +
@@ -222,9 +255,9 @@ void port_primitive(Converter& c, const MeshUnit& u, int prim) {
              .emplace(key, compute(c, std::get<0>(key), std::get<1>(key), std::get<2>(key), where))
              .first;
   const Converter::Ported& ported = it->second;
-  p.attributes["_POSITION4D"] = ported.position4d;
-  if (ported.normal4d >= 0) p.attributes["_NORMAL4D"] = ported.normal4d;
-  if (ported.tangent4d >= 0) p.attributes["_TANGENT4D"] = ported.tangent4d;
+  p.attributes[curved_space::kPosition4D] = ported.position4d;
+  if (ported.normal4d >= 0) p.attributes[curved_space::kNormal4D] = ported.normal4d;
+  if (ported.tangent4d >= 0) p.attributes[curved_space::kTangent4D] = ported.tangent4d;
   curved_space::set_primitive_frame(
       p, ported.frame ? std::optional<Mat4>(ported.frame->m) : std::nullopt);
 

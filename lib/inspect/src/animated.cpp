@@ -6,6 +6,8 @@
 #include <cmath>
 #include <set>
 
+#include "curvify/curved_space.h"
+#include "curvify/node_tree.h"
 #include "inspect_internal.h"
 
 namespace curvify::inspect_detail {
@@ -51,30 +53,13 @@ struct Worlds {
   std::vector<Mat4> curved, euclid;
 };
 Worlds rest_worlds(const tinygltf::Model& doc) {
-  const std::size_t n = doc.nodes.size();
-  std::vector<int> parent(n, -1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (const int c : doc.nodes[i].children)
-      if (c >= 0 && std::size_t(c) < n && parent[std::size_t(c)] < 0)
-        parent[std::size_t(c)] = int(i);
-  Worlds w{std::vector<Mat4>(n), std::vector<Mat4>(n)};
-  std::vector<char> done(n, 0);
-  for (std::size_t start = 0; start < n; ++start) {
-    std::vector<int> chain;
-    for (int i = int(start); i >= 0 && !done[std::size_t(i)]; i = parent[std::size_t(i)]) {
-      done[std::size_t(i)] = 1;
-      chain.push_back(i);
-    }
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      const tinygltf::Node& node = doc.nodes[std::size_t(*it)];
-      const Mat4 c = curved_space::node_matrix(node).value_or(Mat4::identity());
-      const Mat4 e = euclidean_local(node);
-      const int p = parent[std::size_t(*it)];
-      w.curved[std::size_t(*it)] = p >= 0 ? w.curved[std::size_t(p)] * c : c;
-      w.euclid[std::size_t(*it)] = p >= 0 ? w.euclid[std::size_t(p)] * e : e;
-    }
+  std::vector<Mat4> curved, euclid;
+  for (const tinygltf::Node& node : doc.nodes) {
+    curved.push_back(curved_space::node_matrix(node).value_or(Mat4::identity()));
+    euclid.push_back(euclidean_local(node));
   }
-  return w;
+  const NodeTree tree = node_tree(doc);
+  return {world_transforms(tree, std::move(curved)), world_transforms(tree, std::move(euclid))};
 }
 
 std::vector<double> keyframe_times(const Scene& scene) {
@@ -202,7 +187,7 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
     }
     for (std::size_t pi = 0; pi < prims.size(); ++pi) {
       const tinygltf::Primitive& p = prims[pi];
-      const AccessorData* P4 = find(scene, p.attributes, "_POSITION4D");
+      const AccessorData* P4 = find(scene, p.attributes, curved_space::kPosition4D);
       const AccessorData* P = find(scene, p.attributes, "POSITION");
       if (!P4 || !P || P4->count != P->count || P4->components() != 4) continue;
       const Mat4 F = curved_space::primitive_frame(p).value_or(Mat4::identity());
@@ -213,13 +198,13 @@ std::vector<InspectCheck> inspect_animated(const Scene& scene, const curved_spac
       const Mat4 CF = object ? F : C * F;
       if (!p.targets.empty() && (first || !object)) {
         const AccessorData* N = find(scene, p.attributes, "NORMAL");
-        const AccessorData* N4 = find(scene, p.attributes, "_NORMAL4D");
+        const AccessorData* N4 = find(scene, p.attributes, curved_space::kNormal4D);
         for (std::size_t k = 0; k < p.targets.size(); ++k) {
           const auto& t = p.targets[k];
           const AccessorData* dP = find(scene, t, "POSITION");
           const AccessorData* dN = find(scene, t, "NORMAL");
-          const AccessorData* d4 = find(scene, t, "_POSITION4D");
-          const AccessorData* n4d = find(scene, t, "_NORMAL4D");
+          const AccessorData* d4 = find(scene, t, curved_space::kPosition4D);
+          const AccessorData* n4d = find(scene, t, curved_space::kNormal4D);
           const std::string at = where + ", target " + std::to_string(k);
           if (root.version < 3) continue;  // versions 1 and 2: the base pose is drawn
           if (dP && !d4) {

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "curvify/curved_space.h"
+#include "curvify/node_tree.h"
 #include "inspect_internal.h"
 #include "schema.h"
 
@@ -121,37 +122,19 @@ class Inspector {
   }
 
  private:
-  // Curved (C) and Euclidean (W) world matrices of every node reached from a scene or root.
-  // An explicit stack, not recursion: node chains 100,000 deep are valid input.
+  // Curved (C) and Euclidean (W) world matrices of every mesh node reached from a root (a node
+  // on or below a cycle is reached by none).
   void walk_nodes() {
-    const std::size_t count = doc_.nodes.size();
-    std::vector<bool> has_parent(count, false);
-    for (const auto& n : doc_.nodes)
-      for (int c : n.children)
-        if (c >= 0 && std::size_t(c) < count) has_parent[std::size_t(c)] = true;
-    std::vector<bool> visited(count, false);
-    struct Pending {
-      int node;
-      Mat4 parent_c, parent_w;
-    };
-    std::vector<Pending> stack;
-    for (int root = 0; root < int(count); ++root) {
-      if (has_parent[std::size_t(root)]) continue;
-      stack.push_back({root, Mat4::identity(), Mat4::identity()});
-      while (!stack.empty()) {
-        const Pending top = stack.back();
-        stack.pop_back();
-        const int n = top.node;
-        if (visited[std::size_t(n)]) continue;  // a node reached twice (invalid glTF) counts once
-        visited[std::size_t(n)] = true;
-        const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
-        const Mat4 local_c = curved_space::node_matrix(node).value_or(Mat4::identity());
-        const Mat4 c = top.parent_c * local_c, w = top.parent_w * euclidean_local(node);
-        if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
-        // Reversed, so that children are visited in order, as the recursion did.
-        for (auto it = node.children.rbegin(); it != node.children.rend(); ++it)
-          if (*it >= 0 && std::size_t(*it) < count) stack.push_back({*it, c, w});
-      }
+    const NodeTree tree = node_tree(doc_);
+    std::vector<Mat4> curved(doc_.nodes.size()), euclid(doc_.nodes.size());
+    for (const int n : tree.order) {
+      const tinygltf::Node& node = doc_.nodes[std::size_t(n)];
+      const int p = tree.parent[std::size_t(n)];
+      const Mat4 local_c = curved_space::node_matrix(node).value_or(Mat4::identity());
+      const Mat4 c = (p >= 0 ? curved[std::size_t(p)] : Mat4::identity()) * local_c;
+      const Mat4 w = (p >= 0 ? euclid[std::size_t(p)] : Mat4::identity()) * euclidean_local(node);
+      curved[std::size_t(n)] = c, euclid[std::size_t(n)] = w;
+      if (node.mesh >= 0 && std::size_t(node.mesh) < doc_.meshes.size()) instances_[n] = {c, w};
     }
   }
 
@@ -199,7 +182,8 @@ class Inspector {
              std::to_string(v) + " (via " + node_label(doc_, node) + ")";
     };
     const std::string prim_label = mesh_label(doc_, mesh) + ", primitive " + std::to_string(p);
-    const int pos_i = attribute(prim, "POSITION"), p4_i = attribute(prim, "_POSITION4D");
+    const int pos_i = attribute(prim, "POSITION"),
+              p4_i = attribute(prim, curved_space::kPosition4D);
     if (pos_i < 0) return;  // nothing to draw
     if (p4_i < 0) {
       if (first_instance) attributes_.fail(prim_label + ": no _POSITION4D");
@@ -207,8 +191,8 @@ class Inspector {
     }
     const std::vector<Vec3> P = read_vec3(scene_.accessor(pos_i));
     const std::vector<Vec4> p4 = read_vec4(scene_.accessor(p4_i));
-    const int n_i = attribute(prim, "NORMAL"), n4_i = attribute(prim, "_NORMAL4D");
-    const int t_i = attribute(prim, "TANGENT"), t4_i = attribute(prim, "_TANGENT4D");
+    const int n_i = attribute(prim, "NORMAL"), n4_i = attribute(prim, curved_space::kNormal4D);
+    const int t_i = attribute(prim, "TANGENT"), t4_i = attribute(prim, curved_space::kTangent4D);
     if (first_instance) {
       bool ok = p4.size() == P.size();
       ok = ok && (n_i < 0) == (n4_i < 0) && (t_i < 0) == (t4_i < 0);
@@ -342,7 +326,7 @@ class Inspector {
                               const Mat4& CF, const Mat4& W, const std::string& label) {
     if (prim.mode != TINYGLTF_MODE_TRIANGLES) return;
     const std::vector<std::uint32_t> idx = primitive_indices(scene_, prim, P.size());
-    const AccessorData& p4_data = scene_.accessor(attribute(prim, "_POSITION4D"));
+    const AccessorData& p4_data = scene_.accessor(attribute(prim, curved_space::kPosition4D));
     for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
       const std::uint32_t c[3] = {idx[t], idx[t + 1], idx[t + 2]};
       if (c[0] >= P.size() || c[1] >= P.size() || c[2] >= P.size()) continue;

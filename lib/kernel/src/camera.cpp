@@ -10,10 +10,26 @@ Mat4 view_matrix(Geometry g, const Isometry& camera) {
   return inverse(g, camera).m;
 }
 
+namespace {
+
+// What both perspectives share: x and y divided by the half-field of view's tangent (sx = aspect
+// sy), w_clip = -z, and their depth row (0, 0, depth_z, depth_w).
+Mat4 projection(double fovy_radians, double aspect, double depth_z, double depth_w) {
+  const double sy = std::tan(0.5 * fovy_radians), sx = aspect * sy;
+  Mat4 P;
+  P(0, 0) = 1.0 / sx;
+  P(1, 1) = 1.0 / sy;
+  P(2, 2) = depth_z;
+  P(2, 3) = depth_w;
+  P(3, 2) = -1.0;
+  return P;
+}
+
+}  // namespace
+
 Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_curved,
                  double far_curved) {
   const double n = near_curved, f = far_curved;
-  const double sy = std::tan(0.5 * fovy_radians), sx = aspect * sy;
   // The points at distance n and f on the -z axis are (0, 0, -s(n), c(n)) and (0, 0, -s(f),
   // c(f)) with s = sin, sinh or the identity; a and b send them to depth -1 and +1 after the
   // divide by w_clip = -z.
@@ -39,19 +55,12 @@ Mat4 perspective(Geometry g, double fovy_radians, double aspect, double near_cur
       b = -2.0 * std::sin(n) * std::sin(f) / std::sin(f - n);
       break;
   }
-  Mat4 P;
-  P(0, 0) = 1.0 / sx;
-  P(1, 1) = 1.0 / sy;
-  P(2, 2) = a;
-  P(2, 3) = b;
-  P(3, 2) = -1.0;
-  return P;
+  return projection(fovy_radians, aspect, a, b);
 }
 
 Mat4 perspective_reversed(Geometry g, double fovy_radians, double aspect, double near_curved,
                           double far_curved) {
   const double n = near_curved, f = far_curved;
-  const double sy = std::tan(0.5 * fovy_radians), sx = aspect * sy;
   // On the axis, depth = -A + B q(t) with q = c / s (1/t, coth t, cot t); q(n) -> 1, q(f) -> 0:
   // B = 1 / (q(n) - q(f)) = s(n) s(f) / s(f - n), A = B q(f) = s(n) c(f) / s(f - n).
   double A = 0, B = 0;
@@ -73,13 +82,7 @@ Mat4 perspective_reversed(Geometry g, double fovy_radians, double aspect, double
       B = std::sin(n) * std::sin(f) / std::sin(f - n);
       break;
   }
-  Mat4 P;
-  P(0, 0) = 1.0 / sx;
-  P(1, 1) = 1.0 / sy;
-  P(2, 2) = A;
-  P(2, 3) = B;
-  P(3, 2) = -1.0;
-  return P;
+  return projection(fovy_radians, aspect, A, B);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 // Uploading a scene: vertex arrays of the curved attributes, materials, textures and samplers.
 #include "gpu_scene.h"
 
+#include "curvify/curved_space.h"
 #include "shaders.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -192,21 +193,178 @@ int drawn_image(const tinygltf::Texture& t) {
   return -1;
 }
 
+// One primitive's vertex array, filled step by step (GpuScene::upload_primitive): every
+// attribute a buffer of its own, checked against the vertex count.
+class PrimitiveUpload {
+ public:
+  PrimitiveUpload(const Scene& scene, const tinygltf::Primitive& prim,
+                  const AccessorData& positions, const std::string& where,
+                  const GpuScene::Warning& warning, GpuPrimitive& g)
+      : scene_(scene),
+        prim_(prim),
+        positions_(positions),
+        where_(where),
+        warning_(warning),
+        g_(g) {}
+
+  void buffer(GLuint location, const std::vector<float>& data, int components) {
+    GLuint buffer = 0;
+    glGenBuffers(1, &buffer);
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(),
+                 GL_STATIC_DRAW);
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
+    g_.buffers.push_back(buffer);
+  }
+
+  // An attribute the primitive may have; false when it has none or a wrong count.
+  bool attribute(const char* name, GLuint location, int components) {
+    const auto it = prim_.attributes.find(name);
+    if (it == prim_.attributes.end()) return false;
+    const AccessorData& a = scene_.accessor(it->second);
+    if (a.count != positions_.count) {
+      warning_(where_ + ": " + name + " has " + std::to_string(a.count) + " elements for " +
+               std::to_string(positions_.count) + " vertices; ignored");
+      return false;
+    }
+    buffer(location, floats(a, components), components);
+    return true;
+  }
+
+  // _POSITION4D, and its mean (GpuPrimitive::center).
+  void positions() {
+    const std::vector<float> p4 = floats(positions_, 4);
+    buffer(kPosition4, p4, 4);
+    double sum[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < positions_.count; ++i)
+      for (int c = 0; c < 4; ++c) sum[c] += p4[i * 4 + std::size_t(c)];
+    const double n = double(std::max<std::size_t>(positions_.count, 1));
+    g_.center = {sum[0] / n, sum[1] / n, sum[2] / n, sum[3] / n};
+    g_.vertex_count = GLsizei(positions_.count);
+  }
+
+  void normals_and_tangents() {
+    g_.has_normals = attribute(curved_space::kNormal4D, kNormal4, 4);
+    // Normal maps need the handedness too; a _TANGENT4D without TANGENT is not drawn with it.
+    if (g_.has_normals && prim_.attributes.count(curved_space::kTangent4D) &&
+        prim_.attributes.count("TANGENT")) {
+      const AccessorData& handed = scene_.accessor(prim_.attributes.at("TANGENT"));
+      if (handed.components() == 4 && handed.count == positions_.count &&
+          attribute(curved_space::kTangent4D, kTangent4, 4)) {
+        std::vector<float> w(handed.count);
+        for (std::size_t i = 0; i < handed.count; ++i) w[i] = float(handed.get(i, 3));
+        buffer(kHandedness, w, 1);
+        g_.has_tangents = true;
+      }
+    }
+  }
+
+  // Skins in curved space (docs/format.md, section 8.1): JOINTS_0 and WEIGHTS_0 together.
+  void skin() {
+    if (!prim_.attributes.count("JOINTS_0") || !prim_.attributes.count("WEIGHTS_0")) return;
+    const AccessorData& j = scene_.accessor(prim_.attributes.at("JOINTS_0"));
+    const AccessorData& w = scene_.accessor(prim_.attributes.at("WEIGHTS_0"));
+    if (j.components() == 4 && w.components() == 4 && j.count == positions_.count &&
+        w.count == positions_.count) {
+      buffer(kJoints0, floats(j, 4), 4);
+      buffer(kWeights0, floats(w, 4), 4);
+      g_.skinned = true;
+    }
+  }
+
+  // 4D morph targets (section 4.1) in one buffer texture: per target the position deltas, then
+  // the normal deltas (zeros where a target has none); the first target without 4D position
+  // deltas ends the list.
+  void morph_targets() {
+    std::vector<float> deltas;
+    for (const auto& target : prim_.targets) {
+      const auto d4 = target.find(curved_space::kPosition4D);
+      if (d4 == target.end() || scene_.accessor(d4->second).count != positions_.count) break;
+      const std::vector<float> d = floats(scene_.accessor(d4->second), 4);
+      deltas.insert(deltas.end(), d.begin(), d.end());
+      const auto n4 = target.find(curved_space::kNormal4D);
+      if (n4 != target.end() && scene_.accessor(n4->second).count == positions_.count) {
+        const std::vector<float> n = floats(scene_.accessor(n4->second), 4);
+        deltas.insert(deltas.end(), n.begin(), n.end());
+      } else {
+        deltas.resize(deltas.size() + positions_.count * 4, 0.f);
+      }
+      ++g_.morph_targets;
+    }
+    if (g_.morph_targets == 0) return;
+    glGenBuffers(1, &g_.morph_buffer);
+    glBindBuffer(GL_TEXTURE_BUFFER, g_.morph_buffer);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(deltas.size() * sizeof(float)), deltas.data(),
+                 GL_STATIC_DRAW);
+    glGenTextures(1, &g_.morph_texture);
+    glBindTexture(GL_TEXTURE_BUFFER, g_.morph_texture);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, g_.morph_buffer);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+  }
+
+  // The element count to draw; false when an index is out of range (the primitive is not drawn).
+  bool indices() {
+    if (prim_.indices < 0) {
+      g_.count = GLsizei(positions_.count);
+      return true;
+    }
+    const std::vector<std::uint32_t> indices = scene_.accessor(prim_.indices).to_indices();
+    for (std::uint32_t i : indices)
+      if (i >= positions_.count) {
+        warning_(where_ + ": index " + std::to_string(i) + " out of range; not drawn");
+        return false;
+      }
+    GLuint buffer = 0;
+    glGenBuffers(1, &buffer);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffer);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
+                 indices.data(), GL_STATIC_DRAW);
+    g_.buffers.push_back(buffer);
+    g_.indexed = true;
+    g_.count = GLsizei(indices.size());
+    return true;
+  }
+
+ private:
+  const Scene& scene_;
+  const tinygltf::Primitive& prim_;
+  const AccessorData& positions_;
+  const std::string& where_;
+  const GpuScene::Warning& warning_;
+  GpuPrimitive& g_;
+};
+
+tinygltf::TextureInfo as_info(int index, int tex_coord) {
+  tinygltf::TextureInfo info;
+  info.index = index;
+  info.texCoord = tex_coord;
+  return info;
+}
+
 }  // namespace
 
 GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
-  const tinygltf::Model& doc = scene.document;
   const std::string what = scene.source.empty() ? "scene" : scene.source.filename().string();
-  auto warning = [&](const std::string& message) {
+  const Warning warning = [&](const std::string& message) {
     if (warn) warn(what + ": " + message);
   };
-
   // Samplers, and the default one last.
-  for (const tinygltf::Sampler& s : doc.samplers) samplers_.push_back(make_sampler(&s));
+  for (const tinygltf::Sampler& s : scene.document.samplers) samplers_.push_back(make_sampler(&s));
   samplers_.push_back(make_sampler(nullptr));
+  upload_textures(scene.document, warning);
+  upload_materials(scene.document, warning);
+  // Primitives with curved positions.
+  for (std::size_t mi = 0; mi < scene.document.meshes.size(); ++mi)
+    for (std::size_t pi = 0; pi < scene.document.meshes[mi].primitives.size(); ++pi)
+      upload_primitive(scene, int(mi), int(pi), warning);
+  gl::check("uploading meshes");
+}
 
-  // The images materials use, each decoded once per colour space it is used in: base colour
-  // and emission are sRGB, metallic-roughness, occlusion and normal maps are linear data.
+// The images materials use, each decoded once per colour space it is used in: base colour and
+// emission are sRGB, metallic-roughness, occlusion and normal maps are linear data.
+void GpuScene::upload_textures(const tinygltf::Model& doc, const Warning& warning) {
   std::map<std::pair<int, bool>, bool> wanted;
   std::set<int> undrawable;
   auto want = [&](const tinygltf::TextureInfo& info, bool srgb) {
@@ -219,12 +377,6 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
                 "] has no image curvify-view can decode (only KHR_texture_basisu's KTX2, or none); "
                 "drawn untextured, in the material's colour");
     }
-  };
-  auto as_info = [](int index, int tex_coord) {
-    tinygltf::TextureInfo info;
-    info.index = index;
-    info.texCoord = tex_coord;
-    return info;
   };
   for (const tinygltf::Material& m : doc.materials) {
     want(m.pbrMetallicRoughness.baseColorTexture, true);
@@ -257,41 +409,48 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
     textures_[key] = id;
   }
   gl::check("uploading textures");
+}
 
-  auto texture = [&](const tinygltf::TextureInfo& info, const tinygltf::ExtensionMap& extensions,
-                     bool srgb, GpuTexture& out) {
-    if (info.index < 0 || info.index >= int(doc.textures.size())) return;
-    const tinygltf::Texture& t = doc.textures[std::size_t(info.index)];
-    const auto tex = textures_.find({drawn_image(t), srgb});
-    if (tex == textures_.end()) return;
-    out.texture = tex->second;
-    out.sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())
-                      ? samplers_[std::size_t(t.sampler)]
-                      : samplers_.back();
-    int tex_coord = info.texCoord;
-    const auto transform = extensions.find("KHR_texture_transform");
-    if (transform != extensions.end()) {
-      const TextureTransform tt = texture_transform(transform->second);
-      out.transform = tt.matrix;
-      if (tt.tex_coord >= 0) tex_coord = tt.tex_coord;
-    }
-    out.uv = std::clamp(tex_coord, 0, 1);
-    if (tex_coord > 1)
-      warning("TEXCOORD_" + std::to_string(tex_coord) + " not supported; using TEXCOORD_1");
-  };
+// A material's texture: the uploaded image, its sampler, its coordinate set and transform
+// (KHR_texture_transform); left empty where the image was not uploaded.
+void GpuScene::bind_texture(const tinygltf::Model& doc, const tinygltf::TextureInfo& info,
+                            const tinygltf::ExtensionMap& extensions, bool srgb, GpuTexture& out,
+                            const Warning& warning) const {
+  if (info.index < 0 || info.index >= int(doc.textures.size())) return;
+  const tinygltf::Texture& t = doc.textures[std::size_t(info.index)];
+  const auto tex = textures_.find({drawn_image(t), srgb});
+  if (tex == textures_.end()) return;
+  out.texture = tex->second;
+  out.sampler = t.sampler >= 0 && t.sampler < int(doc.samplers.size())
+                    ? samplers_[std::size_t(t.sampler)]
+                    : samplers_.back();
+  int tex_coord = info.texCoord;
+  const auto transform = extensions.find("KHR_texture_transform");
+  if (transform != extensions.end()) {
+    const TextureTransform tt = texture_transform(transform->second);
+    out.transform = tt.matrix;
+    if (tt.tex_coord >= 0) tex_coord = tt.tex_coord;
+  }
+  out.uv = std::clamp(tex_coord, 0, 1);
+  if (tex_coord > 1)
+    warning("TEXCOORD_" + std::to_string(tex_coord) + " not supported; using TEXCOORD_1");
+}
+
+void GpuScene::upload_materials(const tinygltf::Model& doc, const Warning& warning) {
   for (const tinygltf::Material& m : doc.materials) {
     GpuMaterial g;
     const auto& pbr = m.pbrMetallicRoughness;
     for (std::size_t c = 0; c < 4 && c < pbr.baseColorFactor.size(); ++c)
       g.base_color[c] = float(pbr.baseColorFactor[c]);
-    texture(pbr.baseColorTexture, pbr.baseColorTexture.extensions, true, g.maps[kBaseSlot]);
-    texture(pbr.metallicRoughnessTexture, pbr.metallicRoughnessTexture.extensions, false,
-            g.maps[kMetallicRoughnessSlot]);
-    texture(as_info(m.occlusionTexture.index, m.occlusionTexture.texCoord),
-            m.occlusionTexture.extensions, false, g.maps[kOcclusionSlot]);
+    bind_texture(doc, pbr.baseColorTexture, pbr.baseColorTexture.extensions, true,
+                 g.maps[kBaseSlot], warning);
+    bind_texture(doc, pbr.metallicRoughnessTexture, pbr.metallicRoughnessTexture.extensions, false,
+                 g.maps[kMetallicRoughnessSlot], warning);
+    bind_texture(doc, as_info(m.occlusionTexture.index, m.occlusionTexture.texCoord),
+                 m.occlusionTexture.extensions, false, g.maps[kOcclusionSlot], warning);
     g.occlusion_strength = float(m.occlusionTexture.strength);
-    texture(as_info(m.normalTexture.index, m.normalTexture.texCoord), m.normalTexture.extensions,
-            false, g.maps[kNormalSlot]);
+    bind_texture(doc, as_info(m.normalTexture.index, m.normalTexture.texCoord),
+                 m.normalTexture.extensions, false, g.maps[kNormalSlot], warning);
     g.normal_scale = float(m.normalTexture.scale);
     double strength = 1;
     const auto es = m.extensions.find("KHR_materials_emissive_strength");
@@ -299,7 +458,8 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
       strength = es->second.Get("emissiveStrength").GetNumberAsDouble();
     for (std::size_t c = 0; c < 3 && c < m.emissiveFactor.size(); ++c)
       g.emissive[c] = float(m.emissiveFactor[c] * strength);
-    texture(m.emissiveTexture, m.emissiveTexture.extensions, true, g.maps[kEmissiveSlot]);
+    bind_texture(doc, m.emissiveTexture, m.emissiveTexture.extensions, true, g.maps[kEmissiveSlot],
+                 warning);
     g.metallic = float(pbr.metallicFactor);
     g.roughness = float(pbr.roughnessFactor);
     g.alpha_mode = m.alphaMode == "MASK" ? 1 : m.alphaMode == "BLEND" ? 2 : 0;
@@ -309,142 +469,43 @@ GpuScene::GpuScene(const Scene& scene, const WarningSink& warn) {
     materials_.push_back(g);
   }
   default_material_.metallic = 0;  // a neutral diffuse white, as viewers show untextured models
+}
 
-  // Primitives with curved positions.
-  for (std::size_t mi = 0; mi < doc.meshes.size(); ++mi) {
-    const tinygltf::Mesh& mesh = doc.meshes[mi];
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-      const tinygltf::Primitive& prim = mesh.primitives[pi];
-      const auto pos = prim.attributes.find("_POSITION4D");
-      if (pos == prim.attributes.end()) continue;
-      const std::string where =
-          "meshes[" + std::to_string(mi) + "].primitives[" + std::to_string(pi) + "]";
-      const AccessorData& positions = scene.accessor(pos->second);
-      if (positions.components() != 4) {
-        warning(where + ": _POSITION4D is not VEC4; not drawn");
-        continue;
-      }
-      GpuPrimitive g;
-      g.mode = gl_mode(prim.mode);
-      g.material =
-          prim.material >= 0 && prim.material < int(materials_.size()) ? prim.material : -1;
-      glGenVertexArrays(1, &g.vertex_array);
-      glBindVertexArray(g.vertex_array);
-      auto upload = [&](GLuint location, const std::vector<float>& data, int components) {
-        GLuint buffer = 0;
-        glGenBuffers(1, &buffer);
-        glBindBuffer(GL_ARRAY_BUFFER, buffer);
-        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(float)), data.data(),
-                     GL_STATIC_DRAW);
-        glEnableVertexAttribArray(location);
-        glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, 0, nullptr);
-        g.buffers.push_back(buffer);
-      };
-      const std::vector<float> p4 = floats(positions, 4);
-      upload(kPosition4, p4, 4);
-      double sum[4] = {0, 0, 0, 0};
-      for (std::size_t i = 0; i < positions.count; ++i)
-        for (int c = 0; c < 4; ++c) sum[c] += p4[i * 4 + std::size_t(c)];
-      const double n = double(std::max<std::size_t>(positions.count, 1));
-      g.center = {sum[0] / n, sum[1] / n, sum[2] / n, sum[3] / n};
-      auto optional_attribute = [&](const char* name, GLuint location, int components) {
-        const auto it = prim.attributes.find(name);
-        if (it == prim.attributes.end()) return false;
-        const AccessorData& a = scene.accessor(it->second);
-        if (a.count != positions.count) {
-          warning(where + ": " + name + " has " + std::to_string(a.count) + " elements for " +
-                  std::to_string(positions.count) + " vertices; ignored");
-          return false;
-        }
-        upload(location, floats(a, components), components);
-        return true;
-      };
-      g.has_normals = optional_attribute("_NORMAL4D", kNormal4, 4);
-      // Normal maps need the handedness too; a _TANGENT4D without TANGENT is not drawn with it.
-      if (g.has_normals && prim.attributes.count("_TANGENT4D") &&
-          prim.attributes.count("TANGENT")) {
-        const AccessorData& handed = scene.accessor(prim.attributes.at("TANGENT"));
-        if (handed.components() == 4 && handed.count == positions.count &&
-            optional_attribute("_TANGENT4D", kTangent4, 4)) {
-          std::vector<float> w(handed.count);
-          for (std::size_t i = 0; i < handed.count; ++i) w[i] = float(handed.get(i, 3));
-          upload(kHandedness, w, 1);
-          g.has_tangents = true;
-        }
-      }
-      g.vertex_count = GLsizei(positions.count);
-      // Skins and morph targets in curved space (docs/format.md, sections 4.1 and 8.1).
-      if (prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0")) {
-        const AccessorData& j = scene.accessor(prim.attributes.at("JOINTS_0"));
-        const AccessorData& w = scene.accessor(prim.attributes.at("WEIGHTS_0"));
-        if (j.components() == 4 && w.components() == 4 && j.count == positions.count &&
-            w.count == positions.count) {
-          upload(kJoints0, floats(j, 4), 4);
-          upload(kWeights0, floats(w, 4), 4);
-          g.skinned = true;
-        }
-      }
-      std::vector<float> deltas;
-      for (const auto& target : prim.targets) {
-        const auto d4 = target.find("_POSITION4D");
-        if (d4 == target.end() || scene.accessor(d4->second).count != positions.count) break;
-        const std::vector<float> d = floats(scene.accessor(d4->second), 4);
-        deltas.insert(deltas.end(), d.begin(), d.end());
-        const auto n4 = target.find("_NORMAL4D");
-        if (n4 != target.end() && scene.accessor(n4->second).count == positions.count) {
-          const std::vector<float> n = floats(scene.accessor(n4->second), 4);
-          deltas.insert(deltas.end(), n.begin(), n.end());
-        } else {
-          deltas.resize(deltas.size() + positions.count * 4, 0.f);
-        }
-        ++g.morph_targets;
-      }
-      if (g.morph_targets > 0) {
-        glGenBuffers(1, &g.morph_buffer);
-        glBindBuffer(GL_TEXTURE_BUFFER, g.morph_buffer);
-        glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(deltas.size() * sizeof(float)), deltas.data(),
-                     GL_STATIC_DRAW);
-        glGenTextures(1, &g.morph_texture);
-        glBindTexture(GL_TEXTURE_BUFFER, g.morph_texture);
-        glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, g.morph_buffer);
-        glBindTexture(GL_TEXTURE_BUFFER, 0);
-        glBindBuffer(GL_TEXTURE_BUFFER, 0);
-      }
-      optional_attribute("TEXCOORD_0", kTexcoord0, 2);
-      optional_attribute("TEXCOORD_1", kTexcoord1, 2);
-      g.has_colors = optional_attribute("COLOR_0", kColor0, 4);
-      if (prim.indices >= 0) {
-        const std::vector<std::uint32_t> indices = scene.accessor(prim.indices).to_indices();
-        for (std::uint32_t i : indices)
-          if (i >= positions.count) {
-            warning(where + ": index " + std::to_string(i) + " out of range; not drawn");
-            g.count = -1;
-            break;
-          }
-        if (g.count == 0) {
-          GLuint buffer = 0;
-          glGenBuffers(1, &buffer);
-          glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffer);
-          glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(indices.size() * sizeof(std::uint32_t)),
-                       indices.data(), GL_STATIC_DRAW);
-          g.buffers.push_back(buffer);
-          g.indexed = true;
-          g.count = GLsizei(indices.size());
-        }
-      } else {
-        g.count = GLsizei(positions.count);
-      }
-      glBindVertexArray(0);
-      if (g.count < 0) {
-        glDeleteBuffers(GLsizei(g.buffers.size()), g.buffers.data());
-        glDeleteVertexArrays(1, &g.vertex_array);
-        continue;
-      }
-      g.triangles = triangles_of(g.mode, std::size_t(g.count));
-      primitives_[{int(mi), int(pi)}] = std::move(g);
-    }
+void GpuScene::upload_primitive(const Scene& scene, int mesh, int primitive,
+                                const Warning& warning) {
+  const tinygltf::Primitive& prim =
+      scene.document.meshes[std::size_t(mesh)].primitives[std::size_t(primitive)];
+  const auto pos = prim.attributes.find(curved_space::kPosition4D);
+  if (pos == prim.attributes.end()) return;
+  const std::string where =
+      "meshes[" + std::to_string(mesh) + "].primitives[" + std::to_string(primitive) + "]";
+  const AccessorData& positions = scene.accessor(pos->second);
+  if (positions.components() != 4) {
+    warning(where + ": " + curved_space::kPosition4D + " is not VEC4; not drawn");
+    return;
   }
-  gl::check("uploading meshes");
+  GpuPrimitive g;
+  g.mode = gl_mode(prim.mode);
+  g.material = prim.material >= 0 && prim.material < int(materials_.size()) ? prim.material : -1;
+  glGenVertexArrays(1, &g.vertex_array);
+  glBindVertexArray(g.vertex_array);
+  PrimitiveUpload upload(scene, prim, positions, where, warning, g);
+  upload.positions();
+  upload.normals_and_tangents();
+  upload.skin();  // skins and morph targets in curved space (docs/format.md, 4.1 and 8.1)
+  upload.morph_targets();
+  upload.attribute("TEXCOORD_0", kTexcoord0, 2);
+  upload.attribute("TEXCOORD_1", kTexcoord1, 2);
+  g.has_colors = upload.attribute("COLOR_0", kColor0, 4);
+  const bool drawn = upload.indices();
+  glBindVertexArray(0);
+  if (!drawn) {
+    glDeleteBuffers(GLsizei(g.buffers.size()), g.buffers.data());
+    glDeleteVertexArrays(1, &g.vertex_array);
+    return;
+  }
+  g.triangles = triangles_of(g.mode, std::size_t(g.count));
+  primitives_[{mesh, primitive}] = std::move(g);
 }
 
 GpuScene::~GpuScene() {

@@ -3,7 +3,9 @@
 // CPU); materials become shader values; images are decoded with OpenImageIO from their bytes.
 #pragma once
 
+#include <functional>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -76,7 +78,17 @@ class GpuScene {
   const GpuMaterial& material(int index) const;
   std::size_t triangle_count() const;
 
+  using Warning = std::function<void(const std::string&)>;
+
  private:
+  // The constructor's steps (samplers first, then these in order).
+  void upload_textures(const tinygltf::Model& doc, const Warning& warning);
+  void bind_texture(const tinygltf::Model& doc, const tinygltf::TextureInfo& info,
+                    const tinygltf::ExtensionMap& extensions, bool srgb, GpuTexture& out,
+                    const Warning& warning) const;
+  void upload_materials(const tinygltf::Model& doc, const Warning& warning);
+  void upload_primitive(const Scene& scene, int mesh, int primitive, const Warning& warning);
+
   std::map<std::pair<int, int>, GpuPrimitive> primitives_;
   std::vector<GpuMaterial> materials_;
   GpuMaterial default_material_;

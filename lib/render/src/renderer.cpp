@@ -118,6 +118,48 @@ std::optional<Shading> parse_shading(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// A light in camera space (double); each draw carries it on to its stored frame.
+struct CameraLight {
+  Vec4 position, direction;
+  std::array<float, 3> radiance;
+  float cos_outer, cos_inner, range;  // cos_outer -2: a point light
+};
+
+// What every draw of a frame shares.
+struct Frame {
+  Geometry g = Geometry::euclidean;
+  double R = 1;  // the curvature radius
+  Mat4 V, P;     // view and projection
+  std::vector<CameraLight> lights;
+  const CurvedShader* current = nullptr;               // the program in use
+  std::vector<float> light_position, light_direction;  // per draw, in its stored frame
+};
+
+// The scene's lights in camera space; without lights of its own the scene gets the default rig
+// (default_lights).
+std::vector<CameraLight> camera_lights(const PosedScene& posed, const View& view, const Mat4& V) {
+  const double R = posed.radius;
+  std::vector<CameraLight> lights;
+  const std::vector<Light> rig =
+      posed.lights.empty() ? default_lights(posed, view) : std::vector<Light>{};
+  for (const Light& l : posed.lights.empty() ? rig : posed.lights) {
+    if (lights.size() >= std::size_t(kMaxLights)) break;
+    const double k = l.intensity / (R * R);  // attenuation is R^2 <Lv,Lv> in source units
+    const bool spot = l.type == Light::Type::spot;
+    lights.push_back({(Isometry{V} * l.position).v,
+                      (Isometry{V} * l.direction).v,
+                      {float(l.color[0] * k), float(l.color[1] * k), float(l.color[2] * k)},
+                      spot ? float(std::cos(l.outer_cone)) : -2.0f,
+                      spot ? float(std::cos(l.inner_cone)) : -1.0f,
+                      float(l.range / R)});
+  }
+  return lights;
+}
+
+}  // namespace
+
 struct Renderer::Impl {
   const Scene& scene;
   CurvedShader opaque, masked;  // without and with `discard` (alphaMode MASK)
@@ -147,15 +189,48 @@ struct Renderer::Impl {
 
   void draw_frame(const PosedScene& posed, const View& view, const RenderSettings& settings,
                   int mode, int width, int height);
+
+ private:
+  // draw_frame's steps.
+  bool begin_frame(Geometry g, const RenderSettings& settings, int mode, int width, int height);
+  void set_frame_uniforms(const Frame& f, const RenderSettings& settings, int mode,
+                          double max_path);
+  void draw_one(Frame& f, const Draw& d, const GpuPrimitive& prim, const Pass& pass);
+  void set_animation(const CurvedShader& s, const Draw& d, const GpuPrimitive& prim);
+  void set_material(const CurvedShader& s, const GpuMaterial& m, const GpuPrimitive& prim);
+  void draw_in_order(Frame& f, const PosedScene& posed, int mode);
 };
 
 void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
                                 const RenderSettings& settings, int mode, int width, int height) {
-  const Geometry g = posed.geometry;
-  const double L = curvature_sign(g);
-  const double R = posed.radius;
-  // Hyperbolic depth is reversed (perspective_reversed): the standard form's resolution falls
-  // like sinh^2 d (z-fighting from about 5 R with a small near plane).
+  Frame f;
+  f.g = posed.geometry;
+  f.R = posed.radius;
+  const Geometry g = f.g;
+  const bool reversed = begin_frame(g, settings, mode, width, height);
+  f.V = view_matrix(g, view.world_from_camera);
+  const double aspect = double(width) / height;
+  f.P = reversed ? perspective_reversed(g, view.yfov, aspect, view.near, view.far)
+                 : projection_matrix(g, view, aspect);
+  const double max_path = view.far + (g == Geometry::spherical ? kPi : 0);
+  f.lights = camera_lights(posed, view, f.V);
+  f.light_position.resize(f.lights.size() * 4);
+  f.light_direction.resize(f.lights.size() * 4);
+  set_frame_uniforms(f, settings, mode, max_path);
+  draw_in_order(f, posed, mode);
+  glBindVertexArray(0);
+  glDepthRange(0, 1);
+  glDepthFunc(GL_LESS);
+  if (clip_control) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
+  glUseProgram(0);
+  gl::check("drawing a frame");
+}
+
+// The frame's GL state and cleared buffers; true when its depth is reversed (hyperbolic:
+// perspective_reversed, since the standard form's resolution falls like sinh^2 d, z-fighting
+// from about 5 R with a small near plane).
+bool Renderer::Impl::begin_frame(Geometry g, const RenderSettings& settings, int mode, int width,
+                                 int height) {
   const bool reversed = g == Geometry::hyperbolic && clip_control;
   if (g == Geometry::hyperbolic && !clip_control && !warned_clip_control && warn) {
     warn(
@@ -188,47 +263,25 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   glClearDepth(reversed ? 0 : 1);
   glClear(GL_DEPTH_BUFFER_BIT);
   glDisable(GL_SCISSOR_TEST);
+  return reversed;
+}
 
-  const Mat4 V = view_matrix(g, view.world_from_camera);
-  const double aspect = double(width) / height;
-  const Mat4 P = reversed ? perspective_reversed(g, view.yfov, aspect, view.near, view.far)
-                          : projection_matrix(g, view, aspect);
-  const double max_path = view.far + (g == Geometry::spherical ? kPi : 0);
-
-  // Lights in camera space (double); each draw carries them on to its stored frame. Without
-  // lights of its own the scene gets the default rig (default_lights).
-  struct CameraLight {
-    Vec4 position, direction;
-    std::array<float, 3> radiance;
-    float cos_outer, cos_inner, range;  // cos_outer -2: a point light
-  };
-  std::vector<CameraLight> lights;
-  const std::vector<Light> rig =
-      posed.lights.empty() ? default_lights(posed, view) : std::vector<Light>{};
-  for (const Light& l : posed.lights.empty() ? rig : posed.lights) {
-    if (lights.size() >= std::size_t(kMaxLights)) break;
-    const double k = l.intensity / (R * R);  // attenuation is R^2 <Lv,Lv> in source units
-    const bool spot = l.type == Light::Type::spot;
-    lights.push_back({(Isometry{V} * l.position).v,
-                      (Isometry{V} * l.direction).v,
-                      {float(l.color[0] * k), float(l.color[1] * k), float(l.color[2] * k)},
-                      spot ? float(std::cos(l.outer_cone)) : -2.0f,
-                      spot ? float(std::cos(l.inner_cone)) : -1.0f,
-                      float(l.range / R)});
-  }
-  const GLsizei light_count = GLsizei(lights.size());
+// The frame's uniforms, in both program variants.
+void Renderer::Impl::set_frame_uniforms(const Frame& f, const RenderSettings& settings, int mode,
+                                        double max_path) {
+  const Geometry g = f.g;
+  const double R = f.R;
+  const GLsizei light_count = GLsizei(f.lights.size());
   std::vector<float> radiance, cone, range;
-  for (const CameraLight& l : lights) {
+  for (const CameraLight& l : f.lights) {
     radiance.insert(radiance.end(), l.radiance.begin(), l.radiance.end());
     cone.insert(cone.end(), {l.cos_outer, l.cos_inner});
     range.push_back(l.range);
   }
-
-  // The frame's uniforms, in both program variants.
   for (const CurvedShader* program : {&opaque, &masked}) {
     const CurvedShader& s = *program;
     glUseProgram(s.program);
-    glUniform1f(s.curvature, float(L));
+    glUniform1f(s.curvature, float(curvature_sign(g)));
     glUniform1i(s.elliptic, g == Geometry::elliptic);
     glUniform1f(s.radius, float(R));
     glUniform1i(s.shading, mode);
@@ -244,108 +297,117 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     glUniform1f(s.fog_distance, float(settings.fog_distance > 0 ? settings.fog_distance / R : 0));
     glUniform4fv(s.fog_color, 1, settings.background.data());
   }
+}
 
-  const CurvedShader* current = nullptr;
-  std::vector<float> light_position(std::size_t(light_count) * 4),
-      light_direction(std::size_t(light_count) * 4);
-  auto draw_one = [&](const Draw& d, const GpuPrimitive& prim, const Pass& pass) {
-    const GpuMaterial& m = gpu.material(prim.material);
-    const CurvedShader& s = m.alpha_mode == 1 ? masked : opaque;
-    if (current != &s) glUseProgram(s.program);
-    current = &s;
-    // The camera-relative matrices, composed in double: only they are rounded to float.
-    const Mat4 camera_from_stored = V * d.world_from_stored.m;
-    const std::array<float, 16> MV = to_float(camera_from_stored, pass.anti);
-    const std::array<float, 16> clip = to_float(P * camera_from_stored, pass.anti);
-    glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
-    glUniformMatrix4fv(s.clip, 1, GL_FALSE, clip.data());
-    glUniform1f(s.anti, float(pass.anti));
-    // Skins and morphs (docs/format.md, sections 4.1 and 8.1), in the stored frame.
-    const bool skinned = prim.skinned && !d.joints.empty();
-    glUniform1i(s.skinned, skinned);
-    if (skinned) {
-      const std::size_t joints = std::min<std::size_t>(d.joints.size(), kMaxJoints);
-      std::vector<float> motion(joints * 16);
-      for (std::size_t j = 0; j < joints; ++j)
-        for (int e = 0; e < 16; ++e)
-          motion[j * 16 + std::size_t(e)] = float(d.joints[j].m[std::size_t(e)]);
-      glUniformMatrix4fv(s.joint_motion, GLsizei(joints), GL_FALSE, motion.data());
-    }
-    const int morphs =
-        std::min({prim.morph_targets, int(d.morph_weights.size()), kMaxMorphTargets});
-    glUniform1i(s.morph_count, morphs);
-    if (morphs > 0) {
-      std::vector<float> w(static_cast<std::size_t>(morphs));
-      for (int k = 0; k < morphs; ++k) w[std::size_t(k)] = float(d.morph_weights[std::size_t(k)]);
-      glUniform1fv(s.morph_weight, morphs, w.data());
-      glUniform1i(s.morph_vertices, prim.vertex_count);
-      glActiveTexture(GLenum(GL_TEXTURE0 + kMorphUnit));
-      glBindTexture(GL_TEXTURE_BUFFER, prim.morph_texture);
-    }
-    // The eye and the lights in the stored frame, where the fragment shader works.
-    const Isometry stored_from_camera = inverse(g, Isometry{camera_from_stored});
-    const Vec4 eye = (stored_from_camera * origin()).v;
-    glUniform4f(s.eye, float(eye.x), float(eye.y), float(eye.z), float(eye.w));
-    for (std::size_t i = 0; i < lights.size(); ++i) {
-      const Vec4 lp = stored_from_camera.m * lights[i].position;
-      const Vec4 ld = stored_from_camera.m * lights[i].direction;
-      const float pf[4] = {float(lp.x), float(lp.y), float(lp.z), float(lp.w)};
-      const float df[4] = {float(ld.x), float(ld.y), float(ld.z), float(ld.w)};
-      std::copy_n(pf, 4, &light_position[i * 4]);
-      std::copy_n(df, 4, &light_direction[i * 4]);
-    }
-    glUniform4fv(s.light_position, light_count, light_position.data());
-    glUniform4fv(s.light_direction, light_count, light_direction.data());
-    glUniform1f(s.path_offset, float(pass.path_offset));
-    glUniform4fv(s.base_color, 1, m.base_color.data());
-    glUniform3fv(s.emissive, 1, m.emissive.data());
-    GLint has_map[kTextureSlots], map_uv[kTextureSlots];
-    float transforms[kTextureSlots * 9];
-    for (int i = 0; i < kTextureSlots; ++i) {
-      const GpuTexture& t = m.maps[std::size_t(i)];
-      // A normal map needs normals to perturb; without them the face normal is used as is.
-      has_map[i] = t.texture != 0 && (i != kNormalSlot || prim.has_normals);
-      map_uv[i] = t.uv;
-      std::copy(t.transform.begin(), t.transform.end(), transforms + i * 9);
-      glActiveTexture(GLenum(GL_TEXTURE0 + i));
-      glBindTexture(GL_TEXTURE_2D, t.texture);
-      glBindSampler(GLuint(i), t.sampler);
-    }
-    glUniform1iv(s.has_map, kTextureSlots, has_map);
-    glUniform1iv(s.map_uv, kTextureSlots, map_uv);
-    glUniformMatrix3fv(s.map_transform, kTextureSlots, GL_FALSE, transforms);
-    glUniform1f(s.normal_scale, m.normal_scale);
-    glUniform1f(s.occlusion_strength, m.occlusion_strength);
-    glUniform1i(s.has_tangents, prim.has_tangents);
-    glUniform1f(s.metallic, m.metallic);
-    glUniform1f(s.roughness, m.roughness);
-    glUniform1i(s.alpha_mode, m.alpha_mode);
-    glUniform1f(s.alpha_cutoff, m.alpha_cutoff);
-    glUniform1i(s.unlit, m.unlit);
-    glUniform1i(s.has_normals, prim.has_normals);
-    if (m.double_sided)
-      glDisable(GL_CULL_FACE);
-    else
-      glEnable(GL_CULL_FACE);
-    glDepthRange(pass.depth_near, pass.depth_far);
-    // Context state, not vertex-array state: the values of attributes a primitive lacks.
-    glVertexAttrib4f(kNormal4, 0, 0, 0, 0);
-    glVertexAttrib2f(kTexcoord0, 0, 0);
-    glVertexAttrib2f(kTexcoord1, 0, 0);
-    glVertexAttrib4f(kColor0, 1, 1, 1, 1);
-    glVertexAttrib4f(kTangent4, 0, 0, 0, 0);
-    glVertexAttrib1f(kHandedness, 1);
-    glVertexAttrib4f(kJoints0, 0, 0, 0, 0);
-    glVertexAttrib4f(kWeights0, 0, 0, 0, 0);
-    glBindVertexArray(prim.vertex_array);
-    if (prim.indexed)
-      glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
-    else
-      glDrawArrays(prim.mode, 0, prim.count);
-  };
+void Renderer::Impl::draw_one(Frame& f, const Draw& d, const GpuPrimitive& prim, const Pass& pass) {
+  const GpuMaterial& m = gpu.material(prim.material);
+  const CurvedShader& s = m.alpha_mode == 1 ? masked : opaque;
+  if (f.current != &s) glUseProgram(s.program);
+  f.current = &s;
+  // The camera-relative matrices, composed in double: only they are rounded to float.
+  const Mat4 camera_from_stored = f.V * d.world_from_stored.m;
+  const std::array<float, 16> MV = to_float(camera_from_stored, pass.anti);
+  const std::array<float, 16> clip = to_float(f.P * camera_from_stored, pass.anti);
+  glUniformMatrix4fv(s.model_view, 1, GL_FALSE, MV.data());
+  glUniformMatrix4fv(s.clip, 1, GL_FALSE, clip.data());
+  glUniform1f(s.anti, float(pass.anti));
+  set_animation(s, d, prim);
+  // The eye and the lights in the stored frame, where the fragment shader works.
+  const Isometry stored_from_camera = inverse(f.g, Isometry{camera_from_stored});
+  const Vec4 eye = (stored_from_camera * origin()).v;
+  glUniform4f(s.eye, float(eye.x), float(eye.y), float(eye.z), float(eye.w));
+  for (std::size_t i = 0; i < f.lights.size(); ++i) {
+    const Vec4 lp = stored_from_camera.m * f.lights[i].position;
+    const Vec4 ld = stored_from_camera.m * f.lights[i].direction;
+    const float pf[4] = {float(lp.x), float(lp.y), float(lp.z), float(lp.w)};
+    const float df[4] = {float(ld.x), float(ld.y), float(ld.z), float(ld.w)};
+    std::copy_n(pf, 4, &f.light_position[i * 4]);
+    std::copy_n(df, 4, &f.light_direction[i * 4]);
+  }
+  const GLsizei light_count = GLsizei(f.lights.size());
+  glUniform4fv(s.light_position, light_count, f.light_position.data());
+  glUniform4fv(s.light_direction, light_count, f.light_direction.data());
+  glUniform1f(s.path_offset, float(pass.path_offset));
+  set_material(s, m, prim);
+  glDepthRange(pass.depth_near, pass.depth_far);
+  // Context state, not vertex-array state: the values of attributes a primitive lacks.
+  glVertexAttrib4f(kNormal4, 0, 0, 0, 0);
+  glVertexAttrib2f(kTexcoord0, 0, 0);
+  glVertexAttrib2f(kTexcoord1, 0, 0);
+  glVertexAttrib4f(kColor0, 1, 1, 1, 1);
+  glVertexAttrib4f(kTangent4, 0, 0, 0, 0);
+  glVertexAttrib1f(kHandedness, 1);
+  glVertexAttrib4f(kJoints0, 0, 0, 0, 0);
+  glVertexAttrib4f(kWeights0, 0, 0, 0, 0);
+  glBindVertexArray(prim.vertex_array);
+  if (prim.indexed)
+    glDrawElements(prim.mode, prim.count, GL_UNSIGNED_INT, nullptr);
+  else
+    glDrawArrays(prim.mode, 0, prim.count);
+}
 
-  // Opaque and masked draws front to back (the early depth test then skips hidden fragments),
-  // then blended ones back to front with no depth writes.
+// Skins and morphs (docs/format.md, sections 4.1 and 8.1), in the stored frame.
+void Renderer::Impl::set_animation(const CurvedShader& s, const Draw& d, const GpuPrimitive& prim) {
+  const bool skinned = prim.skinned && !d.joints.empty();
+  glUniform1i(s.skinned, skinned);
+  if (skinned) {
+    const std::size_t joints = std::min<std::size_t>(d.joints.size(), kMaxJoints);
+    std::vector<float> motion(joints * 16);
+    for (std::size_t j = 0; j < joints; ++j)
+      for (int e = 0; e < 16; ++e)
+        motion[j * 16 + std::size_t(e)] = float(d.joints[j].m[std::size_t(e)]);
+    glUniformMatrix4fv(s.joint_motion, GLsizei(joints), GL_FALSE, motion.data());
+  }
+  const int morphs = std::min({prim.morph_targets, int(d.morph_weights.size()), kMaxMorphTargets});
+  glUniform1i(s.morph_count, morphs);
+  if (morphs > 0) {
+    std::vector<float> w(static_cast<std::size_t>(morphs));
+    for (int k = 0; k < morphs; ++k) w[std::size_t(k)] = float(d.morph_weights[std::size_t(k)]);
+    glUniform1fv(s.morph_weight, morphs, w.data());
+    glUniform1i(s.morph_vertices, prim.vertex_count);
+    glActiveTexture(GLenum(GL_TEXTURE0 + kMorphUnit));
+    glBindTexture(GL_TEXTURE_BUFFER, prim.morph_texture);
+  }
+}
+
+void Renderer::Impl::set_material(const CurvedShader& s, const GpuMaterial& m,
+                                  const GpuPrimitive& prim) {
+  glUniform4fv(s.base_color, 1, m.base_color.data());
+  glUniform3fv(s.emissive, 1, m.emissive.data());
+  GLint has_map[kTextureSlots], map_uv[kTextureSlots];
+  float transforms[kTextureSlots * 9];
+  for (int i = 0; i < kTextureSlots; ++i) {
+    const GpuTexture& t = m.maps[std::size_t(i)];
+    // A normal map needs normals to perturb; without them the face normal is used as is.
+    has_map[i] = t.texture != 0 && (i != kNormalSlot || prim.has_normals);
+    map_uv[i] = t.uv;
+    std::copy(t.transform.begin(), t.transform.end(), transforms + i * 9);
+    glActiveTexture(GLenum(GL_TEXTURE0 + i));
+    glBindTexture(GL_TEXTURE_2D, t.texture);
+    glBindSampler(GLuint(i), t.sampler);
+  }
+  glUniform1iv(s.has_map, kTextureSlots, has_map);
+  glUniform1iv(s.map_uv, kTextureSlots, map_uv);
+  glUniformMatrix3fv(s.map_transform, kTextureSlots, GL_FALSE, transforms);
+  glUniform1f(s.normal_scale, m.normal_scale);
+  glUniform1f(s.occlusion_strength, m.occlusion_strength);
+  glUniform1i(s.has_tangents, prim.has_tangents);
+  glUniform1f(s.metallic, m.metallic);
+  glUniform1f(s.roughness, m.roughness);
+  glUniform1i(s.alpha_mode, m.alpha_mode);
+  glUniform1f(s.alpha_cutoff, m.alpha_cutoff);
+  glUniform1i(s.unlit, m.unlit);
+  glUniform1i(s.has_normals, prim.has_normals);
+  if (m.double_sided)
+    glDisable(GL_CULL_FACE);
+  else
+    glEnable(GL_CULL_FACE);
+}
+
+// Opaque and masked draws front to back (the early depth test then skips hidden fragments),
+// then blended ones back to front with no depth writes.
+void Renderer::Impl::draw_in_order(Frame& f, const PosedScene& posed, int mode) {
+  const Geometry g = f.g;
   struct Item {
     double path;  // of the primitive's mean point, along the viewing ray
     const Draw* draw;
@@ -357,7 +419,7 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
     for (const Draw& d : posed.draws) {
       const GpuPrimitive* prim = gpu.primitive(d.mesh, d.primitive);
       if (!prim) continue;
-      const Vec4 c = (V * d.world_from_stored.m) * prim->center * pass.anti;
+      const Vec4 c = (f.V * d.world_from_stored.m) * prim->center * pass.anti;
       const Item item{eye_path(g, c) + pass.path_offset, &d, prim, pass};
       if (gpu.material(prim->material).alpha_mode == 2 && mode != kDistance)
         blended.push_back(item);
@@ -367,23 +429,17 @@ void Renderer::Impl::draw_frame(const PosedScene& posed, const View& view,
   }
   std::stable_sort(solid.begin(), solid.end(),
                    [](const Item& a, const Item& b) { return a.path < b.path; });
-  for (const Item& i : solid) draw_one(*i.draw, *i.prim, i.pass);
+  for (const Item& i : solid) draw_one(f, *i.draw, *i.prim, i.pass);
   if (!blended.empty()) {
     std::stable_sort(blended.begin(), blended.end(),
                      [](const Item& a, const Item& b) { return a.path > b.path; });
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
-    for (const Item& i : blended) draw_one(*i.draw, *i.prim, i.pass);
+    for (const Item& i : blended) draw_one(f, *i.draw, *i.prim, i.pass);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
   }
-  glBindVertexArray(0);
-  glDepthRange(0, 1);
-  glDepthFunc(GL_LESS);
-  if (clip_control) glClipControl(GL_LOWER_LEFT, GL_NEGATIVE_ONE_TO_ONE);
-  glUseProgram(0);
-  gl::check("drawing a frame");
 }
 
 Renderer::Renderer(const Scene& scene, const WarningSink& warn)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "curvify/curved_space.h"
 #include "curvify/render.h"
 
 namespace curvify {
@@ -60,7 +61,7 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed) {
   for (const Draw& d : posed.draws) {
     const auto& attributes =
         scene.document.meshes[std::size_t(d.mesh)].primitives[std::size_t(d.primitive)].attributes;
-    total += scene.accessor(attributes.at("_POSITION4D")).count;
+    total += scene.accessor(attributes.at(curved_space::kPosition4D)).count;
   }
   // The box of the points' log-map coordinates (the Euclidean picture), then its center as a
   // point and the largest geodesic distance from it.
@@ -70,7 +71,7 @@ Bounds scene_bounds(const Scene& scene, const PosedScene& posed) {
   for (const Draw& d : posed.draws) {
     const auto& attributes =
         scene.document.meshes[std::size_t(d.mesh)].primitives[std::size_t(d.primitive)].attributes;
-    const AccessorData& p4 = scene.accessor(attributes.at("_POSITION4D"));
+    const AccessorData& p4 = scene.accessor(attributes.at(curved_space::kPosition4D));
     for (std::size_t i = 0; i < p4.count; i += step) {
       const Point4 p = project_to_geometry(
           g,

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "curvify/curved_space.h"
+#include "curvify/node_tree.h"
 
 namespace curvify::curved_space {
 
@@ -169,30 +170,7 @@ std::vector<Mat4> posed_local_matrices(const Scene& scene, const Root& root, dou
 
 std::vector<Mat4> posed_world_matrices(const Scene& scene, const Root& root, double time,
                                        const WarningSink& warn) {
-  const std::vector<Mat4> local = posed_local_matrices(scene, root, time, warn);
-  const auto& nodes = scene.document.nodes;
-  std::vector<int> parent(nodes.size(), -1);
-  for (std::size_t i = 0; i < nodes.size(); ++i)
-    for (const int c : nodes[i].children)
-      if (c >= 0 && std::size_t(c) < nodes.size() && parent[std::size_t(c)] < 0)
-        parent[std::size_t(c)] = int(i);
-  std::vector<Mat4> world(nodes.size());
-  std::vector<char> state(nodes.size(), 0);  // 0 new, 1 in progress, 2 done
-  for (std::size_t start = 0; start < nodes.size(); ++start) {
-    std::vector<int> chain;
-    for (int i = int(start); i >= 0 && state[std::size_t(i)] == 0; i = parent[std::size_t(i)]) {
-      state[std::size_t(i)] = 1;
-      chain.push_back(i);
-    }
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-      const int p = parent[std::size_t(*it)];
-      world[std::size_t(*it)] = p >= 0 && state[std::size_t(p)] == 2
-                                    ? world[std::size_t(p)] * local[std::size_t(*it)]
-                                    : local[std::size_t(*it)];
-      state[std::size_t(*it)] = 2;
-    }
-  }
-  return world;
+  return world_transforms(node_tree(scene.document), posed_local_matrices(scene, root, time, warn));
 }
 
 std::vector<double> morph_weights(const Scene& scene, int node, double time) {

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <utility>
 
+#include "curvify/node_tree.h"
+
 namespace curvify {
 
 namespace {
@@ -299,49 +301,42 @@ class RefChecker {
 
 void check_node_forest(const tinygltf::Model& m, const std::string& what, const RefChecker& ref) {
   const std::size_t n = m.nodes.size();
-  std::vector<int> parent(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto where = index_name("nodes", i);
-    for (int child : m.nodes[i].children) {
-      ref(where, "children", child, n, "nodes", false);
-      if (std::size_t(child) == i)
+  const NodeTree tree = node_tree(m);
+  if (!tree.problems.empty()) {
+    const NodeTree::Problem& p = tree.problems.front();
+    const auto where = index_name("nodes", std::size_t(p.node));
+    switch (p.kind) {
+      case NodeTree::Problem::Kind::child_out_of_range:
+        ref(where, "children", p.child, n, "nodes", false);  // throws
+        break;
+      case NodeTree::Problem::Kind::own_child:
         throw Error(what + ": " + where + ": node is its own child (cycle)");
-      if (parent[std::size_t(child)] != -1)
-        throw Error(
-            what + ": " + index_name("nodes", std::size_t(child)) + ": node has two parents (" +
-            index_name("nodes", std::size_t(parent[std::size_t(child)])) + " and " + where + ")");
-      parent[std::size_t(child)] = int(i);
+      case NodeTree::Problem::Kind::second_parent:
+        throw Error(what + ": " + index_name("nodes", std::size_t(p.child)) +
+                    ": node has two parents (" +
+                    index_name("nodes", std::size_t(tree.parent[std::size_t(p.child)])) + " and " +
+                    where + ")");
     }
   }
-  // Every node has at most one parent, so a cycle is a loop of parent links.
-  std::vector<char> state(n, 0);  // 0 unvisited, 1 on the current walk, 2 known acyclic
-  for (std::size_t start = 0; start < n; ++start) {
-    std::size_t i = start;
-    while (state[i] == 0) {
-      state[i] = 1;
-      if (parent[i] < 0) break;
-      i = std::size_t(parent[i]);
-    }
-    if (state[i] == 1 && parent[i] >= 0) {
-      // i is on the current walk and has a parent we already visited in it: a cycle. It is
-      // listed parent to child from i, at most 16 nodes of it (a cycle may hold them all).
-      std::vector<std::size_t> cycle;
-      for (std::size_t j = std::size_t(parent[i]); j != i; j = std::size_t(parent[j]))
-        cycle.push_back(j);
-      std::reverse(cycle.begin(), cycle.end());
-      std::string loop = index_name("nodes", i);
-      const std::size_t shown = std::min<std::size_t>(cycle.size(), 16);
-      for (std::size_t k = 0; k < shown; ++k) loop += " -> " + index_name("nodes", cycle[k]);
-      loop += shown < cycle.size() ? " -> ... (" + std::to_string(cycle.size() + 1) + " nodes)"
-                                   : " -> " + index_name("nodes", i);
-      throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" + loop +
-                  ")");
-    }
-    for (std::size_t j = start; state[j] == 1; j = std::size_t(parent[j])) {
-      state[j] = 2;
-      if (parent[j] < 0) break;
-    }
-  }
+  if (tree.order.size() == n) return;
+  // The first node no root reaches: its parent links climb into a cycle, which is listed parent
+  // to child from the node where they close it, at most 16 nodes of it (a cycle may hold them
+  // all).
+  std::vector<char> reached(n, 0), climbed(n, 0);
+  for (const int i : tree.order) reached[std::size_t(i)] = 1;
+  std::size_t i = 0;
+  while (reached[i]) ++i;
+  while (!climbed[i]) climbed[i] = 1, i = std::size_t(tree.parent[i]);
+  std::vector<std::size_t> cycle;
+  for (std::size_t j = std::size_t(tree.parent[i]); j != i; j = std::size_t(tree.parent[j]))
+    cycle.push_back(j);
+  std::reverse(cycle.begin(), cycle.end());
+  std::string loop = index_name("nodes", i);
+  const std::size_t shown = std::min<std::size_t>(cycle.size(), 16);
+  for (std::size_t k = 0; k < shown; ++k) loop += " -> " + index_name("nodes", cycle[k]);
+  loop += shown < cycle.size() ? " -> ... (" + std::to_string(cycle.size() + 1) + " nodes)"
+                               : " -> " + index_name("nodes", i);
+  throw Error(what + ": " + index_name("nodes", i) + ": node hierarchy has a cycle (" + loop + ")");
 }
 
 int int_member(const tinygltf::Value& v, const char* key) {

@@ -36,9 +36,12 @@ inline constexpr int kVersion = 3;
 // The version a writer states for a file with neither curved skins nor 4D morph targets: such a
 // file means the same under versions 2 and 3, so readers of version 2 keep reading it.
 inline constexpr int kStaticVersion = 2;
-// The primitive attributes that carry the 4D data (section 4).
-inline constexpr std::array<std::string_view, 3> kAttributes = {"_POSITION4D", "_NORMAL4D",
-                                                                "_TANGENT4D"};
+// The primitive attributes that carry the 4D data (section 4); char arrays, so that they look
+// up tinygltf's attribute maps as they are.
+inline constexpr char kPosition4D[] = "_POSITION4D";
+inline constexpr char kNormal4D[] = "_NORMAL4D";
+inline constexpr char kTangent4D[] = "_TANGENT4D";
+inline constexpr std::array<std::string_view, 3> kAttributes = {kPosition4D, kNormal4D, kTangent4D};
 
 // The primitive attributes that carry each morph target's 4D deltas (section 4, version 3).
 inline constexpr std::array<std::string_view, 3> kTargetAttributes = kAttributes;
