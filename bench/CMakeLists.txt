@@ -1,6 +1,4 @@
 find_package(benchmark REQUIRED)
 foreach(dir kernel io convert render)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev clang-format
+  python3
   # geometry and glTF
   libopenmesh-dev libcgal-dev libgmp-dev libmpfr-dev libtinygltf-dev libdraco-dev
   nlohmann-json3-dev libstb-dev libvalijson-dev libmeshoptimizer-dev

@@ -67,9 +67,8 @@ function(curvify_add_test)
   endif()
 endfunction()
 
-# One folder per lib/ module or tool; each adds its own test binaries.
+# One folder per lib/ module or tool; each adds its own test binaries. Every folder is required:
+# a missing one is a configure error, not a silently smaller suite.
 foreach(dir kernel scene io convert inspect render tools samples package reliability repo web)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -1,9 +1,10 @@
 # curvify_convert: exact tiny cases and the invariants over the test data (tests/data).
-add_library(curvify_convert_checks STATIC convert_checks.cpp)
+add_library(curvify_convert_checks STATIC convert_scenes.cpp convert_checks.cpp)
 target_link_libraries(curvify_convert_checks PUBLIC curvify_convert PRIVATE curvify_warnings)
 
 curvify_add_test(NAME curvify_convert_tests
-  SOURCES convert_exact_test.cpp convert_structures_test.cpp convert_animated_test.cpp
+  SOURCES convert_exact_test.cpp convert_refine_test.cpp convert_structures_test.cpp
+          convert_animated_test.cpp
   LIBS curvify_convert_checks)
 
 curvify_add_test(NAME curvify_convert_assets_tests

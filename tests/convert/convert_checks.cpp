@@ -9,288 +9,6 @@
 
 namespace curvify::test {
 
-// --- building -------------------------------------------------------------------------------
-
-Scene empty_scene() {
-  Scene s;
-  s.document.asset.version = "2.0";
-  s.document.scenes.emplace_back();
-  s.document.defaultScene = 0;
-  return s;
-}
-
-namespace {
-
-tinygltf::Primitive make_primitive(Scene& s, const MeshSpec& m) {
-  tinygltf::Primitive p;
-  p.mode = m.mode;
-  p.attributes["POSITION"] =
-      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.positions));
-  if (!m.normals.empty())
-    p.attributes["NORMAL"] =
-        s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.normals));
-  if (!m.texcoords.empty())
-    p.attributes["TEXCOORD_0"] =
-        s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC2, m.texcoords));
-  if (!m.indices.empty()) p.indices = s.add_accessor(AccessorData::from_indices(m.indices));
-  for (std::size_t t = 0; t < m.target_positions.size(); ++t) {
-    auto& target = p.targets.emplace_back();
-    target["POSITION"] =
-        s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_positions[t]));
-    if (t < m.target_normals.size() && !m.target_normals[t].empty())
-      target["NORMAL"] =
-          s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC3, m.target_normals[t]));
-  }
-  return p;
-}
-
-}  // namespace
-
-int add_primitive(Scene& s, int mesh, const MeshSpec& m) {
-  auto& prims = s.document.meshes[mesh].primitives;
-  prims.push_back(make_primitive(s, m));
-  return int(prims.size() - 1);
-}
-
-int add_mesh(Scene& s, const MeshSpec& m) {
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(make_primitive(s, m));
-  s.document.meshes.push_back(mesh);
-  return int(s.document.meshes.size() - 1);
-}
-
-int add_node(Scene& s, int mesh, Vec3 t, Quat r, Vec3 scale, int parent) {
-  tinygltf::Node n;
-  n.mesh = mesh;
-  if (!(t == Vec3{})) n.translation = {t.x, t.y, t.z};
-  if (!(r.x == 0 && r.y == 0 && r.z == 0 && r.w == 1)) n.rotation = {r.x, r.y, r.z, r.w};
-  if (!(scale == Vec3{1, 1, 1})) n.scale = {scale.x, scale.y, scale.z};
-  s.document.nodes.push_back(n);
-  const int index = int(s.document.nodes.size() - 1);
-  if (parent >= 0)
-    s.document.nodes[parent].children.push_back(index);
-  else
-    s.document.scenes[0].nodes.push_back(index);
-  return index;
-}
-
-MeshSpec cube(Vec3 c, double size) {
-  MeshSpec m;
-  const double h = size / 2;
-  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int a = 0; a < 3; ++a)
-    for (int sign = -1; sign <= 1; sign += 2) {
-      const Vec3 n = axes[a] * double(sign);
-      const Vec3 u = axes[(a + 1) % 3], v = axes[(a + 2) % 3] * double(sign);
-      const std::uint32_t base = std::uint32_t(m.positions.size() / 3);
-      const double corners[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-      for (const auto& k : corners) {
-        const Vec3 p = c + n * h + u * (k[0] * h) + v * (k[1] * h);
-        m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
-        m.normals.insert(m.normals.end(), {float(n.x), float(n.y), float(n.z)});
-        m.texcoords.insert(m.texcoords.end(), {float((k[0] + 1) / 2), float((k[1] + 1) / 2)});
-      }
-      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    }
-  return m;
-}
-
-MeshSpec subdivided_box(Vec3 c, Vec3 size, int n) {
-  MeshSpec m;
-  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  const double half[3] = {size.x / 2, size.y / 2, size.z / 2};
-  for (int a = 0; a < 3; ++a)
-    for (int sign = 1; sign >= -1; sign -= 2) {
-      const Vec3 normal = axes[a] * double(sign);
-      const int ua = (a + 1) % 3, va = (a + 2) % 3;
-      // u x v = normal, so the triangles below wind outward.
-      const Vec3 u = axes[ua], v = axes[va] * double(sign);
-      const std::uint32_t base = std::uint32_t(m.positions.size() / 3);
-      for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= n; ++j) {
-          const double fu = 2.0 * i / n - 1, fv = 2.0 * j / n - 1;
-          const Vec3 p = c + normal * half[a] + u * (fu * half[ua]) + v * (fv * half[va]);
-          m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
-          m.normals.insert(m.normals.end(), {float(normal.x), float(normal.y), float(normal.z)});
-          m.texcoords.insert(m.texcoords.end(), {float(i) / n, float(j) / n});
-        }
-      for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-          const std::uint32_t q = base + std::uint32_t(i * (n + 1) + j),
-                              r = q + std::uint32_t(n + 1);
-          m.indices.insert(m.indices.end(), {q, r, r + 1, q, r + 1, q + 1});
-        }
-    }
-  return m;
-}
-
-MeshSpec grid(Vec3 c, double size, int n) {
-  MeshSpec m;
-  for (int i = 0; i <= n; ++i)
-    for (int j = 0; j <= n; ++j) {
-      const Vec3 p = c + Vec3{(i / double(n) - 0.5) * size, 0, (j / double(n) - 0.5) * size};
-      m.positions.insert(m.positions.end(), {float(p.x), float(p.y), float(p.z)});
-      m.normals.insert(m.normals.end(), {0.f, 1.f, 0.f});
-      m.texcoords.insert(m.texcoords.end(), {float(i) / n, float(j) / n});
-    }
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const std::uint32_t a = std::uint32_t(i * (n + 1) + j), b = a + std::uint32_t(n + 1);
-      m.indices.insert(m.indices.end(), {a, a + 1, b, b, a + 1, b + 1});
-    }
-  return m;
-}
-
-// --- scenes with the structures of real files ---------------------------------------------
-
-Quat axis_angle(Vec3 axis, double radians) {
-  const Vec3 a = normalize(axis) * std::sin(radians / 2);
-  return {a.x, a.y, a.z, std::cos(radians / 2)};
-}
-
-int add_rotation_animation(Scene& s, std::initializer_list<int> nodes) {
-  tinygltf::Animation anim;
-  tinygltf::AnimationSampler sampler;
-  sampler.input = s.add_accessor(
-      AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 0.5f, 1}));
-  std::vector<float> keys;
-  for (const double angle : {0.0, std::numbers::pi, 2 * std::numbers::pi}) {
-    const Quat q = axis_angle({0, 0, 1}, angle);
-    keys.insert(keys.end(), {float(q.x), float(q.y), float(q.z), float(q.w)});
-  }
-  sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_VEC4, keys));
-  anim.samplers.push_back(sampler);
-  for (const int node : nodes) {
-    tinygltf::AnimationChannel ch;
-    ch.sampler = 0;
-    ch.target_node = node;
-    ch.target_path = "rotation";
-    anim.channels.push_back(ch);
-  }
-  s.document.animations.push_back(anim);
-  return int(s.document.animations.size() - 1);
-}
-
-namespace {
-
-// Vertex v of `from` (position, normal, texcoord) appended to m.
-void append_vertex(MeshSpec& m, const MeshSpec& from, std::uint32_t v) {
-  m.positions.insert(m.positions.end(), from.positions.begin() + v * 3,
-                     from.positions.begin() + v * 3 + 3);
-  m.normals.insert(m.normals.end(), from.normals.begin() + v * 3, from.normals.begin() + v * 3 + 3);
-  m.texcoords.insert(m.texcoords.end(), from.texcoords.begin() + v * 2,
-                     from.texcoords.begin() + v * 2 + 2);
-}
-
-}  // namespace
-
-// The shape of a textured vehicle: one body mesh of three primitives (a large one and two
-// small ones, each with its own vertices and material, sharing edges by position along the
-// seams) on a child of a root node that turns Y-up into Z-up; a wheel mesh instanced by two
-// grandchild nodes with a rotation; one animation on the wheels. The body is a closed box of
-// subdivided faces: faces 0 to 3 are the large primitive, faces 4 and 5 the small ones.
-Scene vehicle_scene() {
-  Scene s = empty_scene();
-  const MeshSpec box = subdivided_box({0, 0, 0}, {4, 1.5, 2}, 1);
-  std::vector<MeshSpec> parts(3);
-  const std::size_t per_face = box.indices.size() / 6;
-  for (int face = 0; face < 6; ++face) {
-    MeshSpec& m = parts[face < 4 ? 0 : face - 3];
-    std::vector<std::int64_t> local(box.positions.size() / 3, -1);
-    for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
-      const std::uint32_t v = box.indices[i];
-      if (local[v] < 0) {
-        local[v] = std::int64_t(m.positions.size() / 3);
-        append_vertex(m, box, v);
-      }
-      m.indices.push_back(std::uint32_t(local[v]));
-    }
-  }
-  const int body_mesh = add_mesh(s, parts[0]);
-  for (int part = 1; part < 3; ++part) add_primitive(s, body_mesh, parts[part]);
-  for (int part = 0; part < 3; ++part) {
-    s.document.materials.emplace_back();
-    s.document.materials.back().name = "part " + std::to_string(part);
-    s.document.meshes[body_mesh].primitives[part].material = part;
-  }
-  const int wheel_mesh = add_mesh(s, cube({}, 0.6));
-  const int root = add_node(s, -1, {}, axis_angle({1, 0, 0}, -std::numbers::pi / 2));
-  const int car = add_node(s, body_mesh, {0.3, 0.6, 0.2}, {}, {1, 1, 1}, root);
-  const Quat wheel_turn = axis_angle({0, 1, 0}, std::numbers::pi / 2);
-  const int front = add_node(s, wheel_mesh, {1.5, -0.9, 0.9}, wheel_turn, {1, 1, 1}, car);
-  const int back = add_node(s, wheel_mesh, {-1.5, -0.9, 0.9}, wheel_turn, {1, 1, 1}, car);
-  add_rotation_animation(s, {front, back});
-  return s;
-}
-
-// Morph targets whose deltas are affine functions of the base position, so that the right
-// delta of any point of a triangle, and so of every vertex refinement adds, is known exactly:
-// target k moves P by A_k P + b_k and its normal by c_k + D_k P.
-AffineDelta position_delta(int k) {
-  AffineDelta d;
-  d.a = Mat4::identity();
-  for (int i = 0; i < 3; ++i) d.a(i, i) = 0.05 * (k + 1) * (i == k % 3 ? 1 : -0.5);
-  d.a(0, 1) = 0.02 * k, d.a(2, 0) = -0.03 * k;
-  d.a(0, 3) = 0.1 * k, d.a(1, 3) = -0.05 * k, d.a(2, 3) = 0.01;
-  d.a(3, 3) = 1;
-  return d;
-}
-
-AffineDelta normal_delta(int k) {
-  AffineDelta d;
-  d.a = Mat4{};
-  d.a(0, 0) = 0.01 * k, d.a(1, 2) = -0.02, d.a(2, 1) = 0.015 * k;
-  d.a(0, 3) = 0.05, d.a(1, 3) = 0.02 * k, d.a(2, 3) = -0.03;
-  return d;
-}
-
-Scene morphing_scene() {
-  Scene s = empty_scene();
-  const MeshSpec box = subdivided_box({0.5, 0, 0}, {4, 1.5, 2}, 1);
-  std::vector<MeshSpec> parts(3);
-  const std::size_t per_face = box.indices.size() / 6;
-  for (int face = 0; face < 6; ++face) {
-    MeshSpec& m = parts[face < 4 ? 0 : face - 3];
-    for (std::size_t i = face * per_face; i < (face + 1) * per_face; ++i) {
-      const std::uint32_t v = box.indices[i];
-      m.indices.push_back(std::uint32_t(m.positions.size() / 3));
-      append_vertex(m, box, v);
-    }
-  }
-  for (MeshSpec& m : parts) {
-    m.target_positions.resize(kMorphTargets);
-    m.target_normals.resize(kMorphTargets);
-    for (int k = 0; k < kMorphTargets; ++k)
-      for (std::size_t v = 0; v < m.positions.size(); v += 3) {
-        const Vec3 p{m.positions[v], m.positions[v + 1], m.positions[v + 2]};
-        const Vec3 dp = position_delta(k).apply(p), dn = normal_delta(k).apply(p);
-        m.target_positions[k].insert(m.target_positions[k].end(),
-                                     {float(dp.x), float(dp.y), float(dp.z)});
-        m.target_normals[k].insert(m.target_normals[k].end(),
-                                   {float(dn.x), float(dn.y), float(dn.z)});
-      }
-  }
-  const int mesh = add_mesh(s, parts[0]);
-  for (int part = 1; part < 3; ++part) add_primitive(s, mesh, parts[part]);
-  s.document.meshes[mesh].weights.assign(kMorphTargets, 0.0);
-  add_node(s, mesh, {1, 0.5, 0}, axis_angle({0, 1, 1}, 0.7));
-  tinygltf::Animation anim;
-  tinygltf::AnimationSampler sampler;
-  sampler.input =
-      s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, std::vector<float>{0, 1}));
-  std::vector<float> weights(2 * kMorphTargets, 0.f);
-  for (int k = 0; k < kMorphTargets; ++k) weights[kMorphTargets + k] = 1.f / (k + 1);
-  sampler.output = s.add_accessor(AccessorData::from_floats(TINYGLTF_TYPE_SCALAR, weights));
-  anim.samplers.push_back(sampler);
-  tinygltf::AnimationChannel ch;
-  ch.sampler = 0;
-  ch.target_node = 0;
-  ch.target_path = "weights";
-  anim.channels.push_back(ch);
-  s.document.animations.push_back(anim);
-  return s;
-}
-
 // --- checking -------------------------------------------------------------------------------
 
 namespace {
@@ -499,6 +217,228 @@ std::size_t boundary_edges(const Scene& s, int mesh) {
   return n;
 }
 
+namespace {
+
+// What check_converted's steps share.
+struct Checking {
+  const Scene& s;
+  CheckResult& r;
+  std::map<std::string, int>& counts;
+  Geometry g = Geometry::euclidean;
+  double R = 1;
+  bool world = false;
+  void fail(const std::string& kind, const std::string& what) const {
+    test::fail(r, counts, kind, what);
+  }
+};
+
+// Node matrices: isometries; object placement: T(exp(t/R)) Rot(r) of the fallback TRS. Returns
+// the curved and Euclidean world matrices (an oracle of its own: no library node walk).
+std::pair<std::vector<Mat4>, std::vector<Mat4>> check_nodes(const Checking& k) {
+  const auto& doc = k.s.document;
+  const Geometry g = k.g;
+  const double R = k.R;
+  const bool world = k.world;
+  const std::size_t n = doc.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c : doc.nodes[i].children) parent[c] = int(i);
+  std::vector<Mat4> curved(n, Mat4::identity()), euclid(n, Mat4::identity());
+  std::vector<char> done(n, 0);
+  auto resolve = [&](auto&& self, std::size_t i) -> void {
+    if (done[i]) return;
+    const tinygltf::Node& node = doc.nodes[i];
+    Mat4 local_c = Mat4::identity();
+    const auto ext = node.extensions.find(kExt);
+    if (ext == node.extensions.end() || !matrix_of(ext->second.Get("matrix"))) {
+      k.fail("node", "nodes[" + std::to_string(i) + "] has no curved matrix");
+    } else {
+      local_c = *matrix_of(ext->second.Get("matrix"));
+      double big = 1;
+      for (double v : local_c.m) big = std::max(big, std::abs(v));
+      if (check_isometry(g, Isometry{local_c}) > 1e-9 * big * big)
+        k.fail("node", "nodes[" + std::to_string(i) + "] matrix is not an isometry");
+    }
+    if (node.matrix.size() == 16 ||
+        (node.scale.size() == 3 &&
+         !(node.scale[0] == 1 && node.scale[1] == 1 && node.scale[2] == 1)))
+      k.fail("node", "nodes[" + std::to_string(i) + "] still has scale or a matrix");
+    if (!world) {
+      Vec3 t;
+      Quat q;
+      if (node.translation.size() == 3)
+        t = {node.translation[0], node.translation[1], node.translation[2]};
+      if (node.rotation.size() == 4)
+        q = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
+      const Mat4 expect = (translation(g, exp_map(g, t / R)) * rotation(q)).m;
+      double err = 0, big = 1;
+      for (int k = 0; k < 16; ++k)
+        err = std::max(err, std::abs(expect.m[k] - local_c.m[k])),
+        big = std::max(big, std::abs(expect.m[k]));
+      if (err > 1e-12 * big)
+        k.fail("node", "nodes[" + std::to_string(i) + "] matrix is not T(exp(t/R)) Rot(r)");
+    }
+    const Mat4 local_e = local_matrix(node);
+    if (parent[i] >= 0) {
+      self(self, std::size_t(parent[i]));
+      curved[i] = curved[parent[i]] * local_c;
+      euclid[i] = euclid[parent[i]] * local_e;
+    } else {
+      curved[i] = local_c;
+      euclid[i] = local_e;
+    }
+    done[i] = 1;
+  };
+  for (std::size_t i = 0; i < n; ++i) resolve(resolve, i);
+
+  return {curved, euclid};
+}
+
+// The stored points, normals and tangents of one primitive, vertex by vertex; returns the drawn
+// points and their ideal Euclidean positions.
+std::pair<std::vector<Point4>, std::vector<Vec3>> check_vertices(
+    const Checking& k, const tinygltf::Primitive& p, const std::string& where, const Mat4& W,
+    const Mat4& W_normal, const Mat4& CF) {
+  const Scene& s = k.s;
+  CheckResult& r = k.r;
+  std::map<std::string, int>& counts = k.counts;
+  const Geometry g = k.g;
+  const double L = curvature_sign(g);
+  const double R = k.R;
+  const bool world = k.world;
+  const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
+  const AccessorData& P4 = s.accessor(p.attributes.at("_POSITION4D"));
+  const AccessorData* N =
+      p.attributes.count("NORMAL") ? &s.accessor(p.attributes.at("NORMAL")) : nullptr;
+  const AccessorData* N4 =
+      p.attributes.count("_NORMAL4D") ? &s.accessor(p.attributes.at("_NORMAL4D")) : nullptr;
+  const AccessorData* T =
+      p.attributes.count("TANGENT") ? &s.accessor(p.attributes.at("TANGENT")) : nullptr;
+  const AccessorData* T4 =
+      p.attributes.count("_TANGENT4D") ? &s.accessor(p.attributes.at("_TANGENT4D")) : nullptr;
+  std::vector<Point4> drawn(P.count);
+  std::vector<Vec3> ideal_x(P.count);
+  for (std::size_t i = 0; i < P.count; ++i) {
+    const Vec4 p4 = read4(P4, i);
+    ++r.vertices;
+    const double scale = std::max(1.0, max_abs(p4));
+    // Invariants of the stored values.
+    const double pp = metric_dot(g, p4, p4);
+    double inv = std::abs(pp - (g == Geometry::euclidean ? 0.0 : L)) / (scale * scale);
+    if (g == Geometry::euclidean) inv = std::abs(p4.w - 1);
+    if (g == Geometry::hyperbolic && !(p4.w > 0)) inv = 1;
+    r.max_invariant_error = std::max(r.max_invariant_error, inv);
+    if (inv > 2e-6)
+      fail(r, counts, "invariant", where + " vertex " + std::to_string(i) + " <p,p> != L");
+    // The placement rule.
+    const Vec3 x = (Mat4(W) * Vec4{P.get(i, 0), P.get(i, 1), P.get(i, 2), 1}).xyz();
+    ideal_x[i] = x;
+    const Point4 ideal = exp_map(g, x / R);
+    const Point4 got = project_to_geometry(g, CF * p4);
+    drawn[i] = got;
+    // float32 moves a stored point by about 6e-8 |p4|^2 (see port.cpp).
+    const double err = distance(g, got, ideal) / (scale * scale);
+    r.max_rule_error = std::max(r.max_rule_error, err);
+    if (err > 2e-7)
+      fail(r, counts, "rule",
+           where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
+               std::to_string(err));
+    check_morph_targets(r, counts, g, R, p, s, W, W_normal, CF, i, where);
+    // Normals and tangents: unit, tangent at p, and the fallback's mapped by the
+    // differential of the exponential map (kernel surface_normal / surface_tangent, which
+    // the kernel tests check against finite differences).
+    for (int kind = 0; kind < 2; ++kind) {
+      const AccessorData* E = kind == 0 ? N : T;
+      const AccessorData* E4 = kind == 0 ? N4 : T4;
+      if (!E || !E4) continue;
+      Vec3 e = read3(*E, i);
+      if (length(e) < 1e-6) continue;
+      e = normalize(((kind == 0 ? W_normal : W) * Vec4{e.x, e.y, e.z, 0}).xyz());
+      if (world && kind == 0 && [&] {
+            double det = 0;
+            for (int j = 0; j < 3; ++j) det += W(0, j) * W_normal(0, j);
+            return det < 0;
+          }())
+        e = -e;
+      const Vec4 v = read4(*E4, i);
+      const double vv = metric_dot(g, v, v);
+      const double pv = g == Geometry::euclidean ? v.w : metric_dot(g, p4, v);
+      const double s2 = scale * std::max(1.0, max_abs(v));
+      const double ierr = std::max(std::abs(vv - 1), std::abs(pv)) / s2;
+      r.max_invariant_error = std::max(r.max_invariant_error, ierr);
+      if (ierr > 2e-5)
+        fail(r, counts, "invariant",
+             where + (kind ? " tangent " : " normal ") + std::to_string(i) +
+                 " not unit or not tangent");
+      const Vec4 expect =
+          kind == 0 ? surface_normal(g, x / R, e).v : surface_tangent(g, x / R, e).v;
+      const Vec4 have = CF * v;
+      const double terr = max_abs(have - expect) / std::max(1.0, max_abs(expect));
+      if (terr > 2e-5)
+        fail(r, counts, "normal rule",
+             where + (kind ? " tangent " : " normal ") + std::to_string(i) +
+                 " is not the mapped fallback by " + std::to_string(terr));
+    }
+  }
+  return {drawn, ideal_x};
+}
+
+// Triangles and lines: the tolerance.
+void check_tolerance(const Checking& k, const tinygltf::Primitive& p, const std::string& where,
+                     double tolerance, const std::vector<Point4>& drawn,
+                     const std::vector<Vec3>& ideal_x) {
+  const Scene& s = k.s;
+  CheckResult& r = k.r;
+  std::map<std::string, int>& counts = k.counts;
+  const Geometry g = k.g;
+  const double R = k.R;
+  const AccessorData& P = s.accessor(p.attributes.at("POSITION"));
+  const AccessorData& P4 = s.accessor(p.attributes.at("_POSITION4D"));
+  std::vector<std::uint32_t> idx;
+  if (p.indices >= 0) {
+    idx = s.accessor(p.indices).to_indices();
+  } else {
+    idx.resize(P.count);
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = std::uint32_t(i);
+  }
+  const int mode = p.mode < 0 ? 4 : p.mode;
+  if (mode == 4) r.triangles += idx.size() / 3;
+  if (tolerance <= 0 || g == Geometry::euclidean) return;
+  auto slack = [&](std::initializer_list<std::uint32_t> vs) {
+    double big = 1;
+    for (auto v : vs) big = std::max(big, max_abs(read4(P4, v)));
+    return 4e-7 * R * big * big;
+  };
+  if (mode == 4) {
+    for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
+      const double d =
+          drawn_deviation(g, R, ideal_x[a], ideal_x[b], ideal_x[c], drawn[a], drawn[b], drawn[c]);
+      r.max_deviation = std::max(r.max_deviation, d);
+      if (d > tolerance * (1 + 1e-6) + slack({a, b, c}))
+        fail(r, counts, "tolerance",
+             where + " triangle " + std::to_string(t / 3) + " deviates " + std::to_string(d) +
+                 " > " + std::to_string(tolerance));
+    }
+  } else if (mode == 1 || mode == 2 || mode == 3) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> segs;
+    if (mode == 1)
+      for (std::size_t i = 0; i + 1 < idx.size(); i += 2) segs.push_back({idx[i], idx[i + 1]});
+    else
+      for (std::size_t i = 0; i + 1 < idx.size(); ++i) segs.push_back({idx[i], idx[i + 1]});
+    if (mode == 2 && idx.size() > 2) segs.push_back({idx.back(), idx.front()});
+    for (const auto& [a, b] : segs) {
+      const Point4 mid = exp_map(g, (ideal_x[a] + ideal_x[b]) * (0.5 / R));
+      const double d = point_segment_distance(g, mid, drawn[a], drawn[b]) * R;
+      r.max_deviation = std::max(r.max_deviation, d);
+      if (d > tolerance * (1 + 1e-6) + slack({a, b}))
+        fail(r, counts, "tolerance", where + " segment deviates " + std::to_string(d));
+    }
+  }
+}
+
+}  // namespace
+
 CheckResult check_converted(const Scene& s, double tolerance) {
   CheckResult r;
   std::map<std::string, int> counts;
@@ -520,68 +460,16 @@ CheckResult check_converted(const Scene& s, double tolerance) {
     return r;
   }
   const Geometry g = *geometry;
-  const double L = curvature_sign(g);
   const double R = root->second.Get("radius").GetNumberAsDouble();
   const bool world = root->second.Get("placement").Get<std::string>() == "world";
   if (root->second.Get("mapping").Get<std::string>() != "exponential")
     r.failures.push_back("mapping is not exponential");
 
-  // Node matrices: isometries; object placement: T(exp(t/R)) Rot(r) of the fallback TRS.
-  const std::size_t n = doc.nodes.size();
-  std::vector<int> parent(n, -1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (int c : doc.nodes[i].children) parent[c] = int(i);
-  std::vector<Mat4> curved(n, Mat4::identity()), euclid(n, Mat4::identity());
-  std::vector<char> done(n, 0);
-  auto resolve = [&](auto&& self, std::size_t i) -> void {
-    if (done[i]) return;
-    const tinygltf::Node& node = doc.nodes[i];
-    Mat4 local_c = Mat4::identity();
-    const auto ext = node.extensions.find(kExt);
-    if (ext == node.extensions.end() || !matrix_of(ext->second.Get("matrix"))) {
-      fail(r, counts, "node", "nodes[" + std::to_string(i) + "] has no curved matrix");
-    } else {
-      local_c = *matrix_of(ext->second.Get("matrix"));
-      double big = 1;
-      for (double v : local_c.m) big = std::max(big, std::abs(v));
-      if (check_isometry(g, Isometry{local_c}) > 1e-9 * big * big)
-        fail(r, counts, "node", "nodes[" + std::to_string(i) + "] matrix is not an isometry");
-    }
-    if (node.matrix.size() == 16 ||
-        (node.scale.size() == 3 &&
-         !(node.scale[0] == 1 && node.scale[1] == 1 && node.scale[2] == 1)))
-      fail(r, counts, "node", "nodes[" + std::to_string(i) + "] still has scale or a matrix");
-    if (!world) {
-      Vec3 t;
-      Quat q;
-      if (node.translation.size() == 3)
-        t = {node.translation[0], node.translation[1], node.translation[2]};
-      if (node.rotation.size() == 4)
-        q = {node.rotation[0], node.rotation[1], node.rotation[2], node.rotation[3]};
-      const Mat4 expect = (translation(g, exp_map(g, t / R)) * rotation(q)).m;
-      double err = 0, big = 1;
-      for (int k = 0; k < 16; ++k)
-        err = std::max(err, std::abs(expect.m[k] - local_c.m[k])),
-        big = std::max(big, std::abs(expect.m[k]));
-      if (err > 1e-12 * big)
-        fail(r, counts, "node",
-             "nodes[" + std::to_string(i) + "] matrix is not T(exp(t/R)) Rot(r)");
-    }
-    const Mat4 local_e = local_matrix(node);
-    if (parent[i] >= 0) {
-      self(self, std::size_t(parent[i]));
-      curved[i] = curved[parent[i]] * local_c;
-      euclid[i] = euclid[parent[i]] * local_e;
-    } else {
-      curved[i] = local_c;
-      euclid[i] = local_e;
-    }
-    done[i] = 1;
-  };
-  for (std::size_t i = 0; i < n; ++i) resolve(resolve, i);
+  const Checking k{s, r, counts, g, R, world};
+  const auto [curved, euclid] = check_nodes(k);
 
   std::vector<char> mesh_checked(doc.meshes.size(), 0);
-  for (std::size_t ni = 0; ni < n; ++ni) {
+  for (std::size_t ni = 0; ni < doc.nodes.size(); ++ni) {
     const int mi = doc.nodes[ni].mesh;
     if (mi < 0) continue;
     const Mat4 C = world ? curved[ni] : Mat4::identity();
@@ -616,16 +504,9 @@ CheckResult check_converted(const Scene& s, double tolerance) {
         fail(r, counts, "attribute", where + " _POSITION4D is not VEC4 float of POSITION's count");
         continue;
       }
-      const AccessorData* N =
-          p.attributes.count("NORMAL") ? &s.accessor(p.attributes.at("NORMAL")) : nullptr;
-      const AccessorData* N4 =
-          p.attributes.count("_NORMAL4D") ? &s.accessor(p.attributes.at("_NORMAL4D")) : nullptr;
-      const AccessorData* T =
-          p.attributes.count("TANGENT") ? &s.accessor(p.attributes.at("TANGENT")) : nullptr;
-      const AccessorData* T4 =
-          p.attributes.count("_TANGENT4D") ? &s.accessor(p.attributes.at("_TANGENT4D")) : nullptr;
-      if (bool(N) != bool(N4)) fail(r, counts, "attribute", where + " NORMAL and _NORMAL4D differ");
-      if (bool(T) != bool(T4))
+      if (p.attributes.count("NORMAL") != p.attributes.count("_NORMAL4D"))
+        fail(r, counts, "attribute", where + " NORMAL and _NORMAL4D differ");
+      if (p.attributes.count("TANGENT") != p.attributes.count("_TANGENT4D"))
         fail(r, counts, "attribute", where + " TANGENT and _TANGENT4D differ");
       Mat4 F = Mat4::identity();
       if (auto e = p.extensions.find(kExt); e != p.extensions.end()) {
@@ -640,112 +521,8 @@ CheckResult check_converted(const Scene& s, double tolerance) {
           fail(r, counts, "frame", where + " frame is not an isometry");
       }
       const Mat4 CF = C * F;
-      std::vector<Point4> drawn(P.count);
-      std::vector<Vec3> ideal_x(P.count);
-      for (std::size_t i = 0; i < P.count; ++i) {
-        const Vec4 p4 = read4(P4, i);
-        ++r.vertices;
-        const double scale = std::max(1.0, max_abs(p4));
-        // Invariants of the stored values.
-        const double pp = metric_dot(g, p4, p4);
-        double inv = std::abs(pp - (g == Geometry::euclidean ? 0.0 : L)) / (scale * scale);
-        if (g == Geometry::euclidean) inv = std::abs(p4.w - 1);
-        if (g == Geometry::hyperbolic && !(p4.w > 0)) inv = 1;
-        r.max_invariant_error = std::max(r.max_invariant_error, inv);
-        if (inv > 2e-6)
-          fail(r, counts, "invariant", where + " vertex " + std::to_string(i) + " <p,p> != L");
-        // The placement rule.
-        const Vec3 x = (Mat4(W) * Vec4{P.get(i, 0), P.get(i, 1), P.get(i, 2), 1}).xyz();
-        ideal_x[i] = x;
-        const Point4 ideal = exp_map(g, x / R);
-        const Point4 got = project_to_geometry(g, CF * p4);
-        drawn[i] = got;
-        // float32 moves a stored point by about 6e-8 |p4|^2 (see port.cpp).
-        const double err = distance(g, got, ideal) / (scale * scale);
-        r.max_rule_error = std::max(r.max_rule_error, err);
-        if (err > 2e-7)
-          fail(r, counts, "rule",
-               where + " vertex " + std::to_string(i) + ": C F p4 != exp(W P / R) by " +
-                   std::to_string(err));
-        check_morph_targets(r, counts, g, R, p, s, W, W_normal, CF, i, where);
-        // Normals and tangents: unit, tangent at p, and the fallback's mapped by the
-        // differential of the exponential map (kernel surface_normal / surface_tangent, which
-        // the kernel tests check against finite differences).
-        for (int kind = 0; kind < 2; ++kind) {
-          const AccessorData* E = kind == 0 ? N : T;
-          const AccessorData* E4 = kind == 0 ? N4 : T4;
-          if (!E || !E4) continue;
-          Vec3 e = read3(*E, i);
-          if (length(e) < 1e-6) continue;
-          e = normalize(((kind == 0 ? W_normal : W) * Vec4{e.x, e.y, e.z, 0}).xyz());
-          if (world && kind == 0 && [&] {
-                double det = 0;
-                for (int j = 0; j < 3; ++j) det += W(0, j) * W_normal(0, j);
-                return det < 0;
-              }())
-            e = -e;
-          const Vec4 v = read4(*E4, i);
-          const double vv = metric_dot(g, v, v);
-          const double pv = g == Geometry::euclidean ? v.w : metric_dot(g, p4, v);
-          const double s2 = scale * std::max(1.0, max_abs(v));
-          const double ierr = std::max(std::abs(vv - 1), std::abs(pv)) / s2;
-          r.max_invariant_error = std::max(r.max_invariant_error, ierr);
-          if (ierr > 2e-5)
-            fail(r, counts, "invariant",
-                 where + (kind ? " tangent " : " normal ") + std::to_string(i) +
-                     " not unit or not tangent");
-          const Vec4 expect =
-              kind == 0 ? surface_normal(g, x / R, e).v : surface_tangent(g, x / R, e).v;
-          const Vec4 have = CF * v;
-          const double terr = max_abs(have - expect) / std::max(1.0, max_abs(expect));
-          if (terr > 2e-5)
-            fail(r, counts, "normal rule",
-                 where + (kind ? " tangent " : " normal ") + std::to_string(i) +
-                     " is not the mapped fallback by " + std::to_string(terr));
-        }
-      }
-      // Triangles and lines: the tolerance.
-      std::vector<std::uint32_t> idx;
-      if (p.indices >= 0) {
-        idx = s.accessor(p.indices).to_indices();
-      } else {
-        idx.resize(P.count);
-        for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = std::uint32_t(i);
-      }
-      const int mode = p.mode < 0 ? 4 : p.mode;
-      if (mode == 4) r.triangles += idx.size() / 3;
-      if (tolerance <= 0 || g == Geometry::euclidean) continue;
-      auto slack = [&](std::initializer_list<std::uint32_t> vs) {
-        double big = 1;
-        for (auto v : vs) big = std::max(big, max_abs(read4(P4, v)));
-        return 4e-7 * R * big * big;
-      };
-      if (mode == 4) {
-        for (std::size_t t = 0; t + 2 < idx.size(); t += 3) {
-          const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
-          const double d = drawn_deviation(g, R, ideal_x[a], ideal_x[b], ideal_x[c], drawn[a],
-                                           drawn[b], drawn[c]);
-          r.max_deviation = std::max(r.max_deviation, d);
-          if (d > tolerance * (1 + 1e-6) + slack({a, b, c}))
-            fail(r, counts, "tolerance",
-                 where + " triangle " + std::to_string(t / 3) + " deviates " + std::to_string(d) +
-                     " > " + std::to_string(tolerance));
-        }
-      } else if (mode == 1 || mode == 2 || mode == 3) {
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> segs;
-        if (mode == 1)
-          for (std::size_t i = 0; i + 1 < idx.size(); i += 2) segs.push_back({idx[i], idx[i + 1]});
-        else
-          for (std::size_t i = 0; i + 1 < idx.size(); ++i) segs.push_back({idx[i], idx[i + 1]});
-        if (mode == 2 && idx.size() > 2) segs.push_back({idx.back(), idx.front()});
-        for (const auto& [a, b] : segs) {
-          const Point4 mid = exp_map(g, (ideal_x[a] + ideal_x[b]) * (0.5 / R));
-          const double d = point_segment_distance(g, mid, drawn[a], drawn[b]) * R;
-          r.max_deviation = std::max(r.max_deviation, d);
-          if (d > tolerance * (1 + 1e-6) + slack({a, b}))
-            fail(r, counts, "tolerance", where + " segment deviates " + std::to_string(d));
-        }
-      }
+      const auto [drawn, ideal_x] = check_vertices(k, p, where, W, W_normal, CF);
+      check_tolerance(k, p, where, tolerance, drawn, ideal_x);
     }
   }
   check_skins(r, counts, s, g, R, curved, euclid);

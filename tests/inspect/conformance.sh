@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The conformance sweep (issue 15): every model of the test data, every variant (tests/data:
+# The conformance sweep: every model of the test data, every variant (tests/data:
 # every .gltf/.glb under glTF-Sample-Assets/, every .obj under obj/), and the feature scenes
 # of curvify-samples --features (.glb and .gltf), each converted with default options into
 # hyperbolic, elliptic and spherical space, and once more into hyperbolic space with Draco

@@ -1,7 +1,7 @@
 find_package(nlohmann_json REQUIRED)
-# glTF reading and writing (ours) and the OBJ reader's tests (obj_tests.cmake, the OBJ
-# engineer's). Fixtures are written by the tests into temporary folders; the sample models
-# are read in place from tests/data (test_data.h).
+# The glTF reader's and writer's tests, and the OBJ reader's (obj_tests.cmake). Fixtures are
+# written by the tests into temporary folders; the sample models are read in place from
+# tests/data (test_data.h).
 curvify_add_test(NAME curvify_gltf_tests
   SOURCES gltf_roundtrip_test.cpp gltf_malformed_test.cpp gltf_writer_test.cpp gltf_reader_test.cpp
   LIBS curvify::io nlohmann_json::nlohmann_json)
@@ -40,9 +40,7 @@ if(CURVIFY_HAVE_SHARED_ASSETS)
     COMMAND curvify_obj_tests --gtest_filter=ObjAssets.*)
 endif()
 
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/obj_tests.cmake")
-  include(obj_tests.cmake)
-endif()
+include(obj_tests.cmake)
 
 # EXT_meshopt_compression on what gltfpack makes of the bundled data: the fixture makes the
 # files (tests/io/make_meshopt_inputs.sh; 77 = skipped without node/npm or offline), then the

@@ -114,6 +114,13 @@ inline double norm(const Vec3& a) {
   return std::sqrt(dot(a, a));
 }
 
+// The scene's one primitive (a test fails unless there is exactly one).
+inline const tinygltf::Primitive& only_primitive(const Scene& scene) {
+  EXPECT_EQ(scene.document.meshes.size(), 1u);
+  EXPECT_EQ(scene.document.meshes.at(0).primitives.size(), 1u);
+  return scene.document.meshes.at(0).primitives.at(0);
+}
+
 // Values of a primitive's attribute, element-major; empty when it has none.
 inline std::vector<double> attribute(const Scene& scene, const tinygltf::Primitive& primitive,
                                      const std::string& name) {

@@ -3,6 +3,7 @@
 curvify_add_test(NAME curvify_obj_tests
   SOURCES
     ${CMAKE_CURRENT_LIST_DIR}/obj_reader_test.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/obj_mtl_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/obj_triangulation_test.cpp
     ${CMAKE_CURRENT_LIST_DIR}/obj_assets_test.cpp
   LIBS curvify::io)

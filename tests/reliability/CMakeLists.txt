@@ -9,6 +9,7 @@ set(fuzz_dir ${PROJECT_SOURCE_DIR}/fuzz)
 curvify_add_test(NAME curvify_reliability_tests
   SOURCES
     hostile_gltf_test.cpp
+    hostile_files_test.cpp
     draco_header_test.cpp
     hostile_meshopt_test.cpp
     hostile_obj_test.cpp

@@ -1,4 +1,4 @@
-// Scenes far from the eye in hyperbolic space (issue 15), 5 and 10 curvature radii out, through a
+// Scenes far from the eye in hyperbolic space, 5 and 10 curvature radii out, through a
 // narrow field of view (at distance d an object of size 1 spans about e^-d radians): visibility
 // between two crossing planes, the lit radiance of a plane facing a point light, and the depth
 // AOV, each against values worked out in double for every pixel. In camera space such points

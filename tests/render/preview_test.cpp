@@ -1,4 +1,4 @@
-// Default previews that read well (issue 23): with default settings, plain white models built
+// Default previews that read well: with default settings, plain white models built
 // here and every bundled sample show their shading in every geometry (at most 5% of the
 // silhouette clipped at 255, its luminance spanning at least 30% of the range); a --compare
 // grid and a --frames sequence use one exposure; EXR stays linear and unscaled; a number given

@@ -214,7 +214,7 @@ TEST_F(Cli, NeverOverwritesAnInput) {
 }
 
 // A .gltf output beside its input is fine when no file collides: its side files are named
-// after the output (issue 16: `curvify in/scene.gltf -o in/scene-h.gltf`).
+// after the output (`curvify in/scene.gltf -o in/scene-h.gltf`).
 TEST_F(Cli, GltfBesideItsInputWhenNothingCollides) {
   const std::string b_before = bytes(dir_ / "in" / "sub" / "b.gltf");
   const std::string b_bin = bytes(dir_ / "in" / "sub" / "b.bin");
