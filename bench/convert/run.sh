@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The conversion benchmarks of issue 4, end to end through the curvify tool:
+# The conversion benchmarks (docs/benchmarks.md), end to end through the curvify tool:
 #   1. quality: adaptive and compact against uniform refinement at the same max deviation, on
 #      several scenes (floors far from the origin among them); 1b: elliptic space within its
 #      injective radius;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The I/O floor of `--refine none` (issue 20): curvify on the 1000 x 1000-cell grid GLB
+# The I/O floor of `--refine none` (docs/benchmarks.md): curvify on the 1000 x 1000-cell grid GLB
 # (curvify_bench_make_glb: 1M vertices, 2M triangles, POSITION + NORMAL + TEXCOORD_0) against
 # what the file system alone needs in the same run, a read of the input (cat) and a write of as
 # many bytes as curvify wrote, with fsync (dd conv=fsync), plus `gltf-transform copy` when it is

@@ -1,6 +1,6 @@
-// The renderer's frame time (issue 5): a 1920x1080 lit frame of a 1M-triangle converted scene,
-// steady state over an orbiting frame sequence, euclidean, hyperbolic and elliptic side by side
-// in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
+// The renderer's frame time (docs/benchmarks.md): a 1920x1080 lit frame of a 1M-triangle converted
+// scene, steady state over an orbiting frame sequence, euclidean, hyperbolic and elliptic side by
+// side in one run (goal: <= 1.0 s a frame; hyperbolic <= 1.15x and elliptic <= 2.2x Euclidean).
 //
 //   bench_render [--size WxH] [--frames N] [--warmup N] [--samples N] [--triangles N]
 //                [--save PREFIX] [--write PREFIX] [--meter 0|1]

@@ -54,7 +54,7 @@ void add_channel(Scene& scene, tinygltf::Animation& animation, int node, const s
   animation.channels.push_back(channel);
 }
 
-// The shape of a vehicle model that once broke the converter (issue 15): one mesh of three
+// The shape of a vehicle model that once broke the converter: one mesh of three
 // triangle primitives with their own materials (one textured), on a child of a root node that
 // turns Y-up into Z-up; a second mesh, the wheel, used by two grandchild nodes with a rotation;
 // an animation on the wheel nodes; a camera and a point light.
