@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "curvify/node_tree.h"
 #include "pose_sampling.h"
 
 namespace curvify {
@@ -108,8 +109,7 @@ std::vector<Mat4> posed_fallback_local_matrices(const Scene& scene, const PoseSa
 }
 
 std::vector<Mat4> posed_fallback_world_matrices(const Scene& scene, const PoseSample& pose) {
-  return curved_space::world_matrices(scene.document.nodes,
-                                      posed_fallback_local_matrices(scene, pose));
+  return world_transforms(node_tree(scene.document), posed_fallback_local_matrices(scene, pose));
 }
 
 Influences vertex_influences(const Scene& scene, const tinygltf::Primitive& p, std::size_t i) {

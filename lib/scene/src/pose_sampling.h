@@ -15,9 +15,4 @@ namespace curvify::curved_space {
 std::vector<double> sample_values(const Scene& scene, const tinygltf::AnimationSampler& s, double t,
                                   int components, bool rotation);
 
-// World matrices from local ones down the node tree (world = parent * local; a node in a cycle
-// or with two parents takes its first parent, as the readers' checks allow).
-std::vector<Mat4> world_matrices(const std::vector<tinygltf::Node>& nodes,
-                                 const std::vector<Mat4>& local);
-
 }  // namespace curvify::curved_space
