@@ -79,6 +79,8 @@ const rename = (s) =>
   s
     .replace(/skinIndex/g, 'joints0')
     .replace(/skinWeight/g, 'weights0')
+    .replace(/joints_1/g, 'joints1')
+    .replace(/weights_1/g, 'weights1')
     .replace(/#(?:ifdef|endif|if)[^#]*?(?=[a-z])/g, '');
 const blend = ['mat4 s =', 't = s * t;'];
 const project = ['p = curvature == 0.0', 't = tt > 0.0 ? t * inversesqrt(tt) : t;'];

@@ -97,18 +97,19 @@ export class CurvedMaterials {
     return this.textures.get(key);
   }
 
-  // flags: { hasNormals, hasTangents, hasColors, joints, morphTargets, farCopy } (joints: the
-  // skin's joint count, 0 unskinned; morphTargets: 4D targets, 0 none)
+  // flags: { hasNormals, hasTangents, hasColors, joints, eightInfluences, morphTargets, farCopy }
+  // (joints: the skin's joint count, 0 unskinned; eightInfluences: JOINTS_1 / WEIGHTS_1 too;
+  // morphTargets: 4D targets, 0 none)
   get(materialIndex, flags) {
     const f = flags;
-    const key = `${materialIndex}|${f.hasNormals}|${f.hasTangents}|${f.hasColors}|${f.joints}|${f.morphTargets}|${f.farCopy}`;
+    const key = `${materialIndex}|${f.hasNormals}|${f.hasTangents}|${f.hasColors}|${f.joints}|${f.eightInfluences}|${f.morphTargets}|${f.farCopy}`;
     if (!this.materials.has(key)) this.materials.set(key, this.build(materialIndex, flags));
     return this.materials.get(key);
   }
 
   async build(
     materialIndex,
-    { hasNormals, hasTangents, hasColors, joints, morphTargets, farCopy },
+    { hasNormals, hasTangents, hasColors, joints, eightInfluences, morphTargets, farCopy },
   ) {
     const def = (this.json.materials || [])[materialIndex] || DEFAULT_MATERIAL;
     const pbr = def.pbrMetallicRoughness || {};
@@ -158,6 +159,7 @@ export class CurvedMaterials {
     // Skins and morph targets (per draw: the joints' motions, the weights, the deltas).
     if (joints > 0) {
       defines.JOINT_COUNT = joints;
+      if (eightInfluences) defines.EIGHT_INFLUENCES = 'true';
       uniforms.joint_motion = { value: new Float32Array(16 * joints) };
     }
     if (morphTargets > 0) {

@@ -201,6 +201,7 @@ export class CurvedSpacePlugin {
           hasTangents,
           hasColors,
           joints: draw.skin ? draw.skin.count : 0,
+          eightInfluences: !!draw.skin?.eight,
           morphTargets: draw.morph ? draw.morph.targets : 0,
           farCopy: pass.pathOffset > 0,
         }),
@@ -212,8 +213,8 @@ export class CurvedSpacePlugin {
 }
 
 // The curved skin of a draw (docs/format.md, section 8.1), or null: its node's skin with
-// curved inverse bind matrices and the primitive's JOINTS_0 and WEIGHTS_0 (as curvify-view,
-// which takes no JOINTS_1 / WEIGHTS_1: at most 4 influences a vertex).
+// curved inverse bind matrices and the primitive's JOINTS_0 and WEIGHTS_0, and JOINTS_1 and
+// WEIGHTS_1 where both are there (8 influences, as curvify-view).
 function readSkin(space, draw, geometry, warn) {
   const node = space.json.nodes[draw.node];
   if (node.skin === undefined) return null;
@@ -240,7 +241,9 @@ function readSkin(space, draw, geometry, warn) {
   const count = Math.min(jointNodes.length, MAX_JOINTS);
   if (jointNodes.length > MAX_JOINTS)
     warn(`skins[${node.skin}] has ${jointNodes.length} joints; the first ${MAX_JOINTS} are used`);
-  return { joints: jointNodes, inverseBinds, count, motion: new Float32Array(16 * count) };
+  const j1 = geometry.getAttribute('joints_1'), w1 = geometry.getAttribute('weights_1');
+  const eight = !!j1 && !!w1 && j1.itemSize === 4 && w1.itemSize === 4;
+  return { joints: jointNodes, inverseBinds, count, eight, motion: new Float32Array(16 * count) };
 }
 
 // The 4D morph targets of a draw (docs/format.md, section 4.1), or null: the leading targets

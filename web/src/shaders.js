@@ -33,6 +33,8 @@ in vec2 uv1;          // TEXCOORD_1
 in vec4 color;        // COLOR_0
 in vec4 skinIndex;    // JOINTS_0
 in vec4 skinWeight;   // WEIGHTS_0
+in vec4 joints_1;     // JOINTS_1 (8 influences; GLTFLoader's name)
+in vec4 weights_1;    // WEIGHTS_1
 
 // Skins and morph targets (docs/format.md, sections 4.1 and 8.1), in the stored frame: the
 // morphed point p4 + sum w_k delta_k, blended by the joints' motions K_j = (C_N F)^-1 C_j B_j F
@@ -44,6 +46,10 @@ in vec4 skinWeight;   // WEIGHTS_0
 const float curvature = CURVATURE;
 #ifdef JOINT_COUNT
 uniform mat4 joint_motion[JOINT_COUNT];
+#ifndef EIGHT_INFLUENCES
+#define EIGHT_INFLUENCES false
+#endif
+const bool eight_influences = EIGHT_INFLUENCES;  // JOINTS_1 / WEIGHTS_1 present
 #endif
 #ifdef MORPH_TARGETS
 uniform float morph_weight[MORPH_TARGETS];
@@ -89,6 +95,9 @@ void main() {
            skinWeight.y * joint_motion[int(skinIndex.y)] +
            skinWeight.z * joint_motion[int(skinIndex.z)] +
            skinWeight.w * joint_motion[int(skinIndex.w)];
+  if (eight_influences)
+    s += weights_1.x * joint_motion[int(joints_1.x)] + weights_1.y * joint_motion[int(joints_1.y)] +
+         weights_1.z * joint_motion[int(joints_1.z)] + weights_1.w * joint_motion[int(joints_1.w)];
   p = s * p;
   n = s * n;
   t = s * t;
