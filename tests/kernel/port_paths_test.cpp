@@ -242,7 +242,16 @@ TEST_P(PortPaths, CloseToTheScalarPath) {
 // scalar path's, to 2 ulp.
 TEST_P(PortPaths, AsAccurateAsTheScalarPath) {
   const auto [path, g, rule] = GetParam();
-  if (g == Geometry::euclidean) GTEST_SKIP() << "no transcendental function";
+  if (g == Geometry::euclidean) {
+    // No transcendental function: the same operations in the same order, so the same bits.
+    const Inputs in = make_inputs(g, 20000);
+    const Output want = port(PortPath::scalar, g, rule, in), got = port(path, g, rule, in);
+    EXPECT_EQ(std::memcmp(want.points.data(), got.points.data(), got.points.size() * sizeof(Vec4)),
+              0);
+    EXPECT_EQ(
+        std::memcmp(want.vectors.data(), got.vectors.data(), got.vectors.size() * sizeof(Vec4)), 0);
+    return;
+  }
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
   Inputs in;
