@@ -7,7 +7,6 @@
 
 #include <meshoptimizer.h>
 
-#include <cstring>
 #include <map>
 #include <vector>
 
@@ -16,23 +15,6 @@
 namespace curvify::convert_detail {
 
 namespace {
-
-// Writes `indices` over the index data in its own component type (the values only move).
-void store_indices(AccessorData& d, const std::vector<std::uint32_t>& indices) {
-  const std::size_t size = d.element_size();
-  for (std::size_t i = 0; i < indices.size(); ++i) {
-    const std::uint32_t v = indices[i];
-    std::uint8_t* at = d.bytes.data() + i * size;
-    if (size == 4) {
-      std::memcpy(at, &v, 4);
-    } else if (size == 2) {
-      const auto s = std::uint16_t(v);
-      std::memcpy(at, &s, 2);
-    } else {
-      *at = std::uint8_t(v);
-    }
-  }
-}
 
 // The primitives that share one index accessor (the copies of a mesh that placement
 // duplicated and refinement left alone share it, each with its own baked positions) are
@@ -43,7 +25,8 @@ void order_triangles(Converter& c, const tinygltf::Primitive& p) {
   const std::vector<std::uint32_t> in = index_data.to_indices();
   std::vector<std::uint32_t> out(in.size());
   meshopt_optimizeVertexCache(out.data(), in.data(), in.size(), vertex_count);
-  store_indices(index_data, out);
+  // In the data's own component type (the values only move).
+  for (std::size_t i = 0; i < out.size(); ++i) index_data.set(i, 0, out[i]);
 }
 
 }  // namespace
