@@ -55,7 +55,7 @@ std::vector<Vec3> vec3s(const AccessorData& d) {
 
 void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
   tinygltf::Primitive& p = c.doc.meshes[u.mesh].primitives[prim];
-  if (p.targets.empty() || !p.attributes.count("_POSITION4D")) return;
+  if (p.targets.empty() || !p.attributes.count(curved_space::kPosition4D)) return;
   const std::string where =
       "meshes[" + std::to_string(u.mesh) + "].primitives[" + std::to_string(prim) + "]";
   Isometry frame_inverse;
@@ -63,8 +63,8 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
     frame_inverse = inverse(c.g, Isometry{*f});
   const std::vector<Vec3> base = vec3s(c.scene.accessor(p.attributes.at("POSITION")));
   const std::size_t n = base.size();
-  const bool has_normal = p.attributes.count("_NORMAL4D") && p.attributes.count("NORMAL");
-  const bool has_tangent = p.attributes.count("_TANGENT4D") && p.attributes.count("TANGENT");
+  const bool has_normal = p.attributes.count(curved_space::kNormal4D) && p.attributes.count("NORMAL");
+  const bool has_tangent = p.attributes.count(curved_space::kTangent4D) && p.attributes.count("TANGENT");
   const std::vector<Vec3> normals =
       has_normal ? vec3s(c.scene.accessor(p.attributes.at("NORMAL"))) : std::vector<Vec3>{};
   const std::vector<Vec3> tangents =
@@ -114,7 +114,7 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
                  "(use a larger radius)");
         deltas[i] = *d;
       }
-      store("_POSITION4D", deltas);
+      store(curved_space::kPosition4D, deltas);
     }
     // Normals (kind 0) and tangents (kind 1): the ported target direction minus the base's.
     for (const int kind : {0, 1}) {
@@ -125,7 +125,7 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
       const Ported4& base_directions = kind == 0 ? n0 : t0;
       for (std::size_t i = 0; i < n; ++i)
         deltas[i] = ported.vectors[i] - base_directions.vectors[i];
-      store(kind == 0 ? "_NORMAL4D" : "_TANGENT4D", deltas);
+      store(kind == 0 ? curved_space::kNormal4D : curved_space::kTangent4D, deltas);
     }
   }
 }

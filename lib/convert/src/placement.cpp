@@ -279,8 +279,9 @@ namespace {
 void flatten_hierarchy(Converter& c, std::size_t n, const std::vector<char>& keep,
                        const std::vector<int>& mesh_node) {
   auto& doc = c.doc;
-  std::vector<std::vector<int>> children(doc.nodes.size());
-  for (std::size_t i = 0; i < n; ++i) children[i] = doc.nodes[i].children;
+  // The former tree, read before the children lists are cut (the split-off mesh nodes, from n
+  // on, have no children). The reader refused invalid hierarchies, so every walk is complete.
+  const NodeTree former = node_tree(doc);
   for (std::size_t i = 0; i < doc.nodes.size(); ++i) {
     auto& ch = doc.nodes[i].children;
     if (i < n && keep[i])
@@ -289,16 +290,12 @@ void flatten_hierarchy(Converter& c, std::size_t n, const std::vector<char>& kee
       ch.clear();
   }
   for (auto& scene : doc.scenes) {
-    std::vector<int> flat, stack(scene.nodes.rbegin(), scene.nodes.rend());
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      if (i < 0 || std::size_t(i) >= doc.nodes.size()) continue;
+    std::vector<int> flat;
+    for (const NodeTree::Visit& v : former.walk(scene.nodes)) {
+      const int i = v.node;
       const bool owned = std::size_t(i) < n && keep[i] && c.parent[i] >= 0;
       if (!owned) flat.push_back(i);
       if (std::size_t(i) < mesh_node.size() && mesh_node[i] >= 0) flat.push_back(mesh_node[i]);
-      if (std::size_t(i) < children.size())
-        for (auto it = children[i].rbegin(); it != children[i].rend(); ++it) stack.push_back(*it);
     }
     scene.nodes = flat;
   }
