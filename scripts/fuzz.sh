@@ -43,7 +43,8 @@ fi
 logs=$(mktemp -d "${TMPDIR:-/tmp}/curvify-fuzz-logs.XXXXXX")
 trap 'rm -rf "$CURVIFY_FUZZ_TMP" "$logs"' EXIT
 
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:allocator_may_return_null=1
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:allocator_may_return_null=1:intercept_tls_get_addr=0
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 # target max_len dictionary

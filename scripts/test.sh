@@ -38,18 +38,21 @@ cmake -S . -B "$build_dir" -G Ninja "${cmake_args[@]}"
 cmake --build "$build_dir" -j "$jobs"
 
 if [ "$build_dir" = build-sanitize ]; then
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+  # intercept_tls_get_addr=0: clang 14's __tls_get_addr interceptor takes a dynamic TLS block
+  # that happens to start 16 bytes into a page for a pre-2.25 glibc header and reads the two
+  # words before it, so LeakSanitizer's tracer crashes ("Tracer caught signal 11") in whichever
+  # process lays out its memory that way (docs/reliability.md, "Sanitizers").
+  # That leaves dynamic TLS unscanned; scripts/lsan.supp names the one library that keeps memory
+  # only there.
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:intercept_tls_get_addr=0
+  export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # The window tests (xvfb-run) preload Mesa's GLX driver so that it stays loaded until the
   # leak check: libGL unloads it at exit, and what its globals point to would read as leaked
-  # (tests/render/cli_test.cpp). Nothing is suppressed.
+  # (tests/render/cli_test.cpp) rather than be suppressed.
   for driver in /usr/lib/*/dri/swrast_dri.so; do
     if [ -f "$driver" ]; then export CURVIFY_SANITIZER_PRELOAD=$driver; fi
   done
-  # LeakSanitizer's own tracer can crash ("Tracer caught signal 11") when it stops the world
-  # while Mesa's llvmpipe threads are exiting, on a loaded machine: a failed test runs once
-  # more, so that only a finding that repeats (every real one does) fails the suite.
-  retry=(--repeat until-pass:2)
 fi
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" ${retry[@]+"${retry[@]}"} \
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" \
   ${ctest_args[@]+"${ctest_args[@]}"}

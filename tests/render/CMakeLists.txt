@@ -4,17 +4,9 @@ if(NOT CURVIFY_BUILD_VIEWER OR NOT TARGET curvify_render)
 endif()
 find_package(OpenImageIO REQUIRED)
 
-# Under the sanitizers, the in-process GL tests run without LeakSanitizer (ASan and UBSan stay
-# on): LSan's tracer crashes ("Tracer caught signal 11") while stopping Mesa's llvmpipe
-# threads in some process layouts; docs/reliability.md, "Sanitizers".
-set(render_test_environment)
-if(CURVIFY_SANITIZE)
-  set(render_test_environment ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
-endif()
 curvify_add_test(NAME render_tests
   SOURCES render_test.cpp material_test.cpp distance_test.cpp look_test.cpp test_scenes.cpp
-  LIBS curvify_render curvify_samples
-  ${render_test_environment})
+  LIBS curvify_render curvify_samples)
 
 if(TARGET curvify-view AND TARGET curvify_io)
   curvify_add_test(NAME view_cli_tests
