@@ -63,8 +63,10 @@ void port_morph_targets(Converter& c, const MeshUnit& u, int prim) {
     frame_inverse = inverse(c.g, Isometry{*f});
   const std::vector<Vec3> base = vec3s(c.scene.accessor(p.attributes.at("POSITION")));
   const std::size_t n = base.size();
-  const bool has_normal = p.attributes.count(curved_space::kNormal4D) && p.attributes.count("NORMAL");
-  const bool has_tangent = p.attributes.count(curved_space::kTangent4D) && p.attributes.count("TANGENT");
+  const bool has_normal =
+      p.attributes.count(curved_space::kNormal4D) && p.attributes.count("NORMAL");
+  const bool has_tangent =
+      p.attributes.count(curved_space::kTangent4D) && p.attributes.count("TANGENT");
   const std::vector<Vec3> normals =
       has_normal ? vec3s(c.scene.accessor(p.attributes.at("NORMAL"))) : std::vector<Vec3>{};
   const std::vector<Vec3> tangents =
