@@ -4,8 +4,8 @@
 # auto exposure and tone map; one exposure per grid and per GIF):
 # comparison grids (Euclidean / elliptic / hyperbolic, as in the paper's figures 6-8), the
 # space scene forward and backward in elliptic space, one orbit GIF, the skinned and morphing
-# feature scenes animated in three geometries (GIFs), and the images of
-# docs/choosing.md. Needs a build with the viewer (-DCURVIFY_BUILD_VIEWER=ON).
+# feature scenes and the walker sample's figure and flag animated in three geometries (GIFs),
+# and the images of docs/choosing.md. Needs a build with the viewer (-DCURVIFY_BUILD_VIEWER=ON).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -60,6 +60,15 @@ for g in hyperbolic elliptic spherical; do
     file=$(convert_sample "$scene" "$scene-$g" --geometry "$g")
     render "$scene-$g.gif" "$file" --frames 24 --fps 12 --size 160x160
   done
+done
+
+# --- The walker sample: the skinned figure walking through the museum's middle room (its camera
+# walk_view, the first 3 s: three strides) and the morph-target flag waving (flag_view, two wave
+# periods: the GIF loops), in hyperbolic, elliptic and spherical space.
+for g in hyperbolic elliptic spherical; do
+  file=$(convert_sample walker "walker-$g" --geometry "$g")
+  render "walker-$g.gif" "$file" --camera walk_view --frames 24 --fps 8 --size 160x120
+  render "flag-$g.gif" "$file" --camera flag_view --frames 24 --fps 12 --size 160x120
 done
 
 # --- docs/choosing.md: radius, placement, tolerance; hyperbolic, one camera a row.

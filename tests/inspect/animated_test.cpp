@@ -1,6 +1,7 @@
 // The inspector's checks of curved skins and 4D morph targets (docs/format.md, sections 4.1 and
-// 8.1): the feature scenes pass them in three geometries and both placements, and a file with a
-// broken inverse bind matrix or morph delta fails the check that names it.
+// 8.1): the feature scenes and the walker sample pass them in three geometries and both
+// placements, and a file with a broken inverse bind matrix or morph delta fails the check that
+// names it.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -21,13 +22,15 @@ InspectCheck named(const InspectReport& r, const std::string& name) {
   return InspectCheck();
 }
 
-// A feature scene converted with the curved distance of its farthest vertex fitted to 1.
-Scene converted(const std::string& feature, Geometry g, Placement placement) {
-  Scene s = samples::make_feature_scene(feature);
+// A scene converted with the curved distance of its farthest vertex fitted to 1.
+Scene converted(Scene s, Geometry g, Placement placement) {
   ConvertOptions o;
   o.geometry = g, o.placement = placement, o.fit_distance = 1.0;
   convert_scene(s, o);
   return s;
+}
+Scene converted(const std::string& feature, Geometry g, Placement placement) {
+  return converted(samples::make_feature_scene(feature), g, placement);
 }
 
 TEST(InspectAnimated, FeatureScenesPassInThreeGeometries) {
@@ -46,6 +49,22 @@ TEST(InspectAnimated, FeatureScenesPassInThreeGeometries) {
         EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
       EXPECT_GT(named(morphed, "morph_deltas_tangent").checked, 0u);
       EXPECT_GT(named(morphed, "morph_targets_exact").checked, 0u);
+    }
+}
+
+// The walker sample (a skinned figure walking through the museum, a flag of three morph
+// targets): every check passes, and each skin and morph check sees its vertices.
+TEST(InspectAnimated, WalkerSamplePassesInThreeGeometries) {
+  const Scene source = samples::make_sample("walker");
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical})
+    for (const Placement placement : {Placement::object, Placement::world}) {
+      SCOPED_TRACE(std::string(geometry_name(g)) + " " + std::string(placement_name(placement)));
+      const InspectReport r = inspect_scene(converted(source, g, placement));
+      for (const InspectCheck& c : r.checks) EXPECT_TRUE(c.passed) << c.name << " " << c.worst;
+      for (const char* check :
+           {"skin_isometries", "skin_bind_pose", "skin_rigid_parts", "skin_tolerance",
+            "morph_deltas_tangent", "morph_targets_exact", "morph_tolerance"})
+        EXPECT_GT(named(r, check).checked, 0u) << check;
     }
 }
 

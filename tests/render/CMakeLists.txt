@@ -27,5 +27,5 @@ endif()
 if(TARGET curvify_convert AND TARGET curvify_io)
   curvify_add_test(NAME render_reference_tests
     SOURCES reference_test.cpp animated_test.cpp test_scenes.cpp
-    LIBS curvify_render curvify_convert curvify_convert_checks curvify_io curvify_scene curvify_tinygltf OpenImageIO::OpenImageIO)
+    LIBS curvify_render curvify_convert curvify_convert_checks curvify_io curvify_scene curvify_samples curvify_tinygltf OpenImageIO::OpenImageIO)
 endif()

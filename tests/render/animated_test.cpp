@@ -1,6 +1,7 @@
 // Skins and morph targets drawn by the vertex shader (docs/format.md, sections 4.1 and 8.1): in
 // curved space the character moves (two frames differ), and the bind pose is the static
-// conversion's image (the same file with its curved skins or 4D targets removed).
+// conversion's image (the same file with its curved skins or 4D targets removed); the same for
+// the walker sample's figure and flag.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include "curvify/convert.h"
 #include "curvify/curved_space.h"
 #include "curvify/io.h"
+#include "scene_builder.h"
 #include "test_data.h"
 #include "test_scenes.h"
 
@@ -37,6 +39,29 @@ Image render_at(const Scene& scene, const View& view, double time) {
   return renderer.render(pose_scene(scene, time), view, rs);
 }
 
+// A converted animated scene seen through `view`: it moves (the images at t0 and t1 differ),
+// and its bind pose (no animation, the morph weights 0, the file's defaults set aside, the
+// joints at rest) is the image of the same file drawn statically (curved skins and 4D targets
+// removed).
+void expect_moves_and_binds_statically(const Scene& scene, const View& view, double t0, double t1) {
+  EXPECT_GT(difference(render_at(scene, view, t0), render_at(scene, view, t1)), 0.2);
+  Scene bind = scene;
+  bind.document.animations.clear();
+  for (auto& mesh : bind.document.meshes) std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
+  for (auto& node : bind.document.nodes) node.weights.clear();
+  Scene still = bind;
+  for (auto& skin : still.document.skins) skin.extensions.clear();
+  for (auto& mesh : still.document.meshes)
+    for (auto& p : mesh.primitives) p.targets.clear();
+  EXPECT_LT(difference(render_at(bind, view, 0), render_at(still, view, 0)), 2e-3);
+}
+
+ConvertOptions fitted(Geometry g) {
+  ConvertOptions options;
+  options.geometry = g, options.fit_distance = 1.0, options.refine = Refine::none;
+  return options;
+}
+
 struct Case {
   const char* path;  // under tests/data/glTF-Sample-Assets/Models
   double t0, t1;     // two times at which the figure differs
@@ -53,26 +78,35 @@ TEST(RenderAnimated, CharactersMoveAndTheBindPoseIsTheStaticImage) {
       const fs::path file = test_data::curated() / "glTF-Sample-Assets" / "Models" / c.path;
       ASSERT_TRUE(fs::exists(file)) << file;
       Scene scene = read_scene(file);
-      ConvertOptions options;
-      options.geometry = g, options.fit_distance = 1.0, options.refine = Refine::none;
-      convert_scene(scene, options);
+      convert_scene(scene, fitted(g));
       const PosedScene rest = pose_scene(scene);
       const View view = default_view(rest, scene_bounds(scene, rest), std::numbers::pi / 4, 1.0);
-      // It moves.
-      EXPECT_GT(difference(render_at(scene, view, c.t0), render_at(scene, view, c.t1)), 0.2);
-      // The bind pose: no animation, the morph weights 0 (the file's defaults set aside), the
-      // joints at rest; against the same file drawn statically.
-      Scene bind = scene;
-      bind.document.animations.clear();
-      for (auto& mesh : bind.document.meshes)
-        std::fill(mesh.weights.begin(), mesh.weights.end(), 0.0);
-      for (auto& node : bind.document.nodes) node.weights.clear();
-      Scene still = bind;
-      for (auto& skin : still.document.skins) skin.extensions.clear();
-      for (auto& mesh : still.document.meshes)
-        for (auto& p : mesh.primitives) p.targets.clear();
-      EXPECT_LT(difference(render_at(bind, view, 0), render_at(still, view, 0)), 2e-3);
+      expect_moves_and_binds_statically(scene, view, c.t0, c.t1);
     }
+}
+
+// The walker sample (curvify-samples, docs/samples.md) through its two cameras: the figure
+// walking across the museum's middle room (walk_view, half a stride apart) and the flag waving
+// (flag_view, a quarter wave period apart).
+TEST(RenderAnimated, TheWalkerSampleWalksAndItsFlagWaves) {
+  std::string why;
+  if (!gl_available(why)) GTEST_SKIP() << "no EGL display / OpenGL 3.3 context: " << why;
+  const Scene source = samples::make_sample("walker");
+  for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
+    SCOPED_TRACE(geometry_name(g));
+    Scene scene = source;
+    convert_scene(scene, fitted(g));
+    const PosedScene rest = pose_scene(scene);
+    const Bounds bounds = scene_bounds(scene, rest);
+    const std::pair<const char*, double> cameras[] = {{"walk_view", 0.5}, {"flag_view", 0.25}};
+    for (const auto& [name, dt] : cameras) {
+      SCOPED_TRACE(name);
+      const auto camera = std::find_if(rest.cameras.begin(), rest.cameras.end(),
+                                       [&](const SceneCamera& c) { return c.name == name; });
+      ASSERT_NE(camera, rest.cameras.end());
+      expect_moves_and_binds_statically(scene, camera_view(rest, *camera, bounds), 1.0, 1.0 + dt);
+    }
+  }
 }
 
 // A skinned scene's pose at `time` baked into its 4D data (section 8.1 on the CPU, in double:
@@ -127,9 +161,7 @@ TEST(RenderAnimated, EightInfluencesAreDrawnAsTheirCpuBlend) {
   for (const Geometry g : {Geometry::hyperbolic, Geometry::elliptic, Geometry::spherical}) {
     SCOPED_TRACE(geometry_name(g));
     Scene scene = test::skinned_tube(spec).scene;
-    ConvertOptions options;
-    options.geometry = g, options.fit_distance = 1.0, options.refine = Refine::none;
-    convert_scene(scene, options);
+    convert_scene(scene, fitted(g));
     ASSERT_TRUE(scene.document.meshes[0].primitives[0].attributes.count("JOINTS_1"));
     const PosedScene rest = pose_scene(scene);
     const View view = default_view(rest, scene_bounds(scene, rest), std::numbers::pi / 3, 1.0);

@@ -5,7 +5,7 @@ if(NOT TARGET curvify-samples OR NOT TARGET curvify_io)
   return()
 endif()
 curvify_add_test(NAME samples_tests
-  SOURCES samples_test.cpp feature_scenes_test.cpp
+  SOURCES samples_test.cpp feature_scenes_test.cpp walker_test.cpp
   LIBS curvify_io curvify_scene)
 curvify_test_paths(samples_tests CURVIFY_SAMPLES_TOOL=curvify-samples)
 add_dependencies(samples_tests curvify-samples)

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kSamples[] = {"lattice", "lego", "museum", "space"};
+const char* const kSamples[] = {"lattice", "lego", "museum", "space", "walker"};
 
 fs::path committed(const std::string& name) {
   return fs::path(CURVIFY_SOURCE_DIR) / "samples" / (name + ".glb");

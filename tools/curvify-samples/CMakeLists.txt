@@ -1,5 +1,5 @@
 # The sample generator: a small library (reused by tests) and a thin tool.
-add_library(curvify_samples STATIC scene_builder.cpp samples.cpp feature_scenes.cpp png.cpp)
+add_library(curvify_samples STATIC scene_builder.cpp samples.cpp feature_scenes.cpp figures.cpp png.cpp)
 target_include_directories(curvify_samples PUBLIC .)
 target_link_libraries(curvify_samples PUBLIC curvify_scene PRIVATE curvify_warnings)
 

@@ -17,11 +17,6 @@ const std::array<const char*, 4> feature_scene_names = {"vehicle", "instanced", 
 
 namespace {
 
-std::array<double, 4> axis_angle(Vec3d axis, double radians) {
-  const double s = std::sin(radians / 2);
-  return {axis[0] * s, axis[1] * s, axis[2] * s, std::cos(radians / 2)};
-}
-
 // Moves the primitives of the last mesh into mesh `target` and drops the last mesh: the
 // builder makes one primitive a mesh, a multi-primitive mesh is assembled from them.
 void merge_last_mesh_into(Scene& scene, int target) {
@@ -33,25 +28,6 @@ void merge_last_mesh_into(Scene& scene, int target) {
 void add_extension_used(Scene& scene, const char* name) {
   auto& used = scene.document.extensionsUsed;
   if (std::find(used.begin(), used.end(), name) == used.end()) used.push_back(name);
-}
-
-int add_floats(Scene& scene, int type, const std::vector<float>& values) {
-  return scene.add_accessor(AccessorData::from_floats(type, values));
-}
-
-// One LINEAR animation channel of `path` on `node` with its own sampler.
-void add_channel(Scene& scene, tinygltf::Animation& animation, int node, const std::string& path,
-                 const std::vector<float>& times, int type, const std::vector<float>& values) {
-  tinygltf::AnimationSampler sampler;
-  sampler.input = add_floats(scene, TINYGLTF_TYPE_SCALAR, times);
-  sampler.output = add_floats(scene, type, values);
-  sampler.interpolation = "LINEAR";
-  animation.samplers.push_back(sampler);
-  tinygltf::AnimationChannel channel;
-  channel.sampler = int(animation.samplers.size()) - 1;
-  channel.target_node = node;
-  channel.target_path = path;
-  animation.channels.push_back(channel);
 }
 
 // The shape of a vehicle model that once broke the converter: one mesh of three
@@ -188,19 +164,14 @@ Scene make_skinned() {
   auto& prims = scene.document.meshes[std::size_t(mesh)].primitives;
   for (auto& prim : prims) {
     const AccessorData& p = scene.accessor(prim.attributes.at("POSITION"));
-    AccessorData joints;
-    joints.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    joints.type = TINYGLTF_TYPE_VEC4;
-    joints.count = p.count;
-    joints.bytes.assign(p.count * 4, 0);
+    std::vector<std::uint8_t> joints(p.count * 4, 0);
     std::vector<float> weights;
     for (std::size_t i = 0; i < p.count; ++i) {
-      joints.bytes[i * 4 + 1] = 1;
+      joints[i * 4 + 1] = 1;
       const double t = std::clamp((p.get(i, 1) - 0.2) / 0.4, 0.0, 1.0);
       weights.insert(weights.end(), {float(1 - t), float(t), 0.0f, 0.0f});
     }
-    prim.attributes["JOINTS_0"] = scene.add_accessor(std::move(joints));
-    prim.attributes["WEIGHTS_0"] = add_floats(scene, TINYGLTF_TYPE_VEC4, weights);
+    add_skin_attributes(scene, prim, joints, weights);
   }
   const int root = b.node("column", -1, {0, 0.2, 0});
   const int base = b.node("joint_base", -1, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}, root);

@@ -26,7 +26,8 @@ bool is_feature_scene(const std::string& name) {
 int main(int argc, char** argv) {
   CLI::App app{
       "curvify-samples 0.1.0: writes the project's Euclidean sample scenes (lattice, lego, museum, "
-      "space) or, with --features, its feature scenes (vehicle, instanced, morphed, skinned; "
+      "space, walker) or, with --features, its feature scenes (vehicle, instanced, morphed, "
+      "skinned; "
       "docs/samples.md) as .glb, or .gltf with --gltf, into OUTPUT_DIR and prints each path.\n"
       "Exit codes (docs/exit-codes.md): 0 ok, 1 usage, 4 a file could not be written."};
   app.set_version_flag("--version", "curvify-samples 0.1.0");
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   bool gltf = false, features = false;
   app.add_option("output", out_dir, "Folder to write into (created if missing)")->required();
   app.add_option("names", names,
-                 "Scenes to write, samples or feature scenes (default: the four samples)")
+                 "Scenes to write, samples or feature scenes (default: the five samples)")
       ->check(CLI::IsMember(known));
   app.add_flag("--features", features,
                "Write the feature scenes (all four, unless NAMEs are given)");

@@ -5,11 +5,12 @@
 #include <cstdint>
 #include <numbers>
 
+#include "figures.h"
 #include "scene_builder.h"
 
 namespace curvify::samples {
 
-const std::array<const char*, 4> sample_names = {"lattice", "lego", "museum", "space"};
+const std::array<const char*, 5> sample_names = {"lattice", "lego", "museum", "space", "walker"};
 
 namespace {
 
@@ -101,8 +102,7 @@ Scene make_lego() {
 }
 
 // Rooms with walls, doorways, pedestals and exhibits, lit by point lights.
-Scene make_museum() {
-  SceneBuilder b("museum");
+void build_museum(SceneBuilder& b) {
   const int tiles = b.checker_texture("floor_tiles", 8, {200, 190, 170}, {120, 110, 100});
   const int floor_mat = b.material("floor", {1, 1, 1, 1}, 0.0, 0.8, tiles);
   const int wall_mat = b.material("wall", {0.9, 0.88, 0.82, 1}, 0.0, 0.9);
@@ -140,6 +140,26 @@ Scene make_museum() {
     b.point_light("ceiling_lamp_" + std::to_string(r), {x, height - 0.3, 0}, {1, 0.92, 0.8}, 40);
   }
   b.camera("entrance", {-11, 1.6, 1.5}, {0, 1.2, 0}, 60, 60);
+}
+
+Scene make_museum() {
+  SceneBuilder b("museum");
+  build_museum(b);
+  return std::move(b.scene());
+}
+
+// The museum with a figure walking a loop along the hall, through the doorways of the middle
+// room, and a flag waving at the middle room's north wall; both animations last one lap.
+Scene make_walker() {
+  SceneBuilder b("walker");
+  build_museum(b);
+  const WalkLoop loop;
+  add_walker(b, loop);
+  add_flag(b, {-0.6, 0, -3.2}, loop.stride_seconds, loop.strides);
+  // Across the middle room from its south wall (the walk passes left to right in the first
+  // seconds, the flag behind), and close to the flag.
+  b.camera("walk_view", {0, 1.5, 3.6}, {0, 1.1, 0}, 45, 60);
+  b.camera("flag_view", {0.3, 2.1, -1.3}, {0, 2.45, -3.2}, 50, 60);
   return std::move(b.scene());
 }
 
@@ -197,7 +217,9 @@ Scene make_sample(const std::string& name) {
   if (name == "lego") return make_lego();
   if (name == "museum") return make_museum();
   if (name == "space") return make_space();
-  throw Error("curvify-samples: unknown sample '" + name + "' (lattice, lego, museum, space)");
+  if (name == "walker") return make_walker();
+  throw Error("curvify-samples: unknown sample '" + name +
+              "' (lattice, lego, museum, space, walker)");
 }
 
 }  // namespace curvify::samples

@@ -278,4 +278,39 @@ void SceneBuilder::translation_path(const std::string& name, int node_index,
   scene_.document.animations.push_back(animation);
 }
 
+std::array<double, 4> axis_angle(Vec3d axis, double radians) {
+  const double s = std::sin(radians / 2);
+  return {axis[0] * s, axis[1] * s, axis[2] * s, std::cos(radians / 2)};
+}
+
+int add_floats(Scene& scene, int type, const std::vector<float>& values) {
+  return scene.add_accessor(AccessorData::from_floats(type, values));
+}
+
+void add_channel(Scene& scene, tinygltf::Animation& animation, int node, const std::string& path,
+                 const std::vector<float>& times, int type, const std::vector<float>& values) {
+  tinygltf::AnimationSampler sampler;
+  sampler.input = add_floats(scene, TINYGLTF_TYPE_SCALAR, times);
+  sampler.output = add_floats(scene, type, values);
+  sampler.interpolation = "LINEAR";
+  animation.samplers.push_back(sampler);
+  tinygltf::AnimationChannel channel;
+  channel.sampler = int(animation.samplers.size()) - 1;
+  channel.target_node = node;
+  channel.target_path = path;
+  animation.channels.push_back(channel);
+}
+
+void add_skin_attributes(Scene& scene, tinygltf::Primitive& primitive,
+                         const std::vector<std::uint8_t>& joints,
+                         const std::vector<float>& weights) {
+  AccessorData j;
+  j.component_type = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+  j.type = TINYGLTF_TYPE_VEC4;
+  j.count = joints.size() / 4;
+  j.bytes = joints;
+  primitive.attributes["JOINTS_0"] = scene.add_accessor(std::move(j));
+  primitive.attributes["WEIGHTS_0"] = add_floats(scene, TINYGLTF_TYPE_VEC4, weights);
+}
+
 }  // namespace curvify::samples

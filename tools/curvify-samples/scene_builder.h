@@ -43,19 +43,35 @@ class SceneBuilder {
   void translation_path(const std::string& name, int node_index, const std::vector<Vec3d>& points,
                         double seconds);
 
-  Scene& scene() { return scene_; }
-
- private:
+  // A mesh of one triangle primitive from its vertex arrays (VEC3 positions and normals, VEC2
+  // UVs) and triangle indices.
   int add_mesh(const std::string& name, const std::vector<float>& positions,
                const std::vector<float>& normals, const std::vector<float>& uvs,
                const std::vector<std::uint32_t>& indices, int material);
+
+  Scene& scene() { return scene_; }
+
+ private:
   Scene scene_;
 };
 
+// A unit quaternion (x,y,z,w) of `radians` about the unit `axis`.
+std::array<double, 4> axis_angle(Vec3d axis, double radians);
+// An accessor of float values of glTF `type` (TINYGLTF_TYPE_...); its index.
+int add_floats(Scene& scene, int type, const std::vector<float>& values);
+// One LINEAR animation channel of `path` on `node` with its own sampler.
+void add_channel(Scene& scene, tinygltf::Animation& animation, int node, const std::string& path,
+                 const std::vector<float>& times, int type, const std::vector<float>& values);
+// JOINTS_0 (unsigned byte) and WEIGHTS_0 (float) of a primitive, four of each a vertex.
+void add_skin_attributes(Scene& scene, tinygltf::Primitive& primitive,
+                         const std::vector<std::uint8_t>& joints,
+                         const std::vector<float>& weights);
+
 // The project's sample worlds (after the paper's demos), by name: "lattice", "lego",
-// "museum", "space". Throws Error for an unknown name.
+// "museum", "space", and "walker" (the museum with a walking skinned figure and a waving
+// morph-target flag). Throws Error for an unknown name.
 Scene make_sample(const std::string& name);
-extern const std::array<const char*, 4> sample_names;
+extern const std::array<const char*, 5> sample_names;
 
 // Feature scenes (feature_scenes.cpp), by name: "vehicle" (a mesh of three primitives in a
 // node hierarchy, a mesh used by two nodes, an animation, a camera, a light), "instanced"
