@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The conformance sweep: every model of the test data, every variant (tests/data:
 # every .gltf/.glb under glTF-Sample-Assets/, every .obj under obj/), and the feature scenes
-# of curvify-samples --features (.glb and .gltf), each converted with default options into
-# hyperbolic, elliptic and spherical space, and once more into hyperbolic space with Draco
-# compression (--draco, its default quantization). For every conversion:
+# of curvify-samples --features and its walker sample (.glb and .gltf), each converted with
+# default options into hyperbolic, elliptic and spherical space, and once more into hyperbolic
+# space with Draco compression (--draco, its default quantization). For every conversion:
 #   - it succeeds (the batch report says "ok");
 #   - a second run writes byte-identical files;
 #   - curvify-inspect passes on the output;
@@ -58,6 +58,11 @@ mkdir -p "$work/in/features"
 if ! "$samples" "$work/in/features/glb" --features >/dev/null ||
    ! "$samples" "$work/in/features/gltf" --features --gltf >/dev/null; then
   fail "curvify-samples --features"
+fi
+# The walker sample too: the samples' skinned figure and morphing flag (docs/samples.md).
+if ! "$samples" "$work/in/features/glb" walker >/dev/null ||
+   ! "$samples" "$work/in/features/gltf" walker --gltf >/dev/null; then
+  fail "curvify-samples walker"
 fi
 roots=("$data/glTF-Sample-Assets" "$data/obj" "$work/in/features")
 labels=("glTF-Sample-Assets" "obj" "features")
