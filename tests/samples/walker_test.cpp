@@ -21,8 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const Scene& walker() {
-  static const Scene scene =
-      read_scene(fs::path(CURVIFY_SOURCE_DIR) / "samples" / "walker.glb");
+  static const Scene scene = read_scene(fs::path(CURVIFY_SOURCE_DIR) / "samples" / "walker.glb");
   return scene;
 }
 
@@ -57,10 +56,11 @@ TEST(WalkerSample, TheSkeletonIsHipsSpineHeadLegsAndArms) {
   for (std::size_t n = 0; n < d.nodes.size(); ++n)
     for (const int c : d.nodes[n].children) parent[c] = int(n);
   const std::pair<const char*, const char*> edges[] = {
-      {"spine", "hips"},          {"head", "spine"},          {"thigh_l", "hips"},
-      {"shin_l", "thigh_l"},      {"thigh_r", "hips"},        {"shin_r", "thigh_r"},
-      {"upper_arm_l", "spine"},   {"forearm_l", "upper_arm_l"}, {"upper_arm_r", "spine"},
-      {"forearm_r", "upper_arm_r"}};
+      {"spine", "hips"},        {"head", "spine"},
+      {"thigh_l", "hips"},      {"shin_l", "thigh_l"},
+      {"thigh_r", "hips"},      {"shin_r", "thigh_r"},
+      {"upper_arm_l", "spine"}, {"forearm_l", "upper_arm_l"},
+      {"upper_arm_r", "spine"}, {"forearm_r", "upper_arm_r"}};
   for (const auto& [child, above] : edges) {
     SCOPED_TRACE(child);
     const int c = node_named(d, child);
@@ -101,16 +101,16 @@ TEST(WalkerSample, TheSkinBlendsAtTheJoints) {
     }
   EXPECT_GT(rigid, vertices / 3);
   EXPECT_LT(rigid, vertices);
-  for (const auto& pair : std::vector<std::pair<std::string, std::string>>{
-           {"hips", "spine"},
-           {"hips", "thigh_l"},
-           {"thigh_l", "shin_l"},
-           {"hips", "thigh_r"},
-           {"thigh_r", "shin_r"},
-           {"spine", "upper_arm_l"},
-           {"upper_arm_l", "forearm_l"},
-           {"spine", "upper_arm_r"},
-           {"upper_arm_r", "forearm_r"}})
+  for (const auto& pair :
+       std::vector<std::pair<std::string, std::string>>{{"hips", "spine"},
+                                                        {"hips", "thigh_l"},
+                                                        {"thigh_l", "shin_l"},
+                                                        {"hips", "thigh_r"},
+                                                        {"thigh_r", "shin_r"},
+                                                        {"spine", "upper_arm_l"},
+                                                        {"upper_arm_l", "forearm_l"},
+                                                        {"spine", "upper_arm_r"},
+                                                        {"upper_arm_r", "forearm_r"}})
     EXPECT_TRUE(blended.count(pair)) << pair.first << " and " << pair.second;
 }
 

@@ -17,19 +17,35 @@ constexpr double kPi = std::numbers::pi;
 
 // The figure's joints in the skin's order, each with its parent (-1: the skeleton's root) and
 // its bind position in the figure's frame (feet on y = 0, facing +z, its left side at +x).
-enum Joint { hips, spine, head, thigh_l, shin_l, thigh_r, shin_r, arm_l, forearm_l, arm_r, forearm_r };
+enum Joint {
+  hips,
+  spine,
+  head,
+  thigh_l,
+  shin_l,
+  thigh_r,
+  shin_r,
+  arm_l,
+  forearm_l,
+  arm_r,
+  forearm_r
+};
 struct JointSpec {
   const char* name;
   int parent;
   Vec3d position;
 };
-constexpr JointSpec kJoints[] = {
-    {"hips", -1, {0, 0.95, 0}},           {"spine", hips, {0, 1.08, 0}},
-    {"head", spine, {0, 1.47, 0}},        {"thigh_l", hips, {0.09, 0.92, 0}},
-    {"shin_l", thigh_l, {0.09, 0.47, 0}}, {"thigh_r", hips, {-0.09, 0.92, 0}},
-    {"shin_r", thigh_r, {-0.09, 0.47, 0}}, {"upper_arm_l", spine, {0.235, 1.42, 0}},
-    {"forearm_l", arm_l, {0.235, 1.13, 0}}, {"upper_arm_r", spine, {-0.235, 1.42, 0}},
-    {"forearm_r", arm_r, {-0.235, 1.13, 0}}};
+constexpr JointSpec kJoints[] = {{"hips", -1, {0, 0.95, 0}},
+                                 {"spine", hips, {0, 1.08, 0}},
+                                 {"head", spine, {0, 1.47, 0}},
+                                 {"thigh_l", hips, {0.09, 0.92, 0}},
+                                 {"shin_l", thigh_l, {0.09, 0.47, 0}},
+                                 {"thigh_r", hips, {-0.09, 0.92, 0}},
+                                 {"shin_r", thigh_r, {-0.09, 0.47, 0}},
+                                 {"upper_arm_l", spine, {0.235, 1.42, 0}},
+                                 {"forearm_l", arm_l, {0.235, 1.13, 0}},
+                                 {"upper_arm_r", spine, {-0.235, 1.42, 0}},
+                                 {"forearm_r", arm_r, {-0.235, 1.13, 0}}};
 constexpr int kJointCount = int(std::size(kJoints));
 
 // One body part: an upright box weighted to `joint`, its sides cut into `segments` rings along
@@ -97,8 +113,8 @@ struct SkinnedMesh {
       for (int k = 0; k <= part.segments; ++k) {
         const double t = double(k) / part.segments, y = part.y0 + t * (part.y1 - part.y0);
         for (const double s : {-1.0, 1.0})
-          vertex(part, {cx + s * half_along * n[1], y, cz - s * half_along * n[0]},
-                 {n[0], 0, n[1]}, (s + 1) / 2, 1 - t);
+          vertex(part, {cx + s * half_along * n[1], y, cz - s * half_along * n[0]}, {n[0], 0, n[1]},
+                 (s + 1) / 2, 1 - t);
       }
       for (std::uint32_t k = 0; k < std::uint32_t(part.segments); ++k) {
         const std::uint32_t a = base + 2 * k;  // a, a + 1 on ring k; a + 2, a + 3 on ring k + 1
@@ -175,8 +191,8 @@ int add_walker(SceneBuilder& b, const WalkLoop& loop) {
     std::tie(body.normals[i], body.normals[i + 2]) =
         place(body.normals[i], body.normals[i + 2], false);
   }
-  const int mesh = b.add_mesh("walker", body.positions, body.normals, body.uvs, body.indices,
-                              material);
+  const int mesh =
+      b.add_mesh("walker", body.positions, body.normals, body.uvs, body.indices, material);
   Scene& scene = b.scene();
   add_skin_attributes(scene, scene.document.meshes[std::size_t(mesh)].primitives[0], body.joints,
                       body.weights);
@@ -184,7 +200,8 @@ int add_walker(SceneBuilder& b, const WalkLoop& loop) {
   const int frame = b.node("walker", -1, {start.x, 0, start.z}, axis_angle({0, 1, 0}, start.yaw));
   std::vector<int> nodes;
   std::vector<float> inverse_bind;
-  const double back_x = -(c0 * start.x - s0_yaw * start.z), back_z = -(s0_yaw * start.x + c0 * start.z);
+  const double back_x = -(c0 * start.x - s0_yaw * start.z),
+               back_z = -(s0_yaw * start.x + c0 * start.z);
   for (const JointSpec& j : kJoints) {
     Vec3d local = j.position;
     if (j.parent >= 0)
@@ -243,7 +260,8 @@ int add_walker(SceneBuilder& b, const WalkLoop& loop) {
       const double swing = 0.38 * side * su;  // forward is positive
       const double lift = std::max(0.0, side * cu);
       push_quaternion(rotations[side > 0 ? thigh_l : thigh_r], axis_angle(x, -swing));
-      push_quaternion(rotations[side > 0 ? shin_l : shin_r], axis_angle(x, 0.1 + 0.95 * lift * lift));
+      push_quaternion(rotations[side > 0 ? shin_l : shin_r],
+                      axis_angle(x, 0.1 + 0.95 * lift * lift));
       const double arm = -0.3 * side * su;
       push_quaternion(rotations[side > 0 ? arm_l : arm_r], axis_angle(x, -arm));
       push_quaternion(rotations[side > 0 ? forearm_l : forearm_r],
@@ -311,9 +329,9 @@ int add_flag(SceneBuilder& b, Vec3d pole_base, double period_seconds, int period
     scene.document.meshes[std::size_t(mesh)].primitives[0].targets.push_back(target);
   }
   scene.document.meshes[std::size_t(mesh)].weights = {0, 0, 0};
-  const int node = b.node("flag", mesh,
-                          {pole_base[0] + 0.025, pole_base[1] + pole_height - 0.05 - height,
-                           pole_base[2]});
+  const int node =
+      b.node("flag", mesh,
+             {pole_base[0] + 0.025, pole_base[1] + pole_height - 0.05 - height, pole_base[2]});
   const int keys_per_period = 12, keys = periods * keys_per_period + 1;
   std::vector<float> times, weights;
   for (int i = 0; i < keys; ++i) {
