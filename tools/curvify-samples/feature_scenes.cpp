@@ -159,16 +159,20 @@ Scene make_skinned() {
     merge_last_mesh_into(s, mesh);
   }
   Scene& scene = b.scene();
-  // Joints and weights: box k belongs to joint 0 below 0.4 and to joint 1 above, blended in
-  // the middle box.
+  // The mesh as it stands in the scene (y from 0 to 1.2): the skinned node is a root without a
+  // transform, as the validator asks of skinned nodes (glTF skins ignore the node's placement),
+  // so the unskinned fallback is drawn where the skin puts it. Joints and weights: box k
+  // belongs to joint 0 below y = 0.6 and to joint 1 above, blended in the middle box; a joint
+  // index is 0 where its weight is 0 (the validator warns of others).
   auto& prims = scene.document.meshes[std::size_t(mesh)].primitives;
   for (auto& prim : prims) {
-    const AccessorData& p = scene.accessor(prim.attributes.at("POSITION"));
+    AccessorData& p = scene.accessor(prim.attributes.at("POSITION"));
+    for (std::size_t i = 0; i < p.count; ++i) p.set(i, 1, p.get(i, 1) + 0.2);
     std::vector<std::uint8_t> joints(p.count * 4, 0);
     std::vector<float> weights;
     for (std::size_t i = 0; i < p.count; ++i) {
-      joints[i * 4 + 1] = 1;
-      const double t = std::clamp((p.get(i, 1) - 0.2) / 0.4, 0.0, 1.0);
+      const double t = std::clamp((p.get(i, 1) - 0.4) / 0.4, 0.0, 1.0);
+      joints[i * 4 + 1] = t > 0 ? 1 : 0;
       weights.insert(weights.end(), {float(1 - t), float(t), 0.0f, 0.0f});
     }
     add_skin_attributes(scene, prim, joints, weights);
@@ -176,14 +180,14 @@ Scene make_skinned() {
   const int root = b.node("column", -1, {0, 0.2, 0});
   const int base = b.node("joint_base", -1, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}, root);
   const int upper = b.node("joint_upper", -1, {0, 0.4, 0}, {0, 0, 0, 1}, {1, 1, 1}, base);
-  const int skinned = b.node("column_mesh", mesh, {0, 0, 0}, {0, 0, 0, 1}, {1, 1, 1}, root);
+  const int skinned = b.node("column_mesh", mesh, {0, 0, 0});
   tinygltf::Skin skin;
   skin.name = "column_skin";
   skin.skeleton = base;
   skin.joints = {base, upper};
-  // Inverse bind matrices (column-major): the joints sit at y = 0 and y = 0.4 in the mesh.
+  // Inverse bind matrices (column-major): the joints sit at y = 0.2 and y = 0.6 in the mesh.
   std::vector<float> inverse_bind;
-  for (const double y : {0.0, 0.4}) {
+  for (const double y : {0.2, 0.6}) {
     const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, float(-y), 0, 1};
     inverse_bind.insert(inverse_bind.end(), std::begin(m), std::end(m));
   }
