@@ -317,7 +317,8 @@ class Refiner {
     Vec3 normal;   // of the ring polygon, unit
     double area2;  // twice its area
   };
-  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, Fan& fan) const;
+  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, const Point4* p4,
+                     Fan& fan) const;
   std::uint32_t removal_ring_[kMaxMerged];  // the ring of the last vertex removed
   int removal_ring_size_ = 0;
   // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
