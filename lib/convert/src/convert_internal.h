@@ -162,6 +162,11 @@ inline std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 
 void* allocate_chunk(std::size_t bytes);  // 2 MB aligned; madvise(MADV_HUGEPAGE)
 void free_chunk(void* p);
+// Marks the whole 2 MB pages inside [p, p + bytes) for huge pages: for an output array that
+// refinement fills at once (reserved, then written front to back). With the default allocator
+// its 4 KB first-touch faults were 7% of BM_RefineFloor/adaptive's time; the curvify tool's own
+// operator new already aligns and marks large blocks.
+void advise_huge_pages(const void* p, std::size_t bytes);
 
 // A std::allocator whose large blocks are 2 MB aligned and ask for huge pages (as chunks do),
 // for the refinement's big temporary arrays.
@@ -219,6 +224,12 @@ class ChunkedArray {
     (*this)[size_++] = v;
   }
   T& back() { return (*this)[size_ - 1]; }
+  // Frees every chunk: the array is empty again.
+  void release() {
+    for (T* c : chunks_) free_chunk(c);
+    chunks_ = {};
+    size_ = 0;
+  }
 
  private:
   std::vector<T*> chunks_;

@@ -145,6 +145,17 @@ void free_chunk(void* p) {
   std::free(p);
 }
 
+void advise_huge_pages(const void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  const std::uintptr_t align = std::uintptr_t(2) << 20;
+  const std::uintptr_t begin = (std::uintptr_t(p) + align - 1) & ~(align - 1);
+  const std::uintptr_t end = (std::uintptr_t(p) + bytes) & ~(align - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p, (void)bytes;
+#endif
+}
+
 namespace {
 
 inline std::uint64_t mix(std::uint64_t h) {

@@ -193,6 +193,8 @@ RefineResult Refiner::run() {
       if (!faces_[f].queued) faces_[f].queued = 1, round.push_back(f);
     deferred_ = {};
   }
+  round = {};  // its capacity and next_'s are a round of faces; freed before the peak (output)
+  next_ = {};
   if (compact_) remove_vertices();
   return output();
 }

@@ -19,12 +19,26 @@ RefineResult Refiner::output() {
   result.removed_vertices = removed_vertices_;
   result.merged_vertices = merged_vertices_;
 
-  FacesByOrigin leaders = live_faces_by_origin();
-  FollowerFaces copies;
-  for (const Follower& fl : followers_) copy_to_follower(fl, leaders, copies);
-  const FacesByOrigin grouped = group_with_followers(std::move(leaders), copies);
+  // A conversion's peak memory was here: the faces (64 bytes each, two a vertex), the ported
+  // points and the output's arrays (about 100 bytes a vertex) alive together. Now the ported
+  // points go first (output needs none), the indices are written as global wedge ids and the
+  // faces freed before the new vertices are written, then the indices renumbered: peak RSS of
+  // the far floor at tolerance 0.0004 fell from 240 to 170 MiB (330 to 236 bytes a vertex).
+  p4_.release();
+  result.patches.resize(patches_.size());
+  {
+    FacesByOrigin leaders = live_faces_by_origin();
+    FollowerFaces copies;
+    for (const Follower& fl : followers_) copy_to_follower(fl, leaders, copies);
+    write_indices(group_with_followers(std::move(leaders), copies), copies, result);
+  }
+  faces_.release();
   const convert_detail::HugeVector<std::uint32_t> local = write_new_vertices(result);
-  write_indices(grouped, copies, local, result);
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    const std::uint32_t base = wedge_base_[p];
+    for (std::uint32_t& i : result.patches[p].indices)
+      i = i < original_wedges_ ? i - base : local[i - original_wedges_];
+  }
   return result;
 }
 
@@ -134,7 +148,6 @@ Refiner::FacesByOrigin Refiner::group_with_followers(FacesByOrigin leaders,
 // Per patch: the new vertices' recipes and positions. Returns each new wedge's local id in its
 // patch (originals first, then new wedges in creation order).
 convert_detail::HugeVector<std::uint32_t> Refiner::write_new_vertices(RefineResult& result) const {
-  result.patches.resize(patches_.size());
   convert_detail::HugeVector<std::uint32_t> wedge_patch(new_wedges_.size());
   {
     std::vector<std::size_t> per_patch(patches_.size(), 0);
@@ -144,8 +157,12 @@ convert_detail::HugeVector<std::uint32_t> Refiner::write_new_vertices(RefineResu
       if (new_wedges_[k].vertex != kRemovedVertex) ++per_patch[wedge_patch[k]];
     }
     for (std::size_t p = 0; p < patches_.size(); ++p) {
-      result.patches[p].new_vertices.reserve(per_patch[p]);
-      result.patches[p].new_positions.reserve(per_patch[p]);
+      RefinedPatch& out = result.patches[p];
+      out.new_vertices.reserve(per_patch[p]);
+      out.new_positions.reserve(per_patch[p]);
+      convert_detail::advise_huge_pages(out.new_vertices.data(),
+                                        per_patch[p] * sizeof(VertexRecipe));
+      convert_detail::advise_huge_pages(out.new_positions.data(), per_patch[p] * sizeof(Vec3));
     }
   }
   convert_detail::HugeVector<std::uint32_t> local(new_wedges_.size());
@@ -182,9 +199,8 @@ convert_detail::HugeVector<std::uint32_t> Refiner::write_new_vertices(RefineResu
   return local;
 }
 
-// Per patch: the grouped faces' corners in the patch's numbering.
+// Per patch: the grouped faces' corners as global wedge ids (output() renumbers them).
 void Refiner::write_indices(const FacesByOrigin& grouped, const FollowerFaces& copies,
-                            const convert_detail::HugeVector<std::uint32_t>& local,
                             RefineResult& result) const {
   const std::uint32_t n_faces = std::uint32_t(faces_.size());
   auto corners_of = [&](std::uint32_t f) {
@@ -194,14 +210,13 @@ void Refiner::write_indices(const FacesByOrigin& grouped, const FollowerFaces& c
   };
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     RefinedPatch& out = result.patches[p];
-    const std::uint32_t base = wedge_base_[p];
     const std::uint32_t first = grouped.start[face_base_[p]];
     const std::uint32_t last = grouped.start[face_base_[p + 1]];
     out.indices.reserve(std::size_t(last - first) * 3);
+    convert_detail::advise_huge_pages(out.indices.data(),
+                                      out.indices.capacity() * sizeof(std::uint32_t));
     for (std::uint32_t i = first; i < last; ++i)
-      for (const std::uint32_t wedge : corners_of(grouped.order[i]))
-        out.indices.push_back(wedge < original_wedges_ ? wedge - base
-                                                       : local[wedge - original_wedges_]);
+      for (const std::uint32_t wedge : corners_of(grouped.order[i])) out.indices.push_back(wedge);
   }
 }
 

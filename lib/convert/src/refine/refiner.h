@@ -158,7 +158,6 @@ class Refiner {
   FacesByOrigin group_with_followers(FacesByOrigin leaders, const FollowerFaces& copies) const;
   convert_detail::HugeVector<std::uint32_t> write_new_vertices(RefineResult& result) const;
   void write_indices(const FacesByOrigin& grouped, const FollowerFaces& copies,
-                     const convert_detail::HugeVector<std::uint32_t>& local,
                      RefineResult& result) const;
 
   struct NewWedge {
