@@ -33,7 +33,7 @@ void Refiner::remove_vertices() {
         if (i + kPrefetchFace < round.size() && face_at[round[i + kPrefetchFace]] != kBoundary)
           prefetch_face(face_at[round[i + kPrefetchFace]]);
         if (i + kPrefetchAround < round.size() && face_at[round[i + kPrefetchAround]] != kBoundary)
-          prefetch_around(face_at[round[i + kPrefetchAround]]);
+          prefetch_ring(round[i + kPrefetchAround], face_at[round[i + kPrefetchAround]]);
         const std::uint32_t v = round[i];
         listed[v] = 0;
         if (face_at[v] == kBoundary) continue;
@@ -311,25 +311,26 @@ double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3&
                             const Point4* p4, Fan& fan) const {
   fan.p = p;
   const int nu = ring.n;
-  int by_bend[kMaxMerged];
   double bend[kMaxMerged];
-  const double pp = dot(p, p);
+  const double pp = dot(p, p), inv_pp = pp > 0 ? 1 / pp : 0;
   for (int k = 0; k < nu; ++k) {
     const Vec3 &pa = ring.pos[k], &pb = ring.pos[k + 1 == nu ? 0 : k + 1];
     if (p == pa || !(dot(cross(pa - p, pb - p), ring.normal) > kMinRemovalShare * ring.area2))
       return INFINITY;
     const Vec3 d = pa - p;
     const double dp = dot(d, p);
-    bend[k] = pp > 0 ? dot(d, d) - dp * dp / pp : dot(d, d);
-    int j = k;
-    for (; j > 0 && bend[by_bend[j - 1]] < bend[k]; --j) by_bend[j] = by_bend[j - 1];
-    by_bend[j] = k;
+    bend[k] = std::max(0.0, dot(d, d) - dp * dp * inv_pp);  // >= 0: every step picks a new one
   }
   fan.p4 = p4 ? *p4 : ctx_.port(p);
   double worst = 0;
   for (int j = 0; j < nu; ++j) {
+    // The most bent spoke not measured yet (picked, not sorted: most failing fans stop at the
+    // first; sorting them all was 6% of Refine::compact's time).
+    int k = 0;
+    for (int i = 1; i < nu; ++i)
+      if (bend[i] > bend[k]) k = i;
+    bend[k] = -INFINITY;
     // In edge_fails' order: self's index against the ring vertex's.
-    const int k = by_bend[j];
     double s2 = 0;
     const bool fails = self < ring.id[k]
                            ? ctx_.segment_fails(p, ring.pos[k], fan.p4, ring.p4[k], s2)
@@ -364,6 +365,14 @@ bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
     int j = a;
     for (; j > 0 && rv.spoke[order[j - 1]] > rv.spoke[a]; --j) order[j] = order[j - 1];
     order[j] = a;
+    // What walk_ring reads first beyond v's star if ring[a] is tried: the faces across the ring
+    // edges at it and its wedge's record.
+    if (rv.ring[a] >= original_vertices_ && rv.spoke[a] < kMaxCollapseSpoke * ctx_.tolerance_s2) {
+      for (const int i : {a, (a + n - 1) % n})
+        if (rv.outer[i].nb < kZero) __builtin_prefetch(&faces_[rv.outer[i].nb]);
+      if (rv.ring_w[a] >= original_wedges_)
+        __builtin_prefetch(&new_wedges_[rv.ring_w[a] - original_wedges_]);
+    }
   }
   for (int oi = 0; oi < n; ++oi) {
     const int a = order[oi];

@@ -274,6 +274,15 @@ class Refiner {
       __builtin_prefetch(&p4_[x.v[k]]);
     }
   }
+  // remove_vertices: prefetch_around the first face f of vertex v's ring, and the record of v's
+  // wedge there, which walk_ring reads next (is_inside_wedge: 27% of walk_ring's time missed
+  // the cache there).
+  [[gnu::always_inline]] void prefetch_ring(std::uint32_t v, std::uint32_t f) const {
+    prefetch_around(f);
+    const Face& x = faces_[f];
+    const int k = x.v[0] == v ? 0 : x.v[1] == v ? 1 : 2;
+    if (x.w[k] >= original_wedges_) __builtin_prefetch(&new_wedges_[x.w[k] - original_wedges_]);
+  }
   // The faces around a vertex inside one input triangle, in order: star[i] = (vertex, ring[i],
   // ring[i + 1]); outer[i] is what lies across that face's ring edge.
   struct Outer {
