@@ -123,7 +123,7 @@ for mode in adaptive compact; do
   read -r s kb <"$work/time"
   vertices=$(field "$work/mem.json" vertices_out)
   awk -v m=$mode -v kb="$kb" -v v="$vertices" -v s="$s" -v t="$(field "$work/mem.json" triangles_out)" \
-    'BEGIN { printf "%s: %d vertices, %d triangles out in %.2f s; peak RSS %.1f MiB = %.0f bytes per output vertex (goal <= 400)\n", m, v, t, s, kb / 1024, kb * 1024 / v }'
+    'BEGIN { printf "%s: %d vertices, %d triangles out in %.2f s; peak RSS %.1f MiB = %.0f bytes per output vertex (goal <= 300)\n", m, v, t, s, kb / 1024, kb * 1024 / v }'
 done
 
 echo
