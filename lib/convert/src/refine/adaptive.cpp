@@ -191,10 +191,11 @@ RefineResult Refiner::run() {
     round.clear();
     for (const std::uint32_t f : deferred_)
       if (!faces_[f].queued) faces_[f].queued = 1, round.push_back(f);
-    deferred_ = {};
+    deferred_ = decltype(deferred_)();  // (`= {}` would keep the capacity)
   }
-  round = {};  // its capacity and next_'s are a round of faces; freed before the peak (output)
-  next_ = {};
+  // Freed before the peak (output): each holds up to a round of faces.
+  round = decltype(round)();
+  next_ = decltype(next_)();
   if (compact_) remove_vertices();
   return output();
 }

@@ -22,7 +22,7 @@ Refiner::Refiner(std::span<const Patch> patches, const RefineParams& params, boo
     for (const Vec3& p : welded) pos_.push_back(p), p4_.push_back(ctx_.port(p));
     original_vertices_ = std::uint32_t(welded.size());
   }
-  all = {};
+  all = decltype(all)();  // freed (`= {}` would keep the capacity)
   std::uint32_t origin = 0;
   std::map<std::array<std::uint32_t, 3>, std::uint32_t> triples;  // sorted vertices -> origin
   for (std::size_t pi = 0; pi < patches.size(); ++pi) {

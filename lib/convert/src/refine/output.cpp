@@ -23,7 +23,7 @@ RefineResult Refiner::output() {
   // points and the output's arrays (about 100 bytes a vertex) alive together. Now the ported
   // points go first (output needs none), the indices are written as global wedge ids and the
   // faces freed before the new vertices are written, then the indices renumbered: peak RSS of
-  // the far floor at tolerance 0.0004 fell from 240 to 170 MiB (330 to 236 bytes a vertex).
+  // the far floor at tolerance 0.0004 fell from 240 to 170 MiB (333 to 236 bytes a vertex).
   p4_.release();
   result.patches.resize(patches_.size());
   {
