@@ -44,6 +44,12 @@ void Refiner::unlink_shared(std::uint32_t f) {
 bool Refiner::split(std::uint32_t f, int i) {
   std::uint32_t u = faces_[f].v[i], v = faces_[f].v[(i + 1) % 3];
   if (u > v) std::swap(u, v);
+  // The bisection relinks the faces around the neighbour across the edge, which the round's
+  // prefetch did not fetch (prefetch_around: f's neighbours, not theirs): fetched now, behind
+  // choose_cut's measurements (their loads were a third of split's own time).
+  if (const std::uint32_t g = faces_[f].nb[i]; g < kZero)
+    for (const std::uint32_t n : faces_[g].nb)
+      if (n < kZero) __builtin_prefetch(&faces_[n]);
   Cut cut;
   if (!choose_cut(faces_[f], i, u, v, cut)) return false;
   split_t_ = cut.t;

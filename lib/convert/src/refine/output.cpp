@@ -8,9 +8,14 @@ namespace curvify::refine_detail {
 
 RefineResult Refiner::output() {
   RefineResult result;
+  // A conversion's peak memory was here: the faces (64 bytes each, two a vertex), the ported
+  // points and the output's arrays (about 100 bytes a vertex) alive together. Now the ported
+  // points go first (output needs none), the indices are written as global wedge ids and the
+  // faces freed before the new vertices are written, then the indices renumbered: peak RSS of
+  // the far floor at tolerance 0.0004 fell from 240 to 170 MiB (333 to 236 bytes a vertex).
+  p4_.release();
   double max_s2 = 0;
-  for (std::size_t f = 0; f < faces_.size(); ++f)
-    if (!faces_[f].dead) max_s2 = std::max(max_s2, double(faces_[f].dev_s2));
+  FacesByOrigin leaders = live_faces_by_origin(max_s2);
   result.max_deviation = ctx_.distance_of(max_s2) * params_.radius;
   result.precision_limited_edges = precision_limited_;
   result.nonmanifold_edges = nonmanifold_edges_;
@@ -19,15 +24,8 @@ RefineResult Refiner::output() {
   result.removed_vertices = removed_vertices_;
   result.merged_vertices = merged_vertices_;
 
-  // A conversion's peak memory was here: the faces (64 bytes each, two a vertex), the ported
-  // points and the output's arrays (about 100 bytes a vertex) alive together. Now the ported
-  // points go first (output needs none), the indices are written as global wedge ids and the
-  // faces freed before the new vertices are written, then the indices renumbered: peak RSS of
-  // the far floor at tolerance 0.0004 fell from 240 to 170 MiB (333 to 236 bytes a vertex).
-  p4_.release();
   result.patches.resize(patches_.size());
   {
-    FacesByOrigin leaders = live_faces_by_origin();
     FollowerFaces copies;
     for (const Follower& fl : followers_) copy_to_follower(fl, leaders, copies);
     write_indices(group_with_followers(std::move(leaders), copies), copies, result);
@@ -42,11 +40,15 @@ RefineResult Refiner::output() {
   return result;
 }
 
-Refiner::FacesByOrigin Refiner::live_faces_by_origin() const {
+Refiner::FacesByOrigin Refiner::live_faces_by_origin(double& max_s2) const {
   const std::uint32_t n_origins = face_base_.back();
   FacesByOrigin g;
   g.start.assign(n_origins + 1, 0);
-  for (std::size_t f = 0; f < faces_.size(); ++f) g.start[faces_[f].origin + 1] += !faces_[f].dead;
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const Face& x = faces_[f];
+    g.start[x.origin + 1] += !x.dead;
+    if (!x.dead) max_s2 = std::max(max_s2, double(x.dev_s2));
+  }
   for (std::uint32_t i = 0; i < n_origins; ++i) g.start[i + 1] += g.start[i];
   g.order.resize(faces_.size());
   convert_detail::HugeVector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
@@ -215,8 +217,12 @@ void Refiner::write_indices(const FacesByOrigin& grouped, const FollowerFaces& c
     out.indices.reserve(std::size_t(last - first) * 3);
     convert_detail::advise_huge_pages(out.indices.data(),
                                       out.indices.capacity() * sizeof(std::uint32_t));
-    for (std::uint32_t i = first; i < last; ++i)
+    for (std::uint32_t i = first; i < last; ++i) {
+      // Grouped by origin, the faces lie all over the array: fetched ahead, as in run.
+      if (i + kPrefetchOutput < last && grouped.order[i + kPrefetchOutput] < n_faces)
+        prefetch_face(grouped.order[i + kPrefetchOutput]);
       for (const std::uint32_t wedge : corners_of(grouped.order[i])) out.indices.push_back(wedge);
+    }
   }
 }
 

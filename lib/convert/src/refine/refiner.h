@@ -98,6 +98,8 @@ constexpr int kMaxMerged = 2 * kMaxRing - 4;
 constexpr double kMaxCollapseSpoke = 0.2;
 // run, remove_vertices: how many visits ahead to fetch a face, and its neighbours and vertices.
 constexpr std::size_t kPrefetchFace = 8, kPrefetchAround = 4;
+// write_indices: how many faces ahead it fetches.
+constexpr std::uint32_t kPrefetchOutput = 16;
 // remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
 constexpr int kFlipSweeps = 1;
 constexpr double kMinSpokeShare = 0.1;
@@ -153,7 +155,8 @@ class Refiner {
     convert_detail::HugeVector<std::array<std::uint32_t, 3>> w;
   };
   struct Follower;
-  FacesByOrigin live_faces_by_origin() const;
+  // max_s2: the largest deviation of a live face (read in the same pass).
+  FacesByOrigin live_faces_by_origin(double& max_s2) const;
   void copy_to_follower(const Follower& fl, const FacesByOrigin& leaders, FollowerFaces& copies);
   FacesByOrigin group_with_followers(FacesByOrigin leaders, const FollowerFaces& copies) const;
   convert_detail::HugeVector<std::uint32_t> write_new_vertices(RefineResult& result) const;
