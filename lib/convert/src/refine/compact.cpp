@@ -33,7 +33,7 @@ void Refiner::remove_vertices() {
         if (i + kPrefetchFace < round.size() && face_at[round[i + kPrefetchFace]] != kBoundary)
           prefetch_face(face_at[round[i + kPrefetchFace]]);
         if (i + kPrefetchAround < round.size() && face_at[round[i + kPrefetchAround]] != kBoundary)
-          prefetch_around(face_at[round[i + kPrefetchAround]]);
+          prefetch_ring(round[i + kPrefetchAround], face_at[round[i + kPrefetchAround]]);
         const std::uint32_t v = round[i];
         listed[v] = 0;
         if (face_at[v] == kBoundary) continue;
@@ -43,7 +43,11 @@ void Refiner::remove_vertices() {
           continue;
         for (int k = 0; k < removal_ring_size_; ++k) list(removal_ring_[k]);
       }
+      // A vertex listed again after its visit in this round is in `next` twice: its second
+      // visit would repeat a failed one (nothing changes in between) or find it gone. On the
+      // far floor 21% of the second round.
       std::sort(next.begin(), next.end());
+      next.erase(std::unique(next.begin(), next.end()), next.end());
       std::swap(round, next);
     }
   };
@@ -297,28 +301,36 @@ void Refiner::replace_star(std::uint32_t vertex, const Ring& r, const RingTriang
 
 // The largest s2 of the fan's spokes and triangle centroids while every one meets the
 // tolerance, else INFINITY (also where a triangle holds less than kMinRemovalShare of the ring's
-// area, turned over or a sliver, or a spoke is longer than max_edge). The longest spokes are
-// measured first: they fail first.
+// area, turned over or a sliver, or a spoke is longer than max_edge). The spokes likeliest to
+// fail are measured first; which one fails does not change the result. The exponential map keeps
+// radial lengths and stretches or shrinks tangential ones, so a spoke bends with its component
+// across the line from the origin: ordered by that component's squared length rather than by
+// length, the first spoke measured was the failing one in 76% of the failed fans on the far
+// floor (47% by length), and 30% fewer spokes were measured. p4: p's ported point if known.
 double Refiner::measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p,
-                            Fan& fan) const {
+                            const Point4* p4, Fan& fan) const {
   fan.p = p;
   const int nu = ring.n;
-  int by_length[kMaxMerged];
-  double length[kMaxMerged];
+  double bend[kMaxMerged];
+  const double pp = dot(p, p), inv_pp = pp > 0 ? 1 / pp : 0;
   for (int k = 0; k < nu; ++k) {
     const Vec3 &pa = ring.pos[k], &pb = ring.pos[k + 1 == nu ? 0 : k + 1];
     if (p == pa || !(dot(cross(pa - p, pb - p), ring.normal) > kMinRemovalShare * ring.area2))
       return INFINITY;
-    length[k] = dot(pa - p, pa - p);
-    int j = k;
-    for (; j > 0 && length[by_length[j - 1]] < length[k]; --j) by_length[j] = by_length[j - 1];
-    by_length[j] = k;
+    const Vec3 d = pa - p;
+    const double dp = dot(d, p);
+    bend[k] = std::max(0.0, dot(d, d) - dp * dp * inv_pp);  // >= 0: every step picks a new one
   }
-  fan.p4 = ctx_.port(p);
+  fan.p4 = p4 ? *p4 : ctx_.port(p);
   double worst = 0;
   for (int j = 0; j < nu; ++j) {
+    // The most bent spoke not measured yet (picked, not sorted: most failing fans stop at the
+    // first; sorting them all was 6% of Refine::compact's time).
+    int k = 0;
+    for (int i = 1; i < nu; ++i)
+      if (bend[i] > bend[k]) k = i;
+    bend[k] = -INFINITY;
     // In edge_fails' order: self's index against the ring vertex's.
-    const int k = by_length[j];
     double s2 = 0;
     const bool fails = self < ring.id[k]
                            ? ctx_.segment_fails(p, ring.pos[k], fan.p4, ring.p4[k], s2)
@@ -353,6 +365,14 @@ bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
     int j = a;
     for (; j > 0 && rv.spoke[order[j - 1]] > rv.spoke[a]; --j) order[j] = order[j - 1];
     order[j] = a;
+    // What walk_ring reads first beyond v's star if ring[a] is tried: the faces across the ring
+    // edges at it and its wedge's record.
+    if (rv.ring[a] >= original_vertices_ && rv.spoke[a] < kMaxCollapseSpoke * ctx_.tolerance_s2) {
+      for (const int i : {a, (a + n - 1) % n})
+        if (rv.outer[i].nb < kZero) __builtin_prefetch(&faces_[rv.outer[i].nb]);
+      if (rv.ring_w[a] >= original_wedges_)
+        __builtin_prefetch(&new_wedges_[rv.ring_w[a] - original_wedges_]);
+    }
   }
   for (int oi = 0; oi < n; ++oi) {
     const int a = order[oi];
@@ -413,8 +433,9 @@ bool Refiner::collapse_edge(std::uint32_t vertex, const Ring& rv,
                             blend_position(pv, pw, pv, 0.75, 0.0)};
     Fan best;
     bool found = false;
-    for (const Vec3& p : places)
-      if ((found = measure_fan(w, fr, p, best) <= ctx_.tolerance_s2)) break;
+    for (int i = 0; i < 7 && !found; ++i)  // places[2] is v's own place, its point is known
+      found =
+          measure_fan(w, fr, places[i], i == 2 ? &p4_[vertex] : nullptr, best) <= ctx_.tolerance_s2;
     if (!found) continue;
 
     // Face k = (w, ring[k], ring[k + 1]) takes slot k; the last two slots die.

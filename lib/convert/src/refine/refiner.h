@@ -98,6 +98,8 @@ constexpr int kMaxMerged = 2 * kMaxRing - 4;
 constexpr double kMaxCollapseSpoke = 0.2;
 // run, remove_vertices: how many visits ahead to fetch a face, and its neighbours and vertices.
 constexpr std::size_t kPrefetchFace = 8, kPrefetchAround = 4;
+// write_indices: how many faces ahead it fetches.
+constexpr std::uint32_t kPrefetchOutput = 16;
 // remove_vertices: flip sweeps between removal rounds; remove_vertex: see there.
 constexpr int kFlipSweeps = 1;
 constexpr double kMinSpokeShare = 0.1;
@@ -153,12 +155,12 @@ class Refiner {
     convert_detail::HugeVector<std::array<std::uint32_t, 3>> w;
   };
   struct Follower;
-  FacesByOrigin live_faces_by_origin() const;
+  // max_s2: the largest deviation of a live face (read in the same pass).
+  FacesByOrigin live_faces_by_origin(double& max_s2) const;
   void copy_to_follower(const Follower& fl, const FacesByOrigin& leaders, FollowerFaces& copies);
   FacesByOrigin group_with_followers(FacesByOrigin leaders, const FollowerFaces& copies) const;
   convert_detail::HugeVector<std::uint32_t> write_new_vertices(RefineResult& result) const;
   void write_indices(const FacesByOrigin& grouped, const FollowerFaces& copies,
-                     const convert_detail::HugeVector<std::uint32_t>& local,
                      RefineResult& result) const;
 
   struct NewWedge {
@@ -275,6 +277,15 @@ class Refiner {
       __builtin_prefetch(&p4_[x.v[k]]);
     }
   }
+  // remove_vertices: prefetch_around the first face f of vertex v's ring, and the record of v's
+  // wedge there, which walk_ring reads next (is_inside_wedge: 27% of walk_ring's time missed
+  // the cache there).
+  [[gnu::always_inline]] void prefetch_ring(std::uint32_t v, std::uint32_t f) const {
+    prefetch_around(f);
+    const Face& x = faces_[f];
+    const int k = x.v[0] == v ? 0 : x.v[1] == v ? 1 : 2;
+    if (x.w[k] >= original_wedges_) __builtin_prefetch(&new_wedges_[x.w[k] - original_wedges_]);
+  }
   // The faces around a vertex inside one input triangle, in order: star[i] = (vertex, ring[i],
   // ring[i + 1]); outer[i] is what lies across that face's ring edge.
   struct Outer {
@@ -317,7 +328,8 @@ class Refiner {
     Vec3 normal;   // of the ring polygon, unit
     double area2;  // twice its area
   };
-  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, Fan& fan) const;
+  double measure_fan(std::uint32_t self, const FanRing& ring, const Vec3& p, const Point4* p4,
+                     Fan& fan) const;
   std::uint32_t removal_ring_[kMaxMerged];  // the ring of the last vertex removed
   int removal_ring_size_ = 0;
   // The first phase cuts only edges of input triangles (and flips inner ones); a face whose
