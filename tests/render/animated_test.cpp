@@ -99,7 +99,8 @@ TEST(RenderAnimated, TheWalkerSampleWalksAndItsFlagWaves) {
     const PosedScene rest = pose_scene(scene);
     const Bounds bounds = scene_bounds(scene, rest);
     const std::pair<const char*, double> cameras[] = {{"walk_view", 0.5}, {"flag_view", 0.25}};
-    for (const auto& [name, dt] : cameras) {
+    for (const auto& [camera_name, dt] : cameras) {
+      const std::string name = camera_name;  // clang 14 cannot capture a structured binding
       SCOPED_TRACE(name);
       const auto camera = std::find_if(rest.cameras.begin(), rest.cameras.end(),
                                        [&](const SceneCamera& c) { return c.name == name; });
