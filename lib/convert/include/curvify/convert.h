@@ -84,7 +84,10 @@ inline constexpr double kDefaultRelativeTolerance = 1e-3;
 
 // Peak memory of a conversion per output triangle, for ConvertOptions::max_memory: measured
 // 330 bytes of resident memory per output vertex at 1.99 triangles per vertex when refining
-// floor_far to 1.5 M triangles (docs/benchmarks.md, "Memory"), reading and writing included.
+// floor_far to 1.5 M triangles, reading and writing included. Adaptive refinement now peaks at
+// 233 (docs/benchmarks.md, "Memory"); the figure stays until the budget is measured again in
+// every refinement mode (compact peaks at 491 bytes an output vertex, holding the adaptive
+// result it merges).
 inline constexpr std::uint64_t kBytesPerOutputTriangle = 165;
 
 // The triangle cap that ConvertOptions::max_memory implies (SIZE_MAX for no budget).
