@@ -240,25 +240,19 @@ int required_type(const std::string& name, bool target) {
   return 0;
 }
 
-void check_attribute_types(const Scene& scene, const std::string& what) {
+// An attribute's type against required_type; `label` names it in the error (targets[k].NAME).
+void check_attribute_type(const Scene& scene, const std::string& where, const std::string& label,
+                          const std::string& name, int index, bool target) {
+  const int type = required_type(name, target);
+  const int have = scene.data[std::size_t(index)].type;
+  if (type != 0 && have != type)
+    throw Error(where + ": attribute " + label + " (" +
+                index_name("accessors", std::size_t(index)) + ") is " + type_name(have) +
+                ", glTF requires " + type_name(type));
+}
+
+void check_inverse_bind_matrices(const Scene& scene, const std::string& what) {
   const auto& m = scene.document;
-  for (std::size_t i = 0; i < m.meshes.size(); ++i)
-    for (std::size_t j = 0; j < m.meshes[i].primitives.size(); ++j) {
-      const auto& p = m.meshes[i].primitives[j];
-      const auto where = what + ": " + index_name("meshes", i) + "." + index_name("primitives", j);
-      auto check = [&](const std::string& label, const std::string& name, int index, bool target) {
-        const int type = required_type(name, target);
-        const int have = scene.data[std::size_t(index)].type;
-        if (type != 0 && have != type)
-          throw Error(where + ": attribute " + label + " (" +
-                      index_name("accessors", std::size_t(index)) + ") is " + type_name(have) +
-                      ", glTF requires " + type_name(type));
-      };
-      for (const auto& [name, index] : p.attributes) check(name, name, index, false);
-      for (std::size_t k = 0; k < p.targets.size(); ++k)
-        for (const auto& [name, index] : p.targets[k])
-          check(index_name("targets", k) + "." + name, name, index, true);
-    }
   for (std::size_t i = 0; i < m.skins.size(); ++i) {
     const auto& skin = m.skins[i];
     if (skin.inverseBindMatrices < 0) continue;
@@ -372,10 +366,16 @@ void check_scene(const Scene& scene, const std::string& what) {
                       " elements but " + first + " has " + std::to_string(vertices));
         }
       };
-      for (const auto& [name, index] : p.attributes) check_count(name, index);
+      for (const auto& [name, index] : p.attributes) {
+        check_attribute_type(scene, where, name, name, index, false);
+        check_count(name, index);
+      }
       for (std::size_t k = 0; k < p.targets.size(); ++k)
-        for (const auto& [name, index] : p.targets[k])
-          check_count(index_name("targets", k) + "." + name, index);
+        for (const auto& [name, index] : p.targets[k]) {
+          const std::string label = index_name("targets", k) + "." + name;
+          check_attribute_type(scene, where, label, name, index, true);
+          check_count(label, index);
+        }
       if (p.indices < 0) continue;
       const auto& idx = scene.data[std::size_t(p.indices)];
       if (idx.type != TINYGLTF_TYPE_SCALAR || idx.normalized ||
@@ -390,7 +390,7 @@ void check_scene(const Scene& scene, const std::string& what) {
                     " is not below the vertex count " + std::to_string(vertices));
     }
   }
-  check_attribute_types(scene, what);
+  check_inverse_bind_matrices(scene, what);
   check_animations(scene, what);
 }
 
